@@ -1,0 +1,81 @@
+# The native library: internal static library (everything but the C shims) + the shared C ABI.
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand_version.h.in
+               ${PROJECT_BINARY_DIR}/generated/include/steadyhand/steadyhand_version.h @ONLY)
+
+# Internal C++ library. Tests link it directly to reach internals; users link `steadyhand`.
+add_library(steadyhand_core STATIC
+  src/core/clock.cpp
+  src/core/uri.cpp
+  src/core/names.cpp
+  src/core/driver_registry.cpp
+  src/core/tracker.cpp
+  src/core/source_host.cpp
+  src/core/events.cpp
+  src/core/log.cpp
+  src/core/calibration_file.cpp
+  src/filter/orientation_filter.cpp
+  src/filter/conventions.cpp
+  src/skeleton/hand_model.cpp
+  src/skeleton/flexion.cpp
+  src/drivers/sim/glove_model.cpp
+  src/drivers/sim/sim_driver.cpp
+)
+target_include_directories(steadyhand_core PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${PROJECT_BINARY_DIR}/generated/include)
+target_link_libraries(steadyhand_core PUBLIC Eigen3::Eigen Threads::Threads
+                                      PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(steadyhand_core PUBLIC SH_STATIC_INTERNAL=1)
+steadyhand_warnings(steadyhand_core)
+
+# Optional drivers add their sources to steadyhand_core from their own folders.
+foreach(drv yost natnet replay)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/drivers/${drv}/CMakeLists.txt)
+    add_subdirectory(src/drivers/${drv})
+  endif()
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/record/CMakeLists.txt)
+  add_subdirectory(src/record)
+endif()
+
+# The C shims, compiled once and used by the shared library and by an in-tree static library
+# (the command-line tool and internal tests link that one, so they share one copy of the core).
+add_library(steadyhand_api_obj OBJECT
+  src/api/api_common.cpp
+  src/api/api_tracker.cpp
+  src/api/api_filter.cpp
+  src/api/api_misc.cpp
+)
+target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core)
+target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)
+set_target_properties(steadyhand_api_obj PROPERTIES
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+steadyhand_warnings(steadyhand_api_obj)
+
+# The public shared library.
+add_library(steadyhand SHARED $<TARGET_OBJECTS:steadyhand_api_obj>)
+add_library(steadyhand::steadyhand ALIAS steadyhand)
+target_include_directories(steadyhand PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(steadyhand PRIVATE steadyhand_core)
+set_target_properties(steadyhand PROPERTIES
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+# Static twin for in-tree tools and white-box tests.
+add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
+target_link_libraries(steadyhand_static PUBLIC steadyhand_core)
+
+install(TARGETS steadyhand EXPORT steadyhandTargets
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(FILES include/steadyhand/steadyhand.h
+              ${PROJECT_BINARY_DIR}/generated/include/steadyhand/steadyhand_version.h
+        DESTINATION include/steadyhand)
+
+if(STEADYHAND_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()

@@ -1,0 +1,843 @@
+/*
+ * steadyhand — drift-free IMU hand tracking.
+ * SPDX-License-Identifier: MIT
+ *
+ * This is the whole public C API. It is pure C99; the library behind it is C++17.
+ *
+ * Conventions used throughout (see docs/frames.md):
+ *   - Quaternions are Hamilton, stored x, y, z, w. An orientation maps body to the reference
+ *     frame: v_ref = q (x) v_body (x) q*.
+ *   - Units: seconds (s), nanoseconds (ns), metres (m), radians (rad), rad/s, m/s^2, microtesla.
+ *     Field and parameter names carry their unit as a suffix.
+ *   - Every function returns an sh_result unless stated otherwise. SH_OK is 0, errors are
+ *     negative, a few success codes are positive (see SH_SUCCEEDED). After a failure, a
+ *     per-thread message with the details is available from sh_get_last_error_message().
+ *   - No exception, abort or assert crosses this API. Every enum is 32 bits wide.
+ *   - Thread safety is stated per function. "Any thread" functions may be called concurrently
+ *     with everything, including each other. "Configuration" functions on one tracker must not
+ *     be called concurrently with each other (serialise them, e.g. on the engine's main
+ *     thread); they may run concurrently with the "any thread" reads.
+ *   - Boundary structs that may grow start with `uint32_t struct_size`, which the caller sets to
+ *     sizeof(the struct it was compiled with) (the *_init functions do it). The library reads
+ *     and writes only that many bytes. Layouts are pinned by docs/abi.md and tests.
+ *
+ * Tracker states and what may be called in each:
+ *
+ *   call                          | STOPPED | RUNNING
+ *   ------------------------------+---------+---------
+ *   add_source / remove_source    |   yes   |   yes (the source starts / stops at once)
+ *   bind_channel                  |   yes   |   yes
+ *   start                         |   yes   |   SH_ERROR_INVALID_STATE
+ *   stop                          |   SH_ERROR_INVALID_STATE | yes
+ *   pose, state and status reads  |   yes (last values, flagged stale) | yes
+ *   calibrate_flat_hand           |   SH_ERROR_INVALID_STATE | yes
+ *   other calibration calls       |   yes   |   yes
+ *   destroy                       |   yes   |   yes (stops first)
+ */
+#ifndef STEADYHAND_H
+#define STEADYHAND_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "steadyhand/steadyhand_version.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---------------------------------------------------------------------------------------------
+ * Export and calling convention
+ * ------------------------------------------------------------------------------------------- */
+
+#if defined(_WIN32)
+#  if defined(SH_BUILDING)
+#    define SH_API __declspec(dllexport)
+#  elif defined(SH_STATIC)
+#    define SH_API
+#  else
+#    define SH_API __declspec(dllimport)
+#  endif
+#  define SH_CALL __cdecl
+#else
+#  if defined(SH_BUILDING)
+#    define SH_API __attribute__((visibility("default")))
+#  else
+#    define SH_API
+#  endif
+#  define SH_CALL
+#endif
+
+/* ---------------------------------------------------------------------------------------------
+ * Versions
+ * ------------------------------------------------------------------------------------------- */
+
+/** Packs an API version: major in the high 16 bits, minor in the low 16 bits. */
+#define SH_MAKE_API_VERSION(major, minor) ((((uint32_t)(major)) << 16) | ((uint32_t)(minor)))
+/** The API version this header describes. Put it in sh_tracker_desc::api_version. */
+#define SH_API_VERSION SH_MAKE_API_VERSION(SH_VERSION_MAJOR, SH_VERSION_MINOR)
+#define SH_API_VERSION_MAJOR(v) (((uint32_t)(v)) >> 16)
+#define SH_API_VERSION_MINOR(v) (((uint32_t)(v)) & 0xFFFFu)
+
+/**
+ * @return the API version of the loaded library (SH_MAKE_API_VERSION form).
+ * @thread_safety any thread. @since 0.1
+ */
+SH_API uint32_t SH_CALL sh_get_api_version(void);
+
+/**
+ * @return the library version as "MAJOR.MINOR.PATCH", a static string.
+ * @pointer_lifetime static; never freed. @thread_safety any thread. @since 0.1
+ */
+SH_API const char* SH_CALL sh_get_version_string(void);
+
+/* ---------------------------------------------------------------------------------------------
+ * Results and errors
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_result {
+  SH_OK = 0,
+  /** Success: sh_tracker_poll_event found no event. */
+  SH_EVENT_UNAVAILABLE = 1,
+  /** A pointer, enum value, number or string argument is invalid (NULL, out of range). */
+  SH_ERROR_INVALID_ARGUMENT = -1,
+  /** The handle is NULL or does not look like a live handle of this library. */
+  SH_ERROR_INVALID_HANDLE = -2,
+  /** A struct's struct_size is smaller than the oldest supported layout. */
+  SH_ERROR_STRUCT_SIZE = -3,
+  /** The caller's api_version has another major version, or a newer minor one. */
+  SH_ERROR_VERSION_MISMATCH = -4,
+  /** No such source, channel, file, or calibration entry. */
+  SH_ERROR_NOT_FOUND = -5,
+  /** The caller's array is too small; the count needed was written. */
+  SH_ERROR_SIZE_INSUFFICIENT = -6,
+  /** The operation is not supported by this build, source, device or firmware. */
+  SH_ERROR_UNSUPPORTED = -7,
+  /** An OS or device failure (port, socket, hang-up). */
+  SH_ERROR_DEVICE = -8,
+  SH_ERROR_OUT_OF_MEMORY = -9,
+  /** A bug in steadyhand (an internal exception was caught). Please report the message. */
+  SH_ERROR_INTERNAL = -10,
+  /** The call is not allowed in the tracker's current state (see the table above). */
+  SH_ERROR_INVALID_STATE = -11,
+  /** A source URI is malformed, or has an unknown key or a bad value (the message names it). */
+  SH_ERROR_URI = -12,
+  /** A source URI names a scheme that this build does not know. */
+  SH_ERROR_UNKNOWN_SCHEME = -13,
+  /** A file could not be opened, read or written. */
+  SH_ERROR_IO = -14,
+  /** A file or packet has malformed content. */
+  SH_ERROR_FORMAT = -15,
+  SH_ERROR_TIMEOUT = -16,
+  /** There are no data yet (the filter has not initialised, nothing bound, no sample). */
+  SH_ERROR_NOT_READY = -17,
+  /** A fixed capacity (sources, channels) is exhausted. */
+  SH_ERROR_LIMIT = -18,
+  SH_RESULT_MAX_ENUM = 0x7FFFFFFF
+} sh_result;
+
+#define SH_SUCCEEDED(r) ((r) >= 0)
+#define SH_FAILED(r) ((r) < 0)
+
+/**
+ * @return a static English name for a result code ("SH_ERROR_URI"); "unknown result" otherwise.
+ * @pointer_lifetime static. @thread_safety any thread. @since 0.1
+ */
+SH_API const char* SH_CALL sh_result_string(sh_result result);
+
+/**
+ * @return the detail message of the last failing call on this thread ("" if none).
+ * @pointer_lifetime valid until the next steadyhand call on this thread fails.
+ * @thread_safety any thread (each thread has its own message). @since 0.1
+ */
+SH_API const char* SH_CALL sh_get_last_error_message(void);
+
+/* ---------------------------------------------------------------------------------------------
+ * Basic types, frames and numbering
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct sh_vec3 {
+  float x, y, z;
+} sh_vec3;
+
+typedef struct sh_quat {
+  float x, y, z, w;
+} sh_quat;
+
+typedef enum sh_hand {
+  SH_HAND_LEFT = 0,
+  SH_HAND_RIGHT = 1,
+  SH_HAND_COUNT = 2,
+  SH_HAND_MAX_ENUM = 0x7FFFFFFF
+} sh_hand;
+
+/** Hand segments: the OpenXR hand joints. Each joint's frame: origin at the joint, -Z along
+ *  the bone toward the fingertip, +Y out of the back of the hand. */
+typedef enum sh_segment {
+  SH_SEGMENT_NONE = -1,
+  SH_SEGMENT_PALM = 0,
+  SH_SEGMENT_WRIST = 1,
+  SH_SEGMENT_THUMB_METACARPAL = 2,
+  SH_SEGMENT_THUMB_PROXIMAL = 3,
+  SH_SEGMENT_THUMB_DISTAL = 4,
+  SH_SEGMENT_THUMB_TIP = 5,
+  SH_SEGMENT_INDEX_METACARPAL = 6,
+  SH_SEGMENT_INDEX_PROXIMAL = 7,
+  SH_SEGMENT_INDEX_INTERMEDIATE = 8,
+  SH_SEGMENT_INDEX_DISTAL = 9,
+  SH_SEGMENT_INDEX_TIP = 10,
+  SH_SEGMENT_MIDDLE_METACARPAL = 11,
+  SH_SEGMENT_MIDDLE_PROXIMAL = 12,
+  SH_SEGMENT_MIDDLE_INTERMEDIATE = 13,
+  SH_SEGMENT_MIDDLE_DISTAL = 14,
+  SH_SEGMENT_MIDDLE_TIP = 15,
+  SH_SEGMENT_RING_METACARPAL = 16,
+  SH_SEGMENT_RING_PROXIMAL = 17,
+  SH_SEGMENT_RING_INTERMEDIATE = 18,
+  SH_SEGMENT_RING_DISTAL = 19,
+  SH_SEGMENT_RING_TIP = 20,
+  SH_SEGMENT_LITTLE_METACARPAL = 21,
+  SH_SEGMENT_LITTLE_PROXIMAL = 22,
+  SH_SEGMENT_LITTLE_INTERMEDIATE = 23,
+  SH_SEGMENT_LITTLE_DISTAL = 24,
+  SH_SEGMENT_LITTLE_TIP = 25,
+  SH_SEGMENT_COUNT = 26,
+  SH_SEGMENT_MAX_ENUM = 0x7FFFFFFF
+} sh_segment;
+
+/**
+ * @return the lowercase OpenXR suffix of a segment ("index_proximal"), or NULL if out of range.
+ * @pointer_lifetime static. @thread_safety any thread. @since 0.1
+ */
+SH_API const char* SH_CALL sh_segment_name(sh_segment segment);
+
+/**
+ * Looks a segment up by its lowercase name. @errors SH_ERROR_INVALID_ARGUMENT (NULL),
+ * SH_ERROR_NOT_FOUND (unknown name). @thread_safety any thread. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_segment_from_name(const char* name, sh_segment* out_segment);
+
+/** Coordinate conventions of poses handed out. */
+typedef enum sh_convention {
+  /** Right-handed, Y up: x east, y up, z south (-Z is magnetic north before heading
+   *  alignment). Godot, OpenXR and Motive use it. */
+  SH_CONVENTION_RIGHT_HANDED_Y_UP = 0,
+  /** Unity: left-handed, Y up, the same axes with Z mirrored: position (x, y, -z),
+   *  quaternion (-x, -y, z, w) of the right-handed one. */
+  SH_CONVENTION_UNITY = 1,
+  /** ENU earth frame: x east, y north, z up (right-handed), as IMU datasets use. */
+  SH_CONVENTION_ENU = 2,
+  SH_CONVENTION_MAX_ENUM = 0x7FFFFFFF
+} sh_convention;
+
+/** Orientation-correction modes. */
+typedef enum sh_filter_mode {
+  /** Gyro integration only: no bias estimation, no corrections (the paper's Fig. 11). */
+  SH_FILTER_MODE_OFF = 0,
+  /** The seed paper's algorithm, Eqs. 2-16 as written. */
+  SH_FILTER_MODE_PAPER = 1,
+  /** steadyhand's refinement (gated bias, proportional tilt correction, heading-only
+   *  magnetic correction); see docs/filter.md. */
+  SH_FILTER_MODE_IMPROVED = 2,
+  SH_FILTER_MODE_MAX_ENUM = 0x7FFFFFFF
+} sh_filter_mode;
+
+/* ---------------------------------------------------------------------------------------------
+ * Poses
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_pose_flags {
+  SH_POSE_ORIENTATION_VALID = 1u << 0,
+  SH_POSE_POSITION_VALID = 1u << 1,
+  /** The orientation comes from a sensor measuring this segment (or one rigidly attached). */
+  SH_POSE_ORIENTATION_TRACKED = 1u << 2,
+  /** The position comes from a live position channel (not the configured anchor). */
+  SH_POSE_POSITION_TRACKED = 1u << 3,
+  /** The pose is inferred (coupling rule or rest pose), not measured directly. */
+  SH_POSE_INFERRED = 1u << 4,
+  /** A channel this pose depends on has not delivered a sample within the stale timeout;
+   *  the last value is held. */
+  SH_POSE_STALE = 1u << 5,
+  SH_POSE_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_pose_flags;
+
+/** One segment's pose. 48 bytes; layout pinned (docs/abi.md). */
+typedef struct sh_pose {
+  sh_vec3 position_m;   /**< joint origin, metres, in the tracker's convention */
+  sh_quat orientation;  /**< joint frame -> reference frame, in the tracker's convention */
+  uint32_t flags;       /**< sh_pose_flags */
+  int64_t timestamp_ns; /**< sample time on the tracker's clock (newest input used) */
+  uint64_t sequence;    /**< increases whenever an input of this pose changed */
+} sh_pose;
+
+typedef enum sh_hand_flags {
+  /** The index finger is flexed (the flex event hysteresis state). */
+  SH_HAND_INDEX_FLEXED = 1u << 0,
+  /** At least one channel is bound to this hand. */
+  SH_HAND_ACTIVE = 1u << 1,
+  SH_HAND_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_hand_flags;
+
+/** A whole hand read from one consistent snapshot. */
+typedef struct sh_hand_pose {
+  sh_pose segments[SH_SEGMENT_COUNT]; /**< indexed by sh_segment */
+  int64_t timestamp_ns;               /**< newest input sample time */
+  float index_flexion_rad;            /**< index MCP + PIP flexion, 0 = straight */
+  uint32_t flags;                     /**< sh_hand_flags */
+} sh_hand_pose;
+
+/* ---------------------------------------------------------------------------------------------
+ * Logging
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_log_level {
+  SH_LOG_DEBUG = 0,
+  SH_LOG_INFO = 1,
+  SH_LOG_WARNING = 2,
+  SH_LOG_ERROR = 3,
+  SH_LOG_NONE = 4,
+  SH_LOG_LEVEL_MAX_ENUM = 0x7FFFFFFF
+} sh_log_level;
+
+/**
+ * Log callback. Called on the calling thread or on a driver thread, possibly concurrently from
+ * several driver threads: it must be thread safe and must not call back into steadyhand
+ * configuration functions. Bindings should only enqueue. @pointer_lifetime message is valid
+ * only during the call.
+ */
+typedef void(SH_CALL* sh_log_fn)(void* user, sh_log_level level, const char* message);
+
+/* ---------------------------------------------------------------------------------------------
+ * Tracker lifecycle
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct sh_tracker sh_tracker;
+typedef uint32_t sh_source_id;
+typedef uint32_t sh_channel_id;
+#define SH_INVALID_ID 0xFFFFFFFFu
+
+/** Tracker descriptor. 40 bytes on 64-bit platforms; layout pinned (docs/abi.md). */
+typedef struct sh_tracker_desc {
+  uint32_t struct_size;         /**< sizeof(sh_tracker_desc) */
+  uint32_t api_version;         /**< SH_API_VERSION */
+  sh_convention convention;     /**< convention of every pose handed out */
+  sh_filter_mode filter_mode;   /**< correction mode of every IMU channel */
+  uint32_t flags;               /**< reserved, set 0 */
+  sh_log_level log_level;       /**< least severe level delivered to log_callback */
+  sh_log_fn log_callback;       /**< may be NULL (then STEADYHAND_DEBUG=1 logs to stderr) */
+  void* log_user;               /**< passed to log_callback */
+} sh_tracker_desc;
+
+/**
+ * Fills a descriptor with defaults: struct_size, SH_API_VERSION, SH_CONVENTION_RIGHT_HANDED_Y_UP,
+ * SH_FILTER_MODE_PAPER, SH_LOG_WARNING, no callback.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc);
+
+/**
+ * Creates a tracker in state STOPPED with no sources.
+ * @param desc  descriptor (read during the call only).
+ * @param out_tracker  receives the handle; set to NULL on failure.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL pointer, enum out of range), SH_ERROR_STRUCT_SIZE,
+ *         SH_ERROR_VERSION_MISMATCH, SH_ERROR_OUT_OF_MEMORY.
+ * @thread_safety any thread. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_tracker** out_tracker);
+
+/**
+ * Stops every source, joins every thread of the tracker and frees it. NULL is a no-op. After
+ * it returns no thread of the tracker is left and the log callback is never called again.
+ * @thread_safety configuration; no other call on this tracker may be running or follow.
+ * @since 0.1
+ */
+SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker);
+
+/**
+ * Opens a source from a URI (grammar and keys: docs/uris.md), e.g. "sim:",
+ * "sim:?motion=flex&rate_hz=200", "yost:/dev/ttyACM0?segment=palm", "natnet://127.0.0.1",
+ * "replay:session.shrec". The URI is validated now; devices are opened when the source starts
+ * (at sh_tracker_start, or at once if the tracker is running). The source's channels exist
+ * when this returns if the source knows them up front (sim, replay), otherwise they appear
+ * when the device is identified.
+ * @param out_source  receives the source id; may be NULL.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_UNKNOWN_SCHEME, SH_ERROR_URI (names the
+ *         key or part), SH_ERROR_LIMIT (more than SH_MAX_SOURCES), SH_ERROR_UNSUPPORTED (the
+ *         scheme's driver is not built in).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_add_source(sh_tracker* tracker, const char* uri,
+                                               sh_source_id* out_source);
+
+/**
+ * Stops a source (joining its thread) and removes it and its channels. Poses that used its
+ * channels become invalid.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND. @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_remove_source(sh_tracker* tracker, sh_source_id source);
+
+/**
+ * Starts every source's driver thread (STOPPED -> RUNNING). Returns at once; devices that
+ * cannot be opened report it in their status and retry.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_STATE (already running).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_start(sh_tracker* tracker);
+
+/**
+ * Stops and joins every driver thread (RUNNING -> STOPPED). Poses keep their last values.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_STATE (not running).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker);
+
+/** @return 1 if the tracker is RUNNING, 0 if STOPPED or the handle is invalid.
+ *  @thread_safety any thread. @since 0.1 */
+SH_API int SH_CALL sh_tracker_is_running(const sh_tracker* tracker);
+
+/**
+ * The tracker clock: host monotonic time in ns (CLOCK_MONOTONIC). Live samples are stamped on
+ * it; replay and faster-than-real-time simulation stamp their own time (see sh_pose).
+ * @thread_safety any thread. @since 0.1
+ */
+SH_API int64_t SH_CALL sh_get_time_ns(void);
+
+/* ---------------------------------------------------------------------------------------------
+ * Per-frame reads
+ * ------------------------------------------------------------------------------------------- */
+
+/**
+ * Reads one segment's pose: skeleton solve on one consistent snapshot of the channels it
+ * depends on, in the tracker's convention. Never blocks, never allocates, never a torn value.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (bad hand/segment, NULL out).
+ *         A hand with no data is not an error: out_pose->flags is then 0.
+ * @thread_safety any thread, wait-free with respect to driver threads. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_segment_pose(const sh_tracker* tracker, sh_hand hand,
+                                                     sh_segment segment, sh_pose* out_pose);
+
+/**
+ * Reads all 26 segments of a hand from one snapshot (one call per frame for an engine).
+ * @errors as sh_tracker_get_segment_pose. @thread_safety any thread, wait-free. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_hand hand,
+                                                  sh_hand_pose* out_hand);
+
+/**
+ * Reads a segment's ground-truth pose where the sources know it (the simulator): the same
+ * skeleton solve on the true sensor orientations and the true wrist position.
+ * @errors as sh_tracker_get_segment_pose; SH_ERROR_NOT_READY if no truth is known.
+ * @thread_safety any thread, wait-free. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_segment_truth(const sh_tracker* tracker, sh_hand hand,
+                                                      sh_segment segment, sh_pose* out_pose);
+
+/* ---------------------------------------------------------------------------------------------
+ * Channels
+ * ------------------------------------------------------------------------------------------- */
+
+#define SH_MAX_SOURCES 32
+#define SH_MAX_CHANNELS 64
+
+typedef enum sh_channel_kind {
+  SH_CHANNEL_IMU = 0,        /**< a 9-axis IMU: orientation */
+  SH_CHANNEL_POSITION = 1,   /**< a position (optical marker): the wrist */
+  SH_CHANNEL_RIGID_BODY = 2, /**< position + orientation (optical rigid body) */
+  SH_CHANNEL_KIND_MAX_ENUM = 0x7FFFFFFF
+} sh_channel_kind;
+
+/** Static description of a channel. */
+typedef struct sh_channel_info {
+  uint32_t struct_size;
+  sh_channel_id id;
+  sh_source_id source;
+  sh_channel_kind kind;
+  sh_hand hand;           /**< bound hand, or SH_HAND_COUNT if unbound */
+  sh_segment segment;     /**< bound segment, or SH_SEGMENT_NONE */
+  char name[64];          /**< e.g. "imu0", a rigid body's name; NUL-terminated */
+  char serial[32];        /**< device serial number (calibration key); "" if none */
+} sh_channel_info;
+
+/**
+ * Lists channels (two-call idiom): writes min(capacity, count) entries and the total count.
+ * Each out entry's struct_size must be set by the caller (or 0 to mean the current size).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL count, or NULL array with
+ *         capacity > 0), SH_ERROR_SIZE_INSUFFICIENT (capacity < count; count written).
+ * @thread_safety any thread (may briefly lock the registry). @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker,
+                                                       uint32_t capacity, uint32_t* out_count,
+                                                       sh_channel_info* out_channels);
+
+/**
+ * Binds a channel to a hand segment (replacing the segment's previous channel, which becomes
+ * unbound). IMU channels bind to any segment; position channels bind to SH_SEGMENT_WRIST.
+ * Pass segment SH_SEGMENT_NONE to unbind.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND (channel), SH_ERROR_INVALID_ARGUMENT.
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_bind_channel(sh_tracker* tracker, sh_channel_id channel,
+                                                 sh_hand hand, sh_segment segment);
+
+typedef enum sh_channel_state_flags {
+  SH_CHANNEL_VALID = 1u << 0,      /**< at least one sample was filtered into a valid state */
+  SH_CHANNEL_STALE = 1u << 1,      /**< no sample within the stale timeout */
+  SH_CHANNEL_HAS_TRUTH = 1u << 2,  /**< the *_truth fields are known (simulator) */
+  SH_CHANNEL_STILL = 1u << 3,      /**< the bias estimator considers the sensor still */
+  SH_CHANNEL_OCCLUDED = 1u << 4,   /**< optical: the last frame did not see the marker */
+  SH_CHANNEL_STATE_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_channel_state_flags;
+
+/**
+ * Internal state of one channel for displays and tests. Orientations are the sensor frame ->
+ * reference frame in the tracker's convention, without mounting offsets.
+ */
+typedef struct sh_channel_state {
+  uint32_t struct_size;
+  sh_channel_id id;
+  sh_channel_kind kind;
+  uint32_t flags;                   /**< sh_channel_state_flags */
+  int64_t timestamp_ns;             /**< time of the last sample */
+  uint64_t samples;                 /**< samples received */
+  sh_quat orientation;              /**< filtered in the tracker's mode */
+  sh_quat orientation_uncorrected;  /**< SH_FILTER_MODE_OFF run alongside */
+  sh_quat orientation_truth;        /**< ground truth (SH_CHANNEL_HAS_TRUTH) */
+  sh_vec3 position_m;               /**< position channels */
+  sh_vec3 position_truth_m;         /**< position ground truth (SH_CHANNEL_HAS_TRUTH) */
+  sh_vec3 gyro_bias_rad_s;          /**< estimated gyro bias, sensor frame */
+  sh_vec3 gyro_bias_truth_rad_s;    /**< injected bias (SH_CHANNEL_HAS_TRUTH) */
+  sh_vec3 gyro_rad_s;               /**< last raw sample, sensor frame */
+  sh_vec3 accel_m_s2;
+  sh_vec3 mag_uT;
+  float stillness_alpha;            /**< SLERP weight of the gravity correction, 0..1 */
+  float correction_gravity_rad;     /**< angle of the last gravity correction dq_A */
+  float correction_mag_rad;         /**< angle of the last magnetic correction dq_M */
+  uint32_t reserved;
+} sh_channel_state;
+
+/**
+ * Reads a channel's state from one consistent snapshot.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE,
+ *         SH_ERROR_NOT_FOUND. @thread_safety any thread, wait-free. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
+                                                      sh_channel_id channel,
+                                                      sh_channel_state* out_state);
+
+/* ---------------------------------------------------------------------------------------------
+ * Source status and events
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_source_state {
+  SH_SOURCE_STOPPED = 0,      /**< not started */
+  SH_SOURCE_CONNECTING = 1,   /**< opening the device / waiting for the server */
+  SH_SOURCE_CONNECTED = 2,    /**< delivering samples */
+  SH_SOURCE_DISCONNECTED = 3, /**< lost (unplugged, server gone); retrying with back-off */
+  SH_SOURCE_FAILED = 4,       /**< gave up (unsupported device, fatal error); see last_error */
+  SH_SOURCE_FINISHED = 5,     /**< a finite source (replay, sim with duration) reached its end */
+  SH_SOURCE_STATE_MAX_ENUM = 0x7FFFFFFF
+} sh_source_state;
+
+/** Health of a source. Strings are NUL-terminated and truncated to fit. */
+typedef struct sh_source_status {
+  uint32_t struct_size;
+  sh_source_id id;
+  sh_source_state state;
+  uint32_t channel_count;
+  double sample_rate_hz;     /**< measured over the last second, per channel */
+  uint64_t packets;          /**< packets / frames / samples received */
+  uint64_t errors;           /**< every malformed input counted below, and others */
+  uint64_t checksum_errors;
+  uint64_t resyncs;
+  uint64_t dropped_bytes;
+  uint64_t dropped_frames;
+  uint64_t malformed_packets;
+  uint64_t reconnects;
+  int64_t last_sample_ns;
+  char uri[256];
+  char device[64];           /**< device identity: serial number, server application */
+  char firmware[64];         /**< firmware / protocol version */
+  char last_error[256];
+} sh_source_status;
+
+/**
+ * Reads a source's status. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT,
+ * SH_ERROR_STRUCT_SIZE, SH_ERROR_NOT_FOUND.
+ * @thread_safety any thread (may briefly lock the source's status). @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
+                                                      sh_source_id source,
+                                                      sh_source_status* out_status);
+
+typedef enum sh_event_type {
+  SH_EVENT_NONE = 0,
+  SH_EVENT_FLEX_BEGIN = 1,          /**< hand's index finger flexed past the begin threshold */
+  SH_EVENT_FLEX_END = 2,            /**< ... and came back below the end threshold */
+  SH_EVENT_SOURCE_CONNECTED = 3,
+  SH_EVENT_SOURCE_DISCONNECTED = 4,
+  SH_EVENT_SOURCE_FINISHED = 5,
+  SH_EVENT_SOURCE_ERROR = 6,        /**< result holds the error; see the source's last_error */
+  SH_EVENT_CALIBRATION_DONE = 7,
+  SH_EVENT_CHANNEL_ADDED = 8,
+  SH_EVENT_TYPE_MAX_ENUM = 0x7FFFFFFF
+} sh_event_type;
+
+/** One event. 40 bytes; layout pinned (docs/abi.md). */
+typedef struct sh_event {
+  sh_event_type type;
+  sh_hand hand;               /**< flex and calibration events */
+  sh_source_id source;        /**< source events */
+  sh_channel_id channel;      /**< channel events */
+  int64_t timestamp_ns;       /**< tracker clock */
+  float value;                /**< flex events: index flexion in rad */
+  sh_result result;           /**< error events */
+  uint64_t sequence;          /**< event number, from 1; gaps mean events were dropped */
+} sh_event;
+
+/**
+ * Takes the oldest event from the tracker's queue (capacity 1024; when full the oldest is
+ * dropped, visible as a gap in sequence).
+ * @return SH_OK with an event, SH_EVENT_UNAVAILABLE (success, out_event->type = NONE) if none.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT.
+ * @thread_safety any thread (locks the queue briefly; never waits for a driver's I/O).
+ * @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_poll_event(sh_tracker* tracker, sh_event* out_event);
+
+/* ---------------------------------------------------------------------------------------------
+ * Skeleton and calibration
+ * ------------------------------------------------------------------------------------------- */
+
+/**
+ * Flat-hand tare: with the hand held flat (palm down, fingers together and straight) and
+ * pointing forward, sets each bound IMU's mounting offset so that its segment reads the rest
+ * pose, and (when set_heading is 1) the heading alignment so that forward is -Z of the output
+ * frame. Emits SH_EVENT_CALIBRATION_DONE.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_INVALID_STATE (not
+ *         running), SH_ERROR_NOT_READY (the palm channel has no valid orientation yet).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_calibrate_flat_hand(sh_tracker* tracker, sh_hand hand,
+                                                        int set_heading);
+
+/**
+ * Clears a hand's mounting offsets (identity) and the heading alignment.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT. @thread_safety configuration.
+ * @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_reset_calibration(sh_tracker* tracker, sh_hand hand);
+
+/**
+ * Sets / gets the mounting offset of a channel: the segment frame -> sensor frame rotation
+ * (v_sensor = q (x) v_segment (x) q*). Identity when a sensor's axes are the segment's.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL, non-unit quaternion),
+ *         SH_ERROR_NOT_FOUND. @thread_safety configuration (set), any thread (get). @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_mounting(sh_tracker* tracker, sh_channel_id channel,
+                                                 const sh_quat* segment_to_sensor);
+SH_API sh_result SH_CALL sh_tracker_get_mounting(const sh_tracker* tracker,
+                                                 sh_channel_id channel, sh_quat* out);
+
+/**
+ * Sets / gets the heading alignment: a rotation about the vertical axis applied to every IMU
+ * orientation, from the IMU earth frame to the tracking (optical) frame. Radians,
+ * counter-clockwise seen from above. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT.
+ * @thread_safety configuration (set), any thread (get). @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_heading_alignment(sh_tracker* tracker, float yaw_rad);
+SH_API sh_result SH_CALL sh_tracker_get_heading_alignment(const sh_tracker* tracker,
+                                                          float* out_yaw_rad);
+
+/**
+ * Saves the calibration (mounting offsets keyed by sensor serial number, heading alignment) to
+ * a JSON file at the caller's path (format: docs/calibration.md). The library never picks a
+ * path itself. Channels without a serial number are skipped.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_IO.
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_save_calibration(const sh_tracker* tracker,
+                                                     const char* path);
+
+/**
+ * Loads a calibration file: applies the mounting offset of every present channel whose serial
+ * matches, and the heading alignment; remembers the others for channels that appear later.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_IO (cannot read),
+ *         SH_ERROR_FORMAT (not valid calibration JSON; nothing is applied).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_load_calibration(sh_tracker* tracker, const char* path);
+
+/**
+ * Sets the length of the bone that starts at a joint (e.g. SH_SEGMENT_INDEX_PROXIMAL: knuckle
+ * to PIP joint), metres, > 0 and < 0.5. Defaults: adult hand, docs/skeleton.md.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT. @thread_safety configuration.
+ * @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_bone_length(sh_tracker* tracker, sh_hand hand,
+                                                    sh_segment segment, float length_m);
+SH_API sh_result SH_CALL sh_tracker_get_bone_length(const sh_tracker* tracker, sh_hand hand,
+                                                    sh_segment segment, float* out_length_m);
+
+/**
+ * Sets where a hand's wrist sits when no position channel is bound or tracking is lost for
+ * good (in the tracker's convention). Default: left (-0.15, 1.0, -0.3), right (0.15, 1.0, -0.3)
+ * in the right-handed Y-up frame. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT.
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_hand_anchor(sh_tracker* tracker, sh_hand hand,
+                                                    const sh_vec3* position_m);
+
+/**
+ * Index flexion event thresholds (MCP + PIP flexion), with hysteresis: FLEX_BEGIN when the
+ * flexion rises above begin_rad, FLEX_END when it falls below end_rad. Defaults 1.0 and 0.7 rad.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (end_rad >= begin_rad, negative).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_flex_thresholds(sh_tracker* tracker, float begin_rad,
+                                                        float end_rad);
+
+/**
+ * Staleness: a channel with no sample for stale_s is flagged SH_POSE_STALE (value held); a
+ * position channel with none for lost_s no longer counts as tracked (the wrist is held where
+ * it was, never moved to the origin). Defaults 0.25 s and 2 s.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT. @thread_safety configuration.
+ * @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_timeouts(sh_tracker* tracker, double stale_s,
+                                                 double lost_s);
+
+/* ---------------------------------------------------------------------------------------------
+ * Standalone filter (offline use on any IMU data)
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct sh_filter sh_filter;
+
+/** How the still-period bias estimate averages (the paper leaves it open). */
+typedef enum sh_bias_average {
+  /** Mean over the whole current still run (at least bias_window_s long). */
+  SH_BIAS_AVERAGE_RUN = 0,
+  /** Mean of the last bias_window_s only (the paper's literal 5 samples). */
+  SH_BIAS_AVERAGE_WINDOW = 1,
+  SH_BIAS_AVERAGE_MAX_ENUM = 0x7FFFFFFF
+} sh_bias_average;
+
+/** Filter parameters (docs/filter.md explains each). Layout pinned (docs/abi.md). */
+typedef struct sh_filter_params {
+  uint32_t struct_size;
+  sh_filter_mode mode;
+  sh_convention earth_frame;        /**< frame sh_filter_get_orientation reports in */
+  sh_bias_average bias_average;
+  float bias_window_s;              /**< still time before a bias estimate (paper: 0.25) */
+  float still_gyro_threshold_rad_s; /**< per-sample rate magnitude below which a sample is still */
+  float still_accel_threshold_m_s2; /**< | |a| - g | below which a sample is still */
+  float alpha_still;                /**< SLERP weight of q_GA when fully still */
+  float alpha_moving;               /**< SLERP weight of q_GA in rapid motion */
+  float alpha_gyro_scale_rad_s;     /**< |w_B| at which stillness reaches 0 */
+  float alpha_accel_scale_m_s2;     /**< | |a| - g | at which stillness reaches 0 */
+  float gravity_m_s2;               /**< g for the stillness test */
+  float init_timeout_s;             /**< initialise from the current sample if not still by then */
+  float improved_tilt_tau_s;        /**< IMPROVED: tilt correction time constant */
+  float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant */
+  float improved_bias_tau_s;        /**< IMPROVED: bias low-pass time constant when still */
+} sh_filter_params;
+
+typedef enum sh_filter_state_flags {
+  SH_FILTER_INITIALISED = 1u << 0,
+  SH_FILTER_STILL = 1u << 1,
+  SH_FILTER_BIAS_VALID = 1u << 2,
+  SH_FILTER_STATE_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_filter_state_flags;
+
+/** Filter internals after the last update. */
+typedef struct sh_filter_state {
+  uint32_t struct_size;
+  uint32_t flags;                   /**< sh_filter_state_flags */
+  uint64_t samples;                 /**< updates so far */
+  sh_quat orientation;              /**< q_OUT in params.earth_frame */
+  sh_quat orientation_gyro;         /**< q_G of the last update (Eq. 4), in earth_frame */
+  sh_quat correction_gravity;       /**< dq_A (Eq. 6), sensor frame */
+  sh_quat correction_mag;           /**< dq_M (Eq. 11), sensor frame */
+  sh_vec3 gyro_bias_rad_s;          /**< b (Eq. 2) */
+  float stillness_alpha;            /**< alpha (Eq. 15) */
+  float correction_gravity_rad;     /**< angle of dq_A */
+  float correction_mag_rad;         /**< angle of dq_M */
+  sh_vec3 gravity_ref_m_s2;         /**< A_int, ENU */
+  sh_vec3 mag_ref_uT;               /**< M_int, ENU */
+} sh_filter_state;
+
+/**
+ * Fills params with the defaults (documented in docs/filter.md; mode PAPER, earth frame ENU).
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params);
+
+/**
+ * Creates a filter. @param params NULL = defaults; read during the call only.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL out, a parameter out of range: the message names it),
+ *         SH_ERROR_STRUCT_SIZE, SH_ERROR_OUT_OF_MEMORY.
+ * @thread_safety any thread; one filter object must not be used by two threads at once.
+ * @since 0.1
+ */
+SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_filter** out);
+
+/** Frees a filter; NULL is a no-op. @since 0.1 */
+SH_API void SH_CALL sh_filter_destroy(sh_filter* filter);
+
+/**
+ * Feeds one sample. gyro in rad/s, accel as specific force in m/s^2 (reads +g up at rest),
+ * mag in uT (NULL if the sensor has none: no magnetic correction), all in one right-handed
+ * sensor frame; dt_s is the time since the previous sample (> 0, <= 1).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL gyro/accel, dt out of range,
+ *         non-finite values; the sample is ignored).
+ * @thread_safety not concurrently on one filter. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro_rad_s[3],
+                                          const float accel_m_s2[3], const float mag_uT[3],
+                                          double dt_s);
+
+/**
+ * The current orientation (sensor -> params.earth_frame).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_NOT_READY (not yet
+ *         initialised; out is identity). @thread_safety not concurrently with update. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_filter_get_orientation(const sh_filter* filter, sh_quat* out);
+
+/** Reads / replaces the parameters (set keeps the state: switch modes mid-stream).
+ *  @errors as sh_filter_create. @since 0.1 */
+SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter_params* out);
+SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter_params* params);
+
+/** Reads the internals. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT,
+ *  SH_ERROR_STRUCT_SIZE. @since 0.1 */
+SH_API sh_result SH_CALL sh_filter_get_state(const sh_filter* filter, sh_filter_state* out);
+
+/** Forgets the state (orientation, bias, references); parameters stay. @since 0.1 */
+SH_API sh_result SH_CALL sh_filter_reset(sh_filter* filter);
+
+/* ---------------------------------------------------------------------------------------------
+ * ABI self-description (for bindings' layout checks)
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_struct_type {
+  SH_STRUCT_POSE = 0,
+  SH_STRUCT_HAND_POSE = 1,
+  SH_STRUCT_TRACKER_DESC = 2,
+  SH_STRUCT_CHANNEL_INFO = 3,
+  SH_STRUCT_CHANNEL_STATE = 4,
+  SH_STRUCT_SOURCE_STATUS = 5,
+  SH_STRUCT_EVENT = 6,
+  SH_STRUCT_FILTER_PARAMS = 7,
+  SH_STRUCT_FILTER_STATE = 8,
+  SH_STRUCT_TYPE_COUNT = 9,
+  SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
+} sh_struct_type;
+
+/** @return sizeof the struct as the library was compiled, 0 for an unknown type.
+ *  @thread_safety any thread. @since 0.1 */
+SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* STEADYHAND_H */

@@ -1,0 +1,96 @@
+// Shared machinery of the C shims: the handle wrappers, the per-thread error message, and
+// `guard`, which runs a body and turns every exception into an sh_result.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <new>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/tracker.hpp"
+#include "filter/orientation_filter.hpp"
+#include "steadyhand/steadyhand.h"
+
+struct sh_tracker {
+  static constexpr uint64_t kMagic = 0x5348545241434B52ull;  // "SHTRACKR"
+  uint64_t magic = kMagic;
+  steadyhand::Tracker impl;
+  explicit sh_tracker(const sh_tracker_desc& d) : impl(d) {}
+};
+
+struct sh_filter {
+  static constexpr uint64_t kMagic = 0x534846494C544552ull;  // "SHFILTER"
+  uint64_t magic = kMagic;
+  steadyhand::OrientationFilter impl;
+  explicit sh_filter(const sh_filter_params& p) : impl(p) {}
+};
+
+namespace steadyhand::api {
+
+/// Records the message for this thread and returns the code.
+sh_result fail(sh_result code, const std::string& message);
+void clear_error();
+const char* last_error_message();
+
+template <typename F>
+sh_result guard(F&& body) noexcept {
+  try {
+    sh_result r = body();
+    if (r >= 0) clear_error();
+    return r;
+  } catch (const Error& e) {
+    return fail(e.code(), e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(SH_ERROR_OUT_OF_MEMORY, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(SH_ERROR_INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    return fail(SH_ERROR_INTERNAL, "internal error: unknown exception");
+  }
+}
+
+/// Throws Error(SH_ERROR_INVALID_HANDLE) unless t looks like a live tracker.
+steadyhand::Tracker& tracker_of(sh_tracker* t);
+const steadyhand::Tracker& tracker_of(const sh_tracker* t);
+steadyhand::OrientationFilter& filter_of(sh_filter* f);
+const steadyhand::OrientationFilter& filter_of(const sh_filter* f);
+
+/// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming `what` if p is NULL.
+template <typename T>
+void require(const T* p, const char* what) {
+  if (!p) throw Error(SH_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
+}
+
+/// Copies a versioned input struct: at least `min_size` bytes, unknown tail ignored,
+/// missing tail zero. Throws SH_ERROR_STRUCT_SIZE.
+template <typename T>
+T read_versioned(const T* in, const char* what) {
+  require(in, what);
+  uint32_t size = in->struct_size;
+  if (size < sizeof(T)) {
+    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " + std::to_string(size) +
+                                          ", expected " + std::to_string(sizeof(T)));
+  }
+  T out;
+  std::memcpy(&out, in, sizeof(T));
+  return out;
+}
+
+/// Writes a versioned output struct into the caller's, honouring its struct_size.
+template <typename T>
+void write_versioned(T* out, const T& value, const char* what) {
+  require(out, what);
+  uint32_t size = out->struct_size;
+  if (size < sizeof(T)) {
+    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " + std::to_string(size) +
+                                          ", expected " + std::to_string(sizeof(T)));
+  }
+  std::memcpy(out, &value, sizeof(T));
+  out->struct_size = sizeof(T);
+}
+
+void check_hand(sh_hand hand);
+void check_segment(sh_segment segment);
+
+}  // namespace steadyhand::api

@@ -1,0 +1,110 @@
+// C shims: the standalone filter.
+#include <cmath>
+
+#include "api/api_common.hpp"
+#include "filter/conventions.hpp"
+
+using steadyhand::Error;
+using steadyhand::OrientationFilter;
+using namespace steadyhand::api;
+
+namespace {
+Eigen::Vector3d vec(const float v[3]) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+bool finite3(const float v[3]) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+}  // namespace
+
+extern "C" {
+
+SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params) {
+  return guard([&] {
+    require(params, "params");
+    *params = OrientationFilter::default_params();
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_filter** out) {
+  if (out) *out = nullptr;
+  return guard([&] {
+    require(out, "out");
+    sh_filter_params p = params ? read_versioned(params, "params") : OrientationFilter::default_params();
+    *out = new sh_filter(p);
+    return SH_OK;
+  });
+}
+
+SH_API void SH_CALL sh_filter_destroy(sh_filter* filter) {
+  if (!filter || filter->magic != sh_filter::kMagic) return;
+  filter->magic = 0;
+  delete filter;
+}
+
+SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro[3], const float accel[3],
+                                          const float mag[3], double dt_s) {
+  return guard([&] {
+    auto& f = filter_of(filter);
+    require(gyro, "gyro_rad_s");
+    require(accel, "accel_m_s2");
+    if (!std::isfinite(dt_s) || dt_s <= 0.0 || dt_s > 1.0) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "dt_s must be in (0, 1] s");
+    }
+    if (!finite3(gyro) || !finite3(accel) || (mag && !finite3(mag))) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "sample has a non-finite value; ignored");
+    }
+    Eigen::Vector3d m;
+    if (mag) m = vec(mag);
+    f.update(vec(gyro), vec(accel), mag ? &m : nullptr, dt_s);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_get_orientation(const sh_filter* filter, sh_quat* out) {
+  return guard([&] {
+    const auto& f = filter_of(filter);
+    require(out, "out");
+    if (!f.initialised()) {
+      *out = sh_quat{0, 0, 0, 1};
+      throw Error(SH_ERROR_NOT_READY, "the filter has not initialised yet (no still period)");
+    }
+    *out = steadyhand::to_sh(f.orientation());
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter_params* out) {
+  return guard([&] {
+    const auto& f = filter_of(filter);
+    write_versioned(out, f.params(), "out");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter_params* params) {
+  return guard([&] {
+    auto& f = filter_of(filter);
+    f.set_params(read_versioned(params, "params"));
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_get_state(const sh_filter* filter, sh_filter_state* out) {
+  return guard([&] {
+    const auto& f = filter_of(filter);
+    require(out, "out");
+    sh_filter_state s;
+    f.get_state(&s);
+    write_versioned(out, s, "out");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_filter_reset(sh_filter* filter) {
+  return guard([&] {
+    filter_of(filter).reset();
+    return SH_OK;
+  });
+}
+
+}  // extern "C"

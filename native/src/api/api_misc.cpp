@@ -1,0 +1,75 @@
+// C shims: versions, result strings, segment names, struct sizes.
+#include <cstring>
+
+#include "api/api_common.hpp"
+#include "core/names.hpp"
+
+using steadyhand::Error;
+using namespace steadyhand::api;
+
+
+extern "C" {
+
+SH_API uint32_t SH_CALL sh_get_api_version(void) { return SH_API_VERSION; }
+
+SH_API const char* SH_CALL sh_get_version_string(void) { return SH_VERSION_STRING; }
+
+SH_API const char* SH_CALL sh_result_string(sh_result r) {
+  switch (r) {
+    case SH_OK: return "SH_OK";
+    case SH_EVENT_UNAVAILABLE: return "SH_EVENT_UNAVAILABLE";
+    case SH_ERROR_INVALID_ARGUMENT: return "SH_ERROR_INVALID_ARGUMENT";
+    case SH_ERROR_INVALID_HANDLE: return "SH_ERROR_INVALID_HANDLE";
+    case SH_ERROR_STRUCT_SIZE: return "SH_ERROR_STRUCT_SIZE";
+    case SH_ERROR_VERSION_MISMATCH: return "SH_ERROR_VERSION_MISMATCH";
+    case SH_ERROR_NOT_FOUND: return "SH_ERROR_NOT_FOUND";
+    case SH_ERROR_SIZE_INSUFFICIENT: return "SH_ERROR_SIZE_INSUFFICIENT";
+    case SH_ERROR_UNSUPPORTED: return "SH_ERROR_UNSUPPORTED";
+    case SH_ERROR_DEVICE: return "SH_ERROR_DEVICE";
+    case SH_ERROR_OUT_OF_MEMORY: return "SH_ERROR_OUT_OF_MEMORY";
+    case SH_ERROR_INTERNAL: return "SH_ERROR_INTERNAL";
+    case SH_ERROR_INVALID_STATE: return "SH_ERROR_INVALID_STATE";
+    case SH_ERROR_URI: return "SH_ERROR_URI";
+    case SH_ERROR_UNKNOWN_SCHEME: return "SH_ERROR_UNKNOWN_SCHEME";
+    case SH_ERROR_IO: return "SH_ERROR_IO";
+    case SH_ERROR_FORMAT: return "SH_ERROR_FORMAT";
+    case SH_ERROR_TIMEOUT: return "SH_ERROR_TIMEOUT";
+    case SH_ERROR_NOT_READY: return "SH_ERROR_NOT_READY";
+    case SH_ERROR_LIMIT: return "SH_ERROR_LIMIT";
+    default: return "unknown result";
+  }
+}
+
+SH_API const char* SH_CALL sh_segment_name(sh_segment segment) {
+  return steadyhand::segment_name(segment);
+}
+
+SH_API sh_result SH_CALL sh_segment_from_name(const char* name, sh_segment* out) {
+  return guard([&] {
+    require(name, "name");
+    require(out, "out_segment");
+    int i = steadyhand::segment_from_name(name);
+    if (i >= 0) {
+      *out = static_cast<sh_segment>(i);
+      return SH_OK;
+    }
+    throw Error(SH_ERROR_NOT_FOUND, std::string("no segment named '") + name + "'");
+  });
+}
+
+SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
+  switch (type) {
+    case SH_STRUCT_POSE: return sizeof(sh_pose);
+    case SH_STRUCT_HAND_POSE: return sizeof(sh_hand_pose);
+    case SH_STRUCT_TRACKER_DESC: return sizeof(sh_tracker_desc);
+    case SH_STRUCT_CHANNEL_INFO: return sizeof(sh_channel_info);
+    case SH_STRUCT_CHANNEL_STATE: return sizeof(sh_channel_state);
+    case SH_STRUCT_SOURCE_STATUS: return sizeof(sh_source_status);
+    case SH_STRUCT_EVENT: return sizeof(sh_event);
+    case SH_STRUCT_FILTER_PARAMS: return sizeof(sh_filter_params);
+    case SH_STRUCT_FILTER_STATE: return sizeof(sh_filter_state);
+    default: return 0;
+  }
+}
+
+}  // extern "C"

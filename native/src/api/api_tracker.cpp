@@ -1,0 +1,336 @@
+// C shims: tracker lifecycle, sources, reads, calibration.
+#include <algorithm>
+
+#include "api/api_common.hpp"
+#include "core/clock.hpp"
+#include "filter/conventions.hpp"
+
+using steadyhand::Error;
+using namespace steadyhand::api;
+
+extern "C" {
+
+SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc) {
+  return guard([&] {
+    require(desc, "desc");
+    *desc = sh_tracker_desc{};
+    desc->struct_size = sizeof(sh_tracker_desc);
+    desc->api_version = SH_API_VERSION;
+    desc->convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
+    desc->filter_mode = SH_FILTER_MODE_PAPER;
+    desc->log_level = SH_LOG_WARNING;
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_tracker** out) {
+  if (out) *out = nullptr;
+  return guard([&] {
+    require(out, "out_tracker");
+    sh_tracker_desc d = read_versioned(desc, "desc");
+    uint32_t major = SH_API_VERSION_MAJOR(d.api_version);
+    uint32_t minor = SH_API_VERSION_MINOR(d.api_version);
+    if (major != SH_VERSION_MAJOR || minor > SH_VERSION_MINOR) {
+      throw Error(SH_ERROR_VERSION_MISMATCH,
+                  "caller's api_version " + std::to_string(major) + "." + std::to_string(minor) +
+                      " does not match the library's " + std::to_string(SH_VERSION_MAJOR) + "." +
+                      std::to_string(SH_VERSION_MINOR));
+    }
+    if (!steadyhand::convention_is_valid(d.convention)) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->convention is not a valid sh_convention");
+    }
+    if (d.filter_mode != SH_FILTER_MODE_OFF && d.filter_mode != SH_FILTER_MODE_PAPER &&
+        d.filter_mode != SH_FILTER_MODE_IMPROVED) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->filter_mode is not a valid sh_filter_mode");
+    }
+    if (d.log_level < SH_LOG_DEBUG || d.log_level > SH_LOG_NONE) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->log_level is not a valid sh_log_level");
+    }
+    *out = new sh_tracker(d);
+    return SH_OK;
+  });
+}
+
+SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker) {
+  if (!tracker || tracker->magic != sh_tracker::kMagic) return;
+  try {
+    tracker->magic = 0;
+    delete tracker;
+  } catch (...) {
+  }
+}
+
+SH_API sh_result SH_CALL sh_tracker_add_source(sh_tracker* tracker, const char* uri,
+                                               sh_source_id* out_source) {
+  if (out_source) *out_source = SH_INVALID_ID;
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    require(uri, "uri");
+    sh_source_id id = t.add_source(uri);
+    if (out_source) *out_source = id;
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_remove_source(sh_tracker* tracker, sh_source_id source) {
+  return guard([&] {
+    tracker_of(tracker).remove_source(source);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_start(sh_tracker* tracker) {
+  return guard([&] {
+    tracker_of(tracker).start();
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker) {
+  return guard([&] {
+    tracker_of(tracker).stop();
+    return SH_OK;
+  });
+}
+
+SH_API int SH_CALL sh_tracker_is_running(const sh_tracker* tracker) {
+  if (!tracker || tracker->magic != sh_tracker::kMagic) return 0;
+  return tracker->impl.running() ? 1 : 0;
+}
+
+SH_API int64_t SH_CALL sh_get_time_ns(void) { return steadyhand::monotonic_ns(); }
+
+SH_API sh_result SH_CALL sh_tracker_get_segment_pose(const sh_tracker* tracker, sh_hand hand,
+                                                     sh_segment segment, sh_pose* out_pose) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    check_segment(segment);
+    require(out_pose, "out_pose");
+    if (!t.segment_pose(hand, segment, *out_pose)) {
+      throw Error(SH_ERROR_INTERNAL, "pose store read did not settle");
+    }
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_hand hand,
+                                                  sh_hand_pose* out_hand) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    require(out_hand, "out_hand");
+    if (!t.hand_pose(hand, *out_hand)) throw Error(SH_ERROR_INTERNAL, "pose store read did not settle");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_segment_truth(const sh_tracker* tracker, sh_hand hand,
+                                                      sh_segment segment, sh_pose* out_pose) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    check_segment(segment);
+    require(out_pose, "out_pose");
+    t.segment_pose(hand, segment, *out_pose, true);
+    if (out_pose->flags == 0) throw Error(SH_ERROR_NOT_READY, "no ground truth is known for this hand");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker, uint32_t capacity,
+                                                       uint32_t* out_count, sh_channel_info* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out_count, "out_count");
+    if (capacity > 0) require(out, "out_channels");
+    auto list = t.channels();
+    *out_count = static_cast<uint32_t>(list.size());
+    if (capacity < list.size()) {
+      throw Error(SH_ERROR_SIZE_INSUFFICIENT, "capacity " + std::to_string(capacity) + " < " +
+                                                  std::to_string(list.size()) + " channels");
+    }
+    for (size_t i = 0; i < list.size(); ++i) {
+      if (out[i].struct_size == 0) out[i].struct_size = sizeof(sh_channel_info);
+      write_versioned(&out[i], list[i], "out_channels[i]");
+    }
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_bind_channel(sh_tracker* tracker, sh_channel_id channel,
+                                                 sh_hand hand, sh_segment segment) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    if (segment != SH_SEGMENT_NONE) {
+      check_hand(hand);
+      check_segment(segment);
+    }
+    t.bind_channel(channel, hand, segment);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker, sh_channel_id channel,
+                                                      sh_channel_state* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_state");
+    if (out->struct_size < sizeof(sh_channel_state)) {
+      throw Error(SH_ERROR_STRUCT_SIZE, "out_state->struct_size is " + std::to_string(out->struct_size) +
+                                            ", expected " + std::to_string(sizeof(sh_channel_state)));
+    }
+    sh_channel_state st;
+    t.channel_state(channel, st);
+    write_versioned(out, st, "out_state");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker, sh_source_id source,
+                                                      sh_source_status* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_status");
+    if (out->struct_size < sizeof(sh_source_status)) {
+      throw Error(SH_ERROR_STRUCT_SIZE, "out_status->struct_size is " + std::to_string(out->struct_size) +
+                                            ", expected " + std::to_string(sizeof(sh_source_status)));
+    }
+    sh_source_status st{};
+    st.struct_size = sizeof(st);
+    t.source_status(source, st);
+    write_versioned(out, st, "out_status");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_poll_event(sh_tracker* tracker, sh_event* out) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    require(out, "out_event");
+    if (t.poll_event(*out)) return SH_OK;
+    *out = sh_event{};
+    return SH_EVENT_UNAVAILABLE;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_calibrate_flat_hand(sh_tracker* tracker, sh_hand hand, int set_heading) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    check_hand(hand);
+    t.calibrate_flat_hand(hand, set_heading != 0);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_reset_calibration(sh_tracker* tracker, sh_hand hand) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    check_hand(hand);
+    t.reset_calibration(hand);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_mounting(sh_tracker* tracker, sh_channel_id channel,
+                                                 const sh_quat* q) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    require(q, "segment_to_sensor");
+    t.set_mounting(channel, steadyhand::from_sh(*q));
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_mounting(const sh_tracker* tracker, sh_channel_id channel,
+                                                 sh_quat* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out");
+    *out = steadyhand::to_sh(t.mounting(channel));
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_heading_alignment(sh_tracker* tracker, float yaw_rad) {
+  return guard([&] {
+    tracker_of(tracker).set_heading(yaw_rad);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_heading_alignment(const sh_tracker* tracker, float* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_yaw_rad");
+    *out = static_cast<float>(t.heading());
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_save_calibration(const sh_tracker* tracker, const char* path) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(path, "path");
+    t.save_calibration(path);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_load_calibration(sh_tracker* tracker, const char* path) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    require(path, "path");
+    t.load_calibration(path);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_bone_length(sh_tracker* tracker, sh_hand hand, sh_segment segment,
+                                                    float length_m) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    check_hand(hand);
+    check_segment(segment);
+    t.set_bone_length(hand, segment, length_m);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_bone_length(const sh_tracker* tracker, sh_hand hand,
+                                                    sh_segment segment, float* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    check_segment(segment);
+    require(out, "out_length_m");
+    *out = static_cast<float>(t.bone_length(hand, segment));
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_hand_anchor(sh_tracker* tracker, sh_hand hand, const sh_vec3* p) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    check_hand(hand);
+    require(p, "position_m");
+    t.set_anchor(hand, steadyhand::from_sh(*p));
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_flex_thresholds(sh_tracker* tracker, float begin_rad, float end_rad) {
+  return guard([&] {
+    tracker_of(tracker).set_flex_thresholds(begin_rad, end_rad);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_timeouts(sh_tracker* tracker, double stale_s, double lost_s) {
+  return guard([&] {
+    tracker_of(tracker).set_timeouts(stale_s, lost_s);
+    return SH_OK;
+  });
+}
+
+}  // extern "C"

@@ -1,0 +1,13 @@
+#include "core/clock.hpp"
+
+#include <time.h>
+
+namespace steadyhand {
+
+int64_t monotonic_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+}  // namespace steadyhand

@@ -1,0 +1,29 @@
+#include "core/names.hpp"
+
+#include <cstring>
+
+namespace steadyhand {
+namespace {
+const char* const kSegmentNames[SH_SEGMENT_COUNT] = {
+    "palm", "wrist",
+    "thumb_metacarpal", "thumb_proximal", "thumb_distal", "thumb_tip",
+    "index_metacarpal", "index_proximal", "index_intermediate", "index_distal", "index_tip",
+    "middle_metacarpal", "middle_proximal", "middle_intermediate", "middle_distal", "middle_tip",
+    "ring_metacarpal", "ring_proximal", "ring_intermediate", "ring_distal", "ring_tip",
+    "little_metacarpal", "little_proximal", "little_intermediate", "little_distal", "little_tip"};
+}  // namespace
+
+const char* segment_name(int segment) {
+  if (segment < 0 || segment >= SH_SEGMENT_COUNT) return nullptr;
+  return kSegmentNames[segment];
+}
+
+int segment_from_name(const char* name) {
+  if (!name) return -1;
+  for (int i = 0; i < SH_SEGMENT_COUNT; ++i) {
+    if (std::strcmp(name, kSegmentNames[i]) == 0) return i;
+  }
+  return -1;
+}
+
+}  // namespace steadyhand

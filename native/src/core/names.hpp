@@ -1,0 +1,13 @@
+// Names of enum values used in URIs, files and messages.
+#pragma once
+
+#include "steadyhand/steadyhand.h"
+
+namespace steadyhand {
+
+/// Lowercase OpenXR suffix ("index_proximal"), or nullptr when out of range.
+const char* segment_name(int segment);
+/// -1 if unknown.
+int segment_from_name(const char* name);
+
+}  // namespace steadyhand

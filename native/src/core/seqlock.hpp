@@ -1,0 +1,68 @@
+// A latest-value cell for one writer and any number of readers (the pose store's building
+// block). Two slots, each guarded by its own sequence counter: the writer fills the slot the
+// readers are not being pointed at, then publishes it, so a reader only retries if the writer
+// completed a whole further update during its copy. The payload is stored as relaxed atomic
+// words, so there is no data race in the C++ memory model (TSan-clean) and no torn value.
+// Readers never block the writer, never allocate, and give up after a bounded number of
+// retries (reported as failure; in practice unreachable).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace steadyhand {
+
+template <typename T>
+class LatestValue {
+  static_assert(std::is_trivially_copyable_v<T>, "LatestValue needs a trivially copyable T");
+  static constexpr size_t kWords = (sizeof(T) + sizeof(uint64_t) - 1) / sizeof(uint64_t);
+
+ public:
+  LatestValue() {
+    store(T{});  // both slots, so no word is ever read uninitialised
+    store(T{});
+  }
+
+  /// Single writer. Wait-free.
+  void store(const T& value) noexcept {
+    uint32_t next = 1u - published_.load(std::memory_order_relaxed);
+    Slot& s = slots_[next];
+    uint64_t seq = s.seq.load(std::memory_order_relaxed);
+    s.seq.store(seq + 1, std::memory_order_relaxed);  // odd: being written
+    std::atomic_thread_fence(std::memory_order_release);
+    uint64_t words[kWords] = {};
+    std::memcpy(words, &value, sizeof(T));
+    for (size_t i = 0; i < kWords; ++i) s.data[i].store(words[i], std::memory_order_relaxed);
+    s.seq.store(seq + 2, std::memory_order_release);  // even: complete
+    published_.store(next, std::memory_order_release);
+  }
+
+  /// Any thread. Returns false only if `max_retries` consecutive attempts collided with the
+  /// writer (out is then unchanged).
+  bool load(T& out, int max_retries = 64) const noexcept {
+    for (int attempt = 0; attempt < max_retries; ++attempt) {
+      const Slot& s = slots_[published_.load(std::memory_order_acquire)];
+      uint64_t before = s.seq.load(std::memory_order_acquire);
+      if (before & 1u) continue;
+      uint64_t words[kWords];
+      for (size_t i = 0; i < kWords; ++i) words[i] = s.data[i].load(std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (s.seq.load(std::memory_order_relaxed) != before) continue;
+      std::memcpy(&out, words, sizeof(T));
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  struct Slot {
+    std::atomic<uint64_t> seq{0};
+    std::atomic<uint64_t> data[kWords];
+  };
+  Slot slots_[2];
+  std::atomic<uint32_t> published_{0};
+};
+
+}  // namespace steadyhand

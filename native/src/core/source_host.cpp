@@ -1,0 +1,194 @@
+#include "core/source_host.hpp"
+
+#include <cstring>
+
+#include "core/clock.hpp"
+#include "core/error.hpp"
+#include "core/tracker.hpp"
+
+namespace steadyhand {
+
+SourceHost::SourceHost(Tracker& tracker, int index, sh_source_id id, const std::string& uri,
+                       std::unique_ptr<Driver> driver)
+    : tracker_(tracker), index_(index), id_(id), uri_(uri), driver_(std::move(driver)) {}
+
+SourceHost::~SourceHost() { stop(); }
+
+void SourceHost::declare() { driver_->declare(*this); }
+
+void SourceHost::start() {
+  if (thread_.joinable()) return;
+  stop_.store(false, std::memory_order_release);
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    state_ = SH_SOURCE_CONNECTING;
+  }
+  thread_ = std::thread([this] { thread_main(); });
+}
+
+void SourceHost::stop() {
+  {
+    std::lock_guard<std::mutex> lock(wait_mu_);
+    stop_.store(true, std::memory_order_release);
+  }
+  wait_cv_.notify_all();
+  if (thread_.joinable()) thread_.join();
+  std::lock_guard<std::mutex> lock(status_mu_);
+  if (state_ != SH_SOURCE_FINISHED && state_ != SH_SOURCE_FAILED) state_ = SH_SOURCE_STOPPED;
+}
+
+void SourceHost::thread_main() {
+  try {
+    driver_->run(*this);
+    if (!stop_requested()) {
+      std::unique_lock<std::mutex> lock(status_mu_);
+      bool done = state_ != SH_SOURCE_FAILED && state_ != SH_SOURCE_FINISHED;
+      lock.unlock();
+      if (done) set_state(SH_SOURCE_FINISHED, {});
+    }
+  } catch (const Error& e) {
+    set_state(SH_SOURCE_FAILED, e.what());
+  } catch (const std::exception& e) {
+    set_state(SH_SOURCE_FAILED, std::string("internal error: ") + e.what());
+  } catch (...) {
+    set_state(SH_SOURCE_FAILED, "internal error: unknown exception");
+  }
+}
+
+bool SourceHost::wait_for_stop(std::chrono::nanoseconds d) {
+  std::unique_lock<std::mutex> lock(wait_mu_);
+  wait_cv_.wait_for(lock, d, [this] { return stop_.load(std::memory_order_acquire); });
+  return stop_.load(std::memory_order_acquire);
+}
+
+int SourceHost::add_channel(const ChannelDesc& desc) {
+  int slot = tracker_.register_channel(index_, desc);
+  std::lock_guard<std::mutex> lock(tracker_.registry_mu_);
+  slots_.push_back(slot);
+  return static_cast<int>(slots_.size() - 1);
+}
+
+int SourceHost::slot_of(int channel) const {
+  std::lock_guard<std::mutex> lock(tracker_.registry_mu_);
+  if (channel < 0 || static_cast<size_t>(channel) >= slots_.size()) {
+    throw Error(SH_ERROR_INTERNAL, "driver used an undeclared channel index");
+  }
+  return slots_[static_cast<size_t>(channel)];
+}
+
+void SourceHost::set_channel_serial(int channel, const std::string& serial) {
+  tracker_.set_channel_serial(slot_of(channel), serial);
+}
+
+void SourceHost::count_sample(int64_t t_ns) {
+  last_sample_ns_.store(t_ns, std::memory_order_relaxed);
+  if (rate_window_count_ == 0) rate_window_start_ns_ = t_ns;
+  ++rate_window_count_;
+  int64_t span = t_ns - rate_window_start_ns_;
+  if (span >= 1'000'000'000) {
+    size_t channels = std::max<size_t>(1, slots_.size());
+    double rate = static_cast<double>(rate_window_count_ - 1) / ns_to_seconds(span) /
+                  static_cast<double>(channels);
+    rate_hz_.store(rate, std::memory_order_relaxed);
+    rate_window_count_ = 1;
+    rate_window_start_ns_ = t_ns;
+  }
+}
+
+void SourceHost::push_imu(int channel, const ImuSample& sample) {
+  int slot = slot_of(channel);
+  tracker_.publish_imu(slot, sample, counters_);
+  count_sample(sample.time_ns);
+}
+
+void SourceHost::push_position(int channel, const PositionSample& sample) {
+  int slot = slot_of(channel);
+  tracker_.publish_position(slot, sample);
+  count_sample(sample.time_ns);
+}
+
+void SourceHost::set_state(sh_source_state state, std::string_view error) {
+  sh_source_state previous;
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    previous = state_;
+    state_ = state;
+    if (!error.empty()) last_error_ = std::string(error);
+  }
+  if (previous == state) return;
+  sh_event e{};
+  e.source = id_;
+  e.channel = SH_INVALID_ID;
+  e.hand = SH_HAND_COUNT;
+  e.timestamp_ns = monotonic_ns();
+  switch (state) {
+    case SH_SOURCE_CONNECTED: e.type = SH_EVENT_SOURCE_CONNECTED; break;
+    case SH_SOURCE_DISCONNECTED: e.type = SH_EVENT_SOURCE_DISCONNECTED; break;
+    case SH_SOURCE_FINISHED: e.type = SH_EVENT_SOURCE_FINISHED; break;
+    case SH_SOURCE_FAILED:
+      e.type = SH_EVENT_SOURCE_ERROR;
+      e.result = SH_ERROR_DEVICE;
+      break;
+    default: return;
+  }
+  tracker_.emit(e);
+  if (!error.empty()) log(state == SH_SOURCE_FAILED ? SH_LOG_ERROR : SH_LOG_WARNING, error);
+}
+
+void SourceHost::set_identity(std::string_view device, std::string_view firmware) {
+  std::lock_guard<std::mutex> lock(status_mu_);
+  device_ = std::string(device);
+  firmware_ = std::string(firmware);
+}
+
+void SourceHost::set_error(std::string_view message, bool count) {
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    last_error_ = std::string(message);
+  }
+  if (count) counters_.errors.fetch_add(1, std::memory_order_relaxed);
+  log(SH_LOG_WARNING, message);
+}
+
+void SourceHost::log(sh_log_level level, std::string_view message) {
+  if (!tracker_.logger().enabled(level)) return;
+  tracker_.logger().log(level, uri_ + ": " + std::string(message));
+}
+
+void SourceHost::set_source_time(int64_t now_ns) {
+  auto& clock = tracker_.clocks_[static_cast<size_t>(index_)];
+  clock.now_ns.store(now_ns, std::memory_order_release);
+  clock.own.store(true, std::memory_order_release);
+}
+
+namespace {
+void copy_string(char* dst, size_t cap, const std::string& src) {
+  size_t n = std::min(cap - 1, src.size());
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+}
+}  // namespace
+
+void SourceHost::fill_status(sh_source_status& s) const {
+  s.id = id_;
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    s.state = state_;
+    copy_string(s.device, sizeof(s.device), device_);
+    copy_string(s.firmware, sizeof(s.firmware), firmware_);
+    copy_string(s.last_error, sizeof(s.last_error), last_error_);
+  }
+  copy_string(s.uri, sizeof(s.uri), uri_);
+  s.sample_rate_hz = rate_hz_.load(std::memory_order_relaxed);
+  s.packets = counters_.packets.load(std::memory_order_relaxed);
+  s.errors = counters_.errors.load(std::memory_order_relaxed);
+  s.checksum_errors = counters_.checksum_errors.load(std::memory_order_relaxed);
+  s.resyncs = counters_.resyncs.load(std::memory_order_relaxed);
+  s.dropped_bytes = counters_.dropped_bytes.load(std::memory_order_relaxed);
+  s.dropped_frames = counters_.dropped_frames.load(std::memory_order_relaxed);
+  s.malformed_packets = counters_.malformed_packets.load(std::memory_order_relaxed);
+  s.reconnects = counters_.reconnects.load(std::memory_order_relaxed);
+  s.last_sample_ns = last_sample_ns_.load(std::memory_order_relaxed);
+}
+
+}  // namespace steadyhand

@@ -1,0 +1,78 @@
+// One source: its driver, its thread and its status. Implements the SourceContext drivers
+// see. Created by Tracker::add_source; the thread runs between start() and stop().
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/driver.hpp"
+
+namespace steadyhand {
+
+class Tracker;
+
+class SourceHost final : public SourceContext {
+ public:
+  SourceHost(Tracker& tracker, int index, sh_source_id id, const std::string& uri,
+             std::unique_ptr<Driver> driver);
+  ~SourceHost() override;
+
+  sh_source_id id() const { return id_; }
+  int index() const { return index_; }
+  const std::string& uri() const { return uri_; }
+  /// Slot indices of this source's channels (registry lock held by the caller).
+  const std::vector<int>& slots() const { return slots_; }
+
+  void declare();
+  void start();
+  void stop();  ///< joins the thread; idempotent
+  void fill_status(sh_source_status& out) const;
+
+  // SourceContext
+  int add_channel(const ChannelDesc& desc) override;
+  void set_channel_serial(int channel, const std::string& serial) override;
+  void push_imu(int channel, const ImuSample& sample) override;
+  void push_position(int channel, const PositionSample& sample) override;
+  void set_state(sh_source_state state, std::string_view error) override;
+  void set_identity(std::string_view device, std::string_view firmware) override;
+  void set_error(std::string_view message, bool count) override;
+  SourceCounters& counters() override { return counters_; }
+  void log(sh_log_level level, std::string_view message) override;
+  bool stop_requested() const override { return stop_.load(std::memory_order_acquire); }
+  bool wait_for_stop(std::chrono::nanoseconds d) override;
+  void set_source_time(int64_t now_ns) override;
+
+ private:
+  void thread_main();
+  void count_sample(int64_t t_ns);
+  int slot_of(int channel) const;
+
+  Tracker& tracker_;
+  const int index_;
+  const sh_source_id id_;
+  const std::string uri_;
+  std::unique_ptr<Driver> driver_;
+  std::vector<int> slots_;  // channel index -> tracker slot
+
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::mutex wait_mu_;
+  std::condition_variable wait_cv_;
+
+  SourceCounters counters_;
+  mutable std::mutex status_mu_;
+  sh_source_state state_ = SH_SOURCE_STOPPED;
+  std::string device_, firmware_, last_error_;
+  // Rate over the last second of sample time (driver thread writes, readers load).
+  std::atomic<double> rate_hz_{0};
+  std::atomic<int64_t> last_sample_ns_{0};
+  int64_t rate_window_start_ns_ = 0;
+  uint64_t rate_window_count_ = 0;
+};
+
+}  // namespace steadyhand

@@ -1,0 +1,170 @@
+// The tracker: sources and their threads, the channel registry, the lock-free pose store,
+// calibration, events. The C shims in src/api call it; it never sees C callers directly.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/driver.hpp"
+#include "core/events.hpp"
+#include "core/log.hpp"
+#include "core/seqlock.hpp"
+#include "filter/orientation_filter.hpp"
+#include "skeleton/flexion.hpp"
+#include "skeleton/hand_model.hpp"
+#include "steadyhand/steadyhand.h"
+
+namespace steadyhand {
+
+class SourceHost;
+
+/// What a driver thread publishes per channel, per sample. Plain data (seqlock payload).
+struct ChannelSnapshot {
+  uint32_t flags = 0;  ///< sh_channel_state_flags
+  int64_t timestamp_ns = 0;
+  uint64_t samples = 0;
+  double q[4] = {0, 0, 0, 1};        ///< sensor -> ENU, tracker mode (x y z w)
+  double q_off[4] = {0, 0, 0, 1};    ///< sensor -> ENU, mode OFF
+  double q_truth[4] = {0, 0, 0, 1};  ///< sensor -> ENU, truth
+  double position[3] = {0, 0, 0};    ///< tracking frame (Y-up): last tracked marker position
+  double position_truth[3] = {0, 0, 0};
+  double rb_q[4] = {0, 0, 0, 1};     ///< rigid body orientation, tracking frame
+  int64_t last_tracked_ns = 0;       ///< position channels: time the marker was last seen
+  float bias[3] = {0, 0, 0};
+  float bias_truth[3] = {0, 0, 0};
+  float gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0}, mag[3] = {0, 0, 0};
+  float alpha = 0, corr_a = 0, corr_m = 0;
+};
+
+/// Per-channel values readers need besides the snapshot; changed by configuration calls.
+struct ChannelConfig {
+  double mount[4] = {0, 0, 0, 1};         ///< segment -> sensor
+  double marker_to_wrist[3] = {0, 0, 0};  ///< position channels, wrist frame
+};
+
+struct HandConfig {
+  double bone_length_m[SH_SEGMENT_COUNT] = {};
+  double anchor_yup[3] = {0, 0, 0};
+};
+
+struct GlobalConfig {
+  double heading_rad = 0;  ///< IMU earth frame -> tracking frame, about up
+  int64_t stale_ns = 250'000'000;
+  int64_t lost_ns = 2'000'000'000;
+};
+
+class Tracker {
+ public:
+  explicit Tracker(const sh_tracker_desc& desc);
+  ~Tracker();
+  Tracker(const Tracker&) = delete;
+  Tracker& operator=(const Tracker&) = delete;
+
+  // --- configuration (one configuring thread at a time) ---
+  sh_source_id add_source(const std::string& uri);
+  void remove_source(sh_source_id id);
+  void start();
+  void stop();
+  bool running() const { return running_.load(std::memory_order_acquire); }
+  void bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segment);
+  void calibrate_flat_hand(sh_hand hand, bool set_heading);
+  void reset_calibration(sh_hand hand);
+  void set_mounting(sh_channel_id channel, const Eigen::Quaterniond& segment_to_sensor);
+  Eigen::Quaterniond mounting(sh_channel_id channel) const;
+  void set_heading(double yaw_rad);
+  double heading() const;
+  void save_calibration(const std::string& path) const;
+  void load_calibration(const std::string& path);
+  void set_bone_length(sh_hand hand, sh_segment segment, double length_m);
+  double bone_length(sh_hand hand, sh_segment segment) const;
+  void set_anchor(sh_hand hand, const Eigen::Vector3d& position_in_convention);
+  void set_flex_thresholds(double begin_rad, double end_rad);
+  void set_timeouts(double stale_s, double lost_s);
+
+  // --- reads (any thread) ---
+  /// Wait-free. Returns false if a seqlock read gave up (never in practice).
+  bool hand_pose(sh_hand hand, sh_hand_pose& out, bool truth = false) const;
+  bool segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const;
+  void channel_state(sh_channel_id channel, sh_channel_state& out) const;
+  std::vector<sh_channel_info> channels() const;
+  void source_status(sh_source_id source, sh_source_status& out) const;
+  bool poll_event(sh_event& out) { return events_.pop(out); }
+  sh_convention convention() const { return convention_; }
+  const Logger& logger() const { return logger_; }
+
+  // --- used by SourceHost (driver threads) ---
+  int register_channel(int source_index, const ChannelDesc& desc);  ///< -> slot index
+  void set_channel_serial(int slot, const std::string& serial);
+  void publish_imu(int slot, const ImuSample& sample, SourceCounters& counters);
+  void publish_position(int slot, const PositionSample& sample);
+  void emit(sh_event event) { events_.push(event); }
+  int64_t source_now_ns(int source_index) const;
+
+  /// Test hook: make every IMU filter of this tracker one of the broken variants.
+  void set_filter_fault(FilterFault fault) { fault_.store(static_cast<int>(fault)); }
+
+ private:
+  struct ChannelSlot {
+    std::atomic<bool> in_use{false};
+    std::atomic<int> source_index{-1};
+    LatestValue<ChannelSnapshot> value;
+    LatestValue<ChannelConfig> config;
+    // Registry data, under registry_mu_.
+    sh_channel_id id = SH_INVALID_ID;
+    ChannelDesc desc;
+    sh_hand hand = SH_HAND_COUNT;
+    sh_segment segment = SH_SEGMENT_NONE;
+    // Driver-thread state.
+    std::unique_ptr<OrientationFilter> filter, filter_off;
+    int64_t last_time_ns = 0;
+    bool has_last = false;
+    ChannelSnapshot snap;
+  };
+  struct SourceClock {
+    std::atomic<bool> own{false};
+    std::atomic<int64_t> now_ns{0};
+  };
+  friend class SourceHost;
+
+  int find_slot(sh_channel_id id) const;  ///< under registry_mu_; -1 if none
+  SourceHost* find_source(sh_source_id id) const;
+  void build_input(sh_hand hand, skeleton::HandInput& in, bool truth) const;
+  void update_flexion(sh_hand hand, int64_t t_ns);
+  void apply_pending_calibration(int slot);
+  void unbind_slot_locked(int slot);
+
+  const sh_convention convention_;
+  const sh_filter_mode mode_;
+  Logger logger_;
+  EventQueue events_;
+  std::atomic<bool> running_{false};
+  std::atomic<int> fault_{0};
+
+  mutable std::mutex registry_mu_;  // sources_, slot registry data, bindings writes
+  std::vector<std::unique_ptr<SourceHost>> sources_;
+  sh_source_id next_source_id_ = 1;
+  sh_channel_id next_channel_id_ = 1;
+  std::array<ChannelSlot, SH_MAX_CHANNELS> slots_;
+  std::array<SourceClock, SH_MAX_SOURCES> clocks_;
+  std::array<bool, SH_MAX_SOURCES> clock_used_{};
+  /// Bindings read by the pose reads: IMU slot per segment, position slot per hand.
+  std::array<std::array<std::atomic<int>, SH_SEGMENT_COUNT>, SH_HAND_COUNT> imu_binding_;
+  std::array<std::atomic<int>, SH_HAND_COUNT> position_binding_;
+  std::array<LatestValue<HandConfig>, SH_HAND_COUNT> hand_config_;
+  LatestValue<GlobalConfig> global_;
+  std::map<std::string, Eigen::Quaterniond> pending_mounts_;  // serial -> mount (loaded)
+
+  std::mutex flex_mu_;
+  std::array<skeleton::FlexDetector, SH_HAND_COUNT> flex_;
+  std::atomic<double> flex_begin_rad_{1.0}, flex_end_rad_{0.7};
+  std::array<std::atomic<bool>, SH_HAND_COUNT> flexed_{};
+};
+
+}  // namespace steadyhand

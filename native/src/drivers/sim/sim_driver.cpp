@@ -1,0 +1,137 @@
+#include "drivers/sim/sim_driver.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "core/clock.hpp"
+#include "core/error.hpp"
+#include "core/names.hpp"
+
+namespace steadyhand::sim {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+class SimDriver final : public Driver {
+ public:
+  explicit SimDriver(const SimOptions& o) : opt_(o), model_(o.glove) {}
+
+  bool has_own_clock() const override { return !opt_.realtime; }
+
+  void declare(SourceContext& ctx) override {
+    std::string seed = std::to_string(opt_.glove.seed);
+    for (int i = 0; i < kImuCount; ++i) {
+      ChannelDesc d;
+      d.kind = SH_CHANNEL_IMU;
+      d.name = "sim imu" + std::to_string(i) + " (" + segment_name(kImuSegments[i]) + ")";
+      d.serial = "SIM" + seed + "-" + std::to_string(i);
+      d.hand = opt_.glove.hand;
+      d.segment = kImuSegments[i];
+      imu_[i] = ctx.add_channel(d);
+    }
+    if (opt_.marker) {
+      ChannelDesc d;
+      d.kind = SH_CHANNEL_POSITION;
+      d.name = "sim wrist marker";
+      d.hand = opt_.glove.hand;
+      d.segment = SH_SEGMENT_WRIST;
+      marker_ = ctx.add_channel(d);
+    }
+  }
+
+  void run(SourceContext& ctx) override {
+    ctx.set_identity("simulated glove (seed " + std::to_string(opt_.glove.seed) + ")",
+                     std::string("motion ") + kMotionNames[static_cast<int>(opt_.glove.motion)]);
+    ctx.set_state(SH_SOURCE_CONNECTED);
+    const double period_s = 1.0 / opt_.rate_hz;
+    const int64_t period_ns = seconds_to_ns(period_s);
+    const int64_t start_ns = opt_.realtime ? monotonic_ns() : 1'000'000'000;  // sim time from 1 s
+    for (uint64_t k = 0;; ++k) {
+      if (ctx.stop_requested()) return;
+      double t = static_cast<double>(k) * period_s;
+      if (opt_.duration_s > 0 && t > opt_.duration_s) break;
+      int64_t stamp = start_ns + static_cast<int64_t>(k) * period_ns;
+      if (opt_.realtime) {
+        int64_t wait = stamp - monotonic_ns();
+        if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
+      }
+      GloveTruth truth = model_.truth_at(t);
+      auto readings = model_.measure_all(truth);
+      for (int i = 0; i < kImuCount; ++i) {
+        ImuSample s;
+        s.time_ns = stamp;
+        s.gyro_rad_s = readings[i].gyro_rad_s.cast<float>();
+        s.accel_m_s2 = readings[i].accel_m_s2.cast<float>();
+        s.mag_uT = readings[i].mag_uT.cast<float>();
+        s.has_truth = true;
+        s.truth = truth.sensor_to_enu[i].cast<float>();
+        s.bias_truth_rad_s = opt_.glove.gyro_bias_rad_s[i].cast<float>();
+        ctx.push_imu(imu_[i], s);
+      }
+      if (opt_.marker) {
+        PositionSample p;
+        p.time_ns = stamp;
+        p.tracked = true;
+        p.position_m = truth.wrist_tracking_m.cast<float>();
+        p.has_truth = true;
+        p.position_truth_m = p.position_m;
+        ctx.push_position(marker_, p);
+      }
+      ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
+      if (!opt_.realtime) ctx.set_source_time(stamp);
+    }
+    ctx.set_state(SH_SOURCE_FINISHED);
+  }
+
+ private:
+  SimOptions opt_;
+  GloveModel model_;
+  int imu_[kImuCount] = {0, 0, 0};
+  int marker_ = -1;
+};
+
+}  // namespace
+
+SimOptions parse_sim_options(const Uri& uri) {
+  if (!uri.path.empty() && uri.path != "glove") {
+    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': sim has one device, 'glove' (or nothing)");
+  }
+  UriOptions o(uri);
+  SimOptions s;
+  s.glove.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
+  s.glove.motion = static_cast<Motion>(o.get_choice(
+      "motion", static_cast<int>(Motion::Demo),
+      {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach", "demo"}));
+  s.rate_hz = o.get_double("rate_hz", 100.0, 1.0, 2000.0);
+  s.glove.seed = static_cast<uint64_t>(o.get_int("seed", 1, 0, INT64_MAX));
+  s.realtime = o.get_bool("realtime", true);
+  s.duration_s = o.get_double("duration_s", 0.0, 0.0, 7 * 24 * 3600.0);
+  s.marker = o.get_bool("marker", true);
+  double noise = o.get_double("noise", 1.0, 0.0, 100.0);
+  s.glove.gyro_noise_rad_s *= noise;
+  s.glove.accel_noise_m_s2 *= noise;
+  s.glove.mag_noise_uT *= noise;
+  if (o.has("bias_dps")) {
+    std::vector<double> b = o.get_doubles("bias_dps", {}, kImuCount);
+    for (int i = 0; i < kImuCount; ++i) {
+      Eigen::Vector3d dir = s.glove.gyro_bias_rad_s[i].normalized();
+      s.glove.gyro_bias_rad_s[i] = dir * b[static_cast<size_t>(i)] * kDegToRad;
+    }
+  }
+  s.glove.heading_deg = o.get_double("heading_deg", 0.0, -360.0, 360.0);
+  s.glove.mag_disturbance = o.get_bool("mag_disturbance", false);
+  s.glove.disturbance_t0_s = o.get_double("disturbance_t0_s", s.glove.disturbance_t0_s, 0.0, 1e6);
+  s.glove.disturbance_uT = o.get_double("disturbance_uT", s.glove.disturbance_uT, 0.0, 1000.0);
+  o.finish();
+  if (!s.realtime && s.duration_s <= 0.0) {
+    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
+                                  "': realtime=0 needs duration_s (it would never end)");
+  }
+  return s;
+}
+
+std::unique_ptr<Driver> make_sim_driver(const Uri& uri) {
+  return std::make_unique<SimDriver>(parse_sim_options(uri));
+}
+
+}  // namespace steadyhand::sim

@@ -1,0 +1,25 @@
+// The `sim:` source: the simulated glove (three IMUs and a wrist marker) on its own thread,
+// in real time or faster than real time. Keys: docs/uris.md.
+#pragma once
+
+#include <memory>
+
+#include "core/driver.hpp"
+#include "drivers/sim/glove_model.hpp"
+
+namespace steadyhand::sim {
+
+struct SimOptions {
+  GloveConfig glove;
+  double rate_hz = 100.0;
+  bool realtime = true;
+  double duration_s = 0.0;  ///< 0 = endless (real time only)
+  bool marker = true;
+};
+
+/// Parses and validates the URI's options (throws Error(SH_ERROR_URI) naming the key).
+SimOptions parse_sim_options(const Uri& uri);
+
+std::unique_ptr<Driver> make_sim_driver(const Uri& uri);
+
+}  // namespace steadyhand::sim

@@ -1,0 +1,374 @@
+#include "filter/orientation_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "filter/conventions.hpp"
+
+namespace steadyhand {
+namespace {
+
+constexpr double kTiny = 1e-12;
+
+double clamp01(double v) { return std::min(1.0, std::max(0.0, v)); }
+
+Eigen::Quaterniond pure(const Eigen::Vector3d& v) { return Eigen::Quaterniond(0, v.x(), v.y(), v.z()); }
+
+/// exp of a pure quaternion (0, v): (cos|v|, sin|v| v/|v|).
+Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v) {
+  double n = v.norm();
+  if (n < kTiny) return Eigen::Quaterniond(1, v.x(), v.y(), v.z()).normalized();
+  double s = std::sin(n) / n;
+  return Eigen::Quaterniond(std::cos(n), s * v.x(), s * v.y(), s * v.z());
+}
+
+void check(bool ok, const char* name, const std::string& rule) {
+  if (!ok) {
+    throw Error(SH_ERROR_INVALID_ARGUMENT,
+                std::string("filter parameter '") + name + "' must be " + rule);
+  }
+}
+
+bool finite_pos(float v) { return std::isfinite(v) && v > 0.0f; }
+
+}  // namespace
+
+sh_filter_params OrientationFilter::default_params() {
+  sh_filter_params p{};
+  p.struct_size = sizeof(sh_filter_params);
+  p.mode = SH_FILTER_MODE_PAPER;
+  p.earth_frame = SH_CONVENTION_ENU;
+  p.bias_average = SH_BIAS_AVERAGE_RUN;
+  p.bias_window_s = 0.25f;
+  p.still_gyro_threshold_rad_s = 0.1f;
+  p.still_accel_threshold_m_s2 = 0.5f;
+  p.alpha_still = 0.98f;
+  p.alpha_moving = 0.0f;
+  p.alpha_gyro_scale_rad_s = 1.0f;
+  p.alpha_accel_scale_m_s2 = 2.0f;
+  p.gravity_m_s2 = 9.81f;
+  p.init_timeout_s = 1.0f;
+  p.improved_tilt_tau_s = 0.5f;
+  p.improved_heading_tau_s = 2.0f;
+  p.improved_bias_tau_s = 10.0f;
+  return p;
+}
+
+void OrientationFilter::validate(const sh_filter_params& p) {
+  check(p.mode == SH_FILTER_MODE_OFF || p.mode == SH_FILTER_MODE_PAPER ||
+            p.mode == SH_FILTER_MODE_IMPROVED,
+        "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
+  check(convention_is_valid(p.earth_frame), "earth_frame", "a valid sh_convention");
+  check(p.bias_average == SH_BIAS_AVERAGE_RUN || p.bias_average == SH_BIAS_AVERAGE_WINDOW,
+        "bias_average", "SH_BIAS_AVERAGE_RUN or _WINDOW");
+  check(finite_pos(p.bias_window_s) && p.bias_window_s <= 10.0f, "bias_window_s", "in (0, 10] s");
+  check(finite_pos(p.still_gyro_threshold_rad_s), "still_gyro_threshold_rad_s", "> 0");
+  check(finite_pos(p.still_accel_threshold_m_s2), "still_accel_threshold_m_s2", "> 0");
+  check(std::isfinite(p.alpha_still) && p.alpha_still >= 0.0f && p.alpha_still <= 1.0f,
+        "alpha_still", "in [0, 1]");
+  check(std::isfinite(p.alpha_moving) && p.alpha_moving >= 0.0f && p.alpha_moving <= 1.0f,
+        "alpha_moving", "in [0, 1]");
+  check(finite_pos(p.alpha_gyro_scale_rad_s), "alpha_gyro_scale_rad_s", "> 0");
+  check(finite_pos(p.alpha_accel_scale_m_s2), "alpha_accel_scale_m_s2", "> 0");
+  check(finite_pos(p.gravity_m_s2), "gravity_m_s2", "> 0");
+  check(std::isfinite(p.init_timeout_s) && p.init_timeout_s >= 0.0f, "init_timeout_s", ">= 0");
+  check(finite_pos(p.improved_tilt_tau_s), "improved_tilt_tau_s", "> 0");
+  check(finite_pos(p.improved_heading_tau_s), "improved_heading_tau_s", "> 0");
+  check(finite_pos(p.improved_bias_tau_s), "improved_bias_tau_s", "> 0");
+}
+
+OrientationFilter::OrientationFilter(const sh_filter_params& params) {
+  validate(params);
+  params_ = params;
+  params_.struct_size = sizeof(sh_filter_params);
+}
+
+void OrientationFilter::set_params(const sh_filter_params& params) {
+  validate(params);
+  params_ = params;
+  params_.struct_size = sizeof(sh_filter_params);
+}
+
+void OrientationFilter::reset() {
+  sh_filter_params p = params_;
+  FilterFault f = fault_;
+  *this = OrientationFilter(p);
+  fault_ = f;
+}
+
+Eigen::Quaterniond OrientationFilter::orientation() const {
+  return orientation_from_enu(q_, params_.earth_frame);
+}
+
+// --- Equations ----------------------------------------------------------------------------
+
+Eigen::Quaterniond OrientationFilter::integrate(const Eigen::Quaterniond& q0,
+                                                const Eigen::Vector3d& w_body, double dt_s) {
+  // Eq. 3: q_dot = 1/2 q0 (x) w_B.
+  Eigen::Quaterniond q_dot = q0 * pure(w_body);
+  q_dot.coeffs() *= 0.5;
+  // Eq. 4: q_G = exp(dt * q_dot (x) q0*) (x) q0. q_dot (x) q0* is pure (1/2 w in earth frame).
+  Eigen::Quaterniond r = q_dot * q0.conjugate();
+  Eigen::Vector3d v = dt_s * r.vec();
+  return (exp_pure(v) * q0).normalized();
+}
+
+Eigen::Vector3d OrientationFilter::predict(const Eigen::Quaterniond& q,
+                                           const Eigen::Vector3d& ref_earth) {
+  // Eq. 5 / 10: q* (x) ref (x) q.
+  return (q.conjugate() * pure(ref_earth) * q).vec();
+}
+
+Eigen::Quaterniond OrientationFilter::correction(const Eigen::Vector3d& measured,
+                                                 const Eigen::Vector3d& predicted) {
+  // Eq. 7 / 12 and 8 / 13.
+  Eigen::Vector3d v = measured.cross(predicted);
+  double w = measured.norm() * predicted.norm() + measured.dot(predicted);
+  Eigen::Quaterniond dq(w, v.x(), v.y(), v.z());
+  double n = dq.norm();
+  // Degenerate: a zero vector, or the two exactly opposite (no unique shortest rotation).
+  if (n < 1e-9 * std::max(1.0, measured.norm() * predicted.norm())) {
+    return Eigen::Quaterniond::Identity();
+  }
+  dq.coeffs() /= n;  // Eq. 6 / 11: H(v, w), normalised
+  return dq;
+}
+
+Eigen::Quaterniond OrientationFilter::slerp(const Eigen::Quaterniond& q_gm,
+                                            const Eigen::Quaterniond& q_ga, double alpha) {
+  Eigen::Quaterniond ga = q_ga;
+  double c = q_gm.dot(ga);  // Eq. 16
+  if (c < 0) {              // q and -q are one rotation: take the shorter arc
+    ga.coeffs() = -ga.coeffs();
+    c = -c;
+  }
+  c = std::min(1.0, c);
+  double omega = std::acos(c);
+  double s = std::sin(omega);
+  Eigen::Quaterniond out;
+  if (s < 1e-9) {
+    out.coeffs() = (1.0 - alpha) * q_gm.coeffs() + alpha * ga.coeffs();
+  } else {  // Eq. 15
+    out.coeffs() = (std::sin((1.0 - alpha) * omega) * q_gm.coeffs() +
+                    std::sin(alpha * omega) * ga.coeffs()) / s;
+  }
+  return out.normalized();
+}
+
+Eigen::Quaterniond OrientationFilter::orientation_from_vectors(const Eigen::Vector3d& accel,
+                                                               const Eigen::Vector3d* mag) {
+  Eigen::Vector3d up = accel.normalized();
+  Eigen::Vector3d east;
+  if (mag && mag->cross(up).norm() > 1e-6 * mag->norm()) {
+    east = mag->cross(up).normalized();  // m = Bh N - Bv U, so m x U = Bh E
+  } else {
+    Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+    east = x - x.dot(up) * up;
+    if (east.norm() < 1e-6) east = Eigen::Vector3d::UnitY() - up.y() * up;
+    east.normalize();
+  }
+  Eigen::Vector3d north = up.cross(east);
+  Eigen::Matrix3d r;  // rows: the earth axes in sensor coordinates
+  r.row(0) = east.transpose();
+  r.row(1) = north.transpose();
+  r.row(2) = up.transpose();
+  return Eigen::Quaterniond(r).normalized();
+}
+
+// --- The per-sample pipeline ---------------------------------------------------------------
+
+void OrientationFilter::initialise(const Eigen::Vector3d& accel, const Eigen::Vector3d* mag) {
+  q_ = orientation_from_vectors(accel, mag);
+  q_gyro_ = q_;
+  a_int_ = Eigen::Vector3d(0, 0, accel.norm());  // A_int: gravity's specific force, ENU
+  has_mag_ref_ = mag != nullptr && mag->norm() > 0;
+  m_int_ = has_mag_ref_ ? Eigen::Vector3d(q_ * *mag) : Eigen::Vector3d::Zero();  // M_int
+  initialised_ = true;
+}
+
+double OrientationFilter::stillness(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel) const {
+  double sg = clamp01(1.0 - w_b.norm() / params_.alpha_gyro_scale_rad_s);
+  double sa = clamp01(1.0 - std::abs(accel.norm() - params_.gravity_m_s2) /
+                                params_.alpha_accel_scale_m_s2);
+  return sg * sa;
+}
+
+void OrientationFilter::update_bias(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                                    const Eigen::Vector3d* mag, double dt_s) {
+  // The still test: PAPER tests the raw rate, IMPROVED the unbiased rate (so a threshold well
+  // below the bias works). Both also require |a| near g.
+  Eigen::Vector3d test_rate = gyro;
+  if (params_.mode == SH_FILTER_MODE_IMPROVED && bias_valid_) test_rate -= bias_;
+  bool still_sample = test_rate.norm() < params_.still_gyro_threshold_rad_s &&
+                      std::abs(accel.norm() - params_.gravity_m_s2) <
+                          params_.still_accel_threshold_m_s2;
+  if (!still_sample) {
+    still_run_s_ = 0;
+    run_gyro_sum_.setZero();
+    run_accel_sum_.setZero();
+    run_mag_sum_.setZero();
+    run_count_ = run_mag_count_ = 0;
+    window_head_ = window_size_ = 0;
+    window_time_s_ = 0;
+    return;
+  }
+  still_run_s_ += dt_s;
+  run_gyro_sum_ += gyro;
+  run_accel_sum_ += accel;
+  ++run_count_;
+  if (mag) {
+    run_mag_sum_ += *mag;
+    ++run_mag_count_;
+  }
+  // The sliding window of the last bias_window_s.
+  size_t idx = (window_head_ + window_size_) % kWindowCapacity;
+  if (window_size_ == kWindowCapacity) {
+    window_time_s_ -= window_dt_[window_head_];
+    window_head_ = (window_head_ + 1) % kWindowCapacity;
+    --window_size_;
+    idx = (window_head_ + window_size_) % kWindowCapacity;
+  }
+  window_gyro_[idx] = gyro;
+  window_dt_[idx] = dt_s;
+  ++window_size_;
+  window_time_s_ += dt_s;
+  while (window_size_ > 1 && window_time_s_ - window_dt_[window_head_] >= params_.bias_window_s) {
+    window_time_s_ -= window_dt_[window_head_];
+    window_head_ = (window_head_ + 1) % kWindowCapacity;
+    --window_size_;
+  }
+
+  if (still_run_s_ + 1e-9 < params_.bias_window_s) return;
+  if (params_.mode == SH_FILTER_MODE_OFF) return;  // OFF: no bias estimation
+  Eigen::Vector3d estimate;
+  if (params_.bias_average == SH_BIAS_AVERAGE_WINDOW) {
+    estimate.setZero();
+    for (size_t i = 0; i < window_size_; ++i) {
+      estimate += window_gyro_[(window_head_ + i) % kWindowCapacity];
+    }
+    estimate /= static_cast<double>(window_size_);
+  } else {
+    estimate = run_gyro_sum_ / static_cast<double>(run_count_);
+  }
+  if (params_.mode == SH_FILTER_MODE_IMPROVED && bias_valid_) {
+    double k = std::min(1.0, dt_s / params_.improved_bias_tau_s +
+                                 1.0 / static_cast<double>(run_count_));
+    bias_ += k * (estimate - bias_);
+  } else {
+    bias_ = estimate;
+  }
+  bias_valid_ = true;
+}
+
+void OrientationFilter::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                               const Eigen::Vector3d* mag, double dt_s) {
+  ++samples_;
+  elapsed_s_ += dt_s;
+  update_bias(gyro, accel, mag, dt_s);
+  if (!initialised_) {
+    // Initialise from the mean accelerometer and magnetometer of the first still period, or
+    // from the current sample once init_timeout_s has passed without one.
+    if (still_run_s_ + 1e-9 >= params_.bias_window_s && run_count_ > 0) {
+      Eigen::Vector3d a = run_accel_sum_ / static_cast<double>(run_count_);
+      Eigen::Vector3d m;
+      if (run_mag_count_ > 0) m = run_mag_sum_ / static_cast<double>(run_mag_count_);
+      initialise(a, run_mag_count_ > 0 ? &m : nullptr);
+    } else if (elapsed_s_ >= params_.init_timeout_s) {
+      initialise(accel, mag);
+    }
+    return;
+  }
+  Eigen::Vector3d w_b = gyro;
+  if (params_.mode != SH_FILTER_MODE_OFF) w_b -= bias_;  // Eq. 2
+  if (params_.mode == SH_FILTER_MODE_OFF) {
+    q_gyro_ = integrate(q_, w_b, dt_s);
+    q_ = q_gyro_;
+    dq_a_ = dq_m_ = Eigen::Quaterniond::Identity();
+    alpha_ = 0;
+  } else if (params_.mode == SH_FILTER_MODE_PAPER) {
+    step_paper(w_b, accel, mag, dt_s);
+  } else {
+    step_improved(w_b, accel, mag, dt_s);
+  }
+}
+
+void OrientationFilter::step_paper(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
+                                   const Eigen::Vector3d* mag, double dt_s) {
+  q_gyro_ = integrate(q_, w_b, dt_s);                              // Eqs. 3-4
+  dq_a_ = correction(accel, predict(q_gyro_, a_int_));             // Eqs. 5-8
+  dq_m_ = (mag && has_mag_ref_) ? correction(*mag, predict(q_gyro_, m_int_))  // Eqs. 10-13
+                                : Eigen::Quaterniond::Identity();
+  if (fault_ == FilterFault::NoCorrections) {
+    dq_a_ = dq_m_ = Eigen::Quaterniond::Identity();
+  } else if (fault_ == FilterFault::InvertedCorrection) {
+    dq_a_ = dq_a_.conjugate();
+    dq_m_ = dq_m_.conjugate();
+  }
+  Eigen::Quaterniond q_ga = q_gyro_ * dq_a_;  // Eq. 9
+  Eigen::Quaterniond q_gm = q_gyro_ * dq_m_;  // Eq. 14
+  double s = stillness(w_b, accel);
+  alpha_ = params_.alpha_moving + (params_.alpha_still - params_.alpha_moving) * s;
+  if (fault_ == FilterFault::AlphaZero) alpha_ = 0;
+  if (fault_ == FilterFault::AlphaOne) alpha_ = 1;
+  q_ = slerp(q_gm, q_ga, alpha_);  // Eqs. 15-16; q_OUT is q0 of the next sample
+}
+
+void OrientationFilter::step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
+                                      const Eigen::Vector3d* mag, double dt_s) {
+  // Gyro integration as the paper, then a proportional tilt correction weighted by stillness,
+  // and a heading-only magnetic correction that never touches tilt and is skipped when the
+  // field's norm or dip disagree with the reference (a disturbance).
+  q_gyro_ = integrate(q_, w_b, dt_s);
+  double s = stillness(w_b, accel);
+  alpha_ = s;
+  dq_a_ = correction(accel, predict(q_gyro_, a_int_));
+  if (fault_ == FilterFault::NoCorrections) dq_a_ = Eigen::Quaterniond::Identity();
+  if (fault_ == FilterFault::InvertedCorrection) dq_a_ = dq_a_.conjugate();
+  double gain_a = std::min(1.0, dt_s / params_.improved_tilt_tau_s) * (0.1 + 0.9 * s);
+  if (fault_ == FilterFault::AlphaZero) gain_a = 0;
+  if (fault_ == FilterFault::AlphaOne) gain_a = 1;
+  Eigen::Quaterniond q = q_gyro_ * Eigen::Quaterniond::Identity().slerp(gain_a, dq_a_);
+  dq_m_ = Eigen::Quaterniond::Identity();
+  if (mag && has_mag_ref_ && fault_ != FilterFault::NoCorrections) {
+    Eigen::Vector3d m_e = q * *mag;  // measured field in the earth frame
+    double ref_norm = m_int_.norm();
+    double ref_dip = std::atan2(-m_int_.z(), m_int_.head<2>().norm());
+    double dip = std::atan2(-m_e.z(), m_e.head<2>().norm());
+    bool trusted = std::abs(m_e.norm() - ref_norm) < 0.15 * ref_norm &&
+                   std::abs(dip - ref_dip) < 10.0 * M_PI / 180.0;
+    if (trusted && m_e.head<2>().norm() > 1e-6) {
+      // Heading error: angle from the measured horizontal field to the reference's.
+      double err = std::atan2(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
+                              m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
+      if (fault_ == FilterFault::InvertedCorrection) err = -err;
+      double gain_m = std::min(1.0, dt_s / params_.improved_heading_tau_s);
+      Eigen::Quaterniond r(Eigen::AngleAxisd(gain_m * err, Eigen::Vector3d::UnitZ()));
+      dq_m_ = q.conjugate() * r * q;  // the same rotation, in the sensor frame
+      q = r * q;
+    }
+  }
+  q_ = q.normalized();
+}
+
+void OrientationFilter::get_state(sh_filter_state* out) const {
+  sh_filter_state s{};
+  s.struct_size = sizeof(sh_filter_state);
+  s.flags = (initialised_ ? uint32_t{SH_FILTER_INITIALISED} : 0u) | (still() ? uint32_t{SH_FILTER_STILL} : 0u) |
+            (bias_valid_ ? uint32_t{SH_FILTER_BIAS_VALID} : 0u);
+  s.samples = samples_;
+  s.orientation = to_sh(orientation());
+  s.orientation_gyro = to_sh(orientation_from_enu(q_gyro_, params_.earth_frame));
+  s.correction_gravity = to_sh(dq_a_);
+  s.correction_mag = to_sh(dq_m_);
+  s.gyro_bias_rad_s = to_sh(bias_);
+  s.stillness_alpha = static_cast<float>(alpha_);
+  s.correction_gravity_rad = static_cast<float>(rotation_angle(dq_a_));
+  s.correction_mag_rad = static_cast<float>(rotation_angle(dq_m_));
+  s.gravity_ref_m_s2 = to_sh(a_int_);
+  s.mag_ref_uT = to_sh(m_int_);
+  *out = s;
+}
+
+}  // namespace steadyhand

@@ -1,0 +1,17 @@
+# The `steadyhand` command-line tool. Each command lives in its own file; the table is in
+# main.cpp (commands.hpp declares them). Driver folders add their commands below.
+add_executable(steadyhand_cli
+  main.cpp
+  cli_args.cpp
+  cmd_stream.cpp
+)
+set_target_properties(steadyhand_cli PROPERTIES OUTPUT_NAME steadyhand)
+target_include_directories(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(steadyhand_cli PRIVATE steadyhand_static)
+steadyhand_warnings(steadyhand_cli)
+foreach(part yost natnet record)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
+install(TARGETS steadyhand_cli RUNTIME DESTINATION bin)

@@ -1,0 +1,105 @@
+#include "cli_args.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+
+namespace steadyhand::cli {
+
+bool Args::has(const std::string& name) const {
+  for (const auto& [k, v] : options) {
+    if (k == name) return true;
+  }
+  return false;
+}
+
+std::string Args::get(const std::string& name, const std::string& fallback) const {
+  for (const auto& [k, v] : options) {
+    if (k == name) return v;
+  }
+  return fallback;
+}
+
+double Args::get_double(const std::string& name, double fallback) {
+  if (!has(name)) return fallback;
+  std::string v = get(name, "");
+  char* end = nullptr;
+  double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0') {
+    ok = false;
+    error = "--" + name + " needs a number, got '" + v + "'";
+    return fallback;
+  }
+  return d;
+}
+
+Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
+                const std::vector<std::string>& flags) {
+  Args a;
+  for (int i = 0; i < argc; ++i) {
+    std::string s = argv[i];
+    if (s.rfind("--", 0) == 0 && s.size() > 2) {
+      std::string name = s.substr(2);
+      std::string value;
+      size_t eq = name.find('=');
+      bool inline_value = eq != std::string::npos;
+      if (inline_value) {
+        value = name.substr(eq + 1);
+        name = name.substr(0, eq);
+      }
+      bool is_valued = false, is_flag = false;
+      for (const auto& v : valued) is_valued = is_valued || v == name;
+      for (const auto& f : flags) is_flag = is_flag || f == name;
+      if (is_flag && !inline_value) {
+        a.options.emplace_back(name, "1");
+      } else if (is_valued) {
+        if (!inline_value) {
+          if (i + 1 >= argc) {
+            a.ok = false;
+            a.error = "--" + name + " needs a value";
+            return a;
+          }
+          value = argv[++i];
+        }
+        a.options.emplace_back(name, value);
+      } else {
+        a.ok = false;
+        a.error = "unknown option --" + name;
+        return a;
+      }
+    } else {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+std::string pose_flags_string(uint32_t f) {
+  std::string s;
+  s += (f & SH_POSE_ORIENTATION_VALID) ? 'O' : '-';
+  s += (f & SH_POSE_POSITION_VALID) ? 'P' : '-';
+  s += (f & SH_POSE_ORIENTATION_TRACKED) ? 'T' : '-';
+  s += (f & SH_POSE_POSITION_TRACKED) ? 't' : '-';
+  s += (f & SH_POSE_INFERRED) ? 'I' : '-';
+  s += (f & SH_POSE_STALE) ? 'S' : '-';
+  return s;
+}
+
+int report(sh_result r, const char* what) {
+  std::fprintf(stderr, "steadyhand: %s failed: %s: %s\n", what, sh_result_string(r),
+               sh_get_last_error_message());
+  return 1;
+}
+
+namespace {
+volatile int g_interrupted = 0;
+extern "C" void on_signal(int) { g_interrupted = 1; }
+}  // namespace
+
+volatile int* install_interrupt_flag() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return &g_interrupted;
+}
+
+}  // namespace steadyhand::cli

@@ -1,0 +1,37 @@
+// Small helpers for the command-line tool's argument parsing and output.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "steadyhand/steadyhand.h"
+
+namespace steadyhand::cli {
+
+/// Parses argv into options (--key value / --flag) and positional arguments.
+/// `flags` lists the options that take no value. Unknown options are an error.
+struct Args {
+  std::vector<std::string> positional;
+  std::vector<std::pair<std::string, std::string>> options;
+  bool ok = true;
+  std::string error;
+
+  bool has(const std::string& name) const;
+  std::string get(const std::string& name, const std::string& fallback) const;
+  double get_double(const std::string& name, double fallback);
+};
+
+Args parse_args(int argc, char** argv, const std::vector<std::string>& valued,
+                const std::vector<std::string>& flags);
+
+/// "flags" of a pose as letters: O orientation valid, P position valid, T/t orientation /
+/// position tracked, I inferred, S stale.
+std::string pose_flags_string(uint32_t flags);
+
+/// Prints the last error of a failed call and returns 1.
+int report(sh_result r, const char* what);
+
+/// Installs SIGINT/SIGTERM handlers that set a flag; returns the flag.
+volatile int* install_interrupt_flag();
+
+}  // namespace steadyhand::cli

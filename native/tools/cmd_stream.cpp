@@ -1,0 +1,140 @@
+// `steadyhand stream URI...`: live poses of every segment, printed as they update.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+
+namespace steadyhand::cli {
+
+namespace {
+const char* kUsage =
+    "usage: steadyhand stream [options] URI...\n"
+    "  Opens the sources and prints each segment's pose when it changes.\n"
+    "  --duration S      stop after S seconds (default: until Ctrl-C or all sources finish)\n"
+    "  --rate HZ         print at most HZ times a second (default 10)\n"
+    "  --convention C    yup (default) | unity | enu\n"
+    "  --mode M          paper (default) | off | improved\n"
+    "  --all-segments    print all 26 segments of each active hand (default: measured ones\n"
+    "                    and the wrist)\n"
+    "  Flags column: O orientation valid, P position valid, T orientation tracked,\n"
+    "  t position tracked, I inferred, S stale.\n";
+
+const char* kEventNames[] = {"none", "flex begin", "flex end", "source connected",
+                             "source disconnected", "source finished", "source error",
+                             "calibration done", "channel added"};
+}  // namespace
+
+int cmd_stream(int argc, char** argv) {
+  Args a = parse_args(argc, argv, {"duration", "rate", "convention", "mode"}, {"all-segments", "help"});
+  double duration = a.get_double("duration", 0);
+  double rate = a.get_double("rate", 10);
+  if (a.has("help")) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  if (!a.ok || a.positional.empty() || rate <= 0) {
+    std::fprintf(stderr, "%s%s%s", a.ok ? "" : a.error.c_str(), a.ok ? "" : "\n", kUsage);
+    return 2;
+  }
+  sh_tracker_desc desc;
+  sh_tracker_desc_init(&desc);
+  std::string conv = a.get("convention", "yup");
+  if (conv == "unity") desc.convention = SH_CONVENTION_UNITY;
+  else if (conv == "enu") desc.convention = SH_CONVENTION_ENU;
+  else if (conv != "yup") {
+    std::fprintf(stderr, "steadyhand: unknown convention '%s'\n", conv.c_str());
+    return 2;
+  }
+  std::string mode = a.get("mode", "paper");
+  if (mode == "off") desc.filter_mode = SH_FILTER_MODE_OFF;
+  else if (mode == "improved") desc.filter_mode = SH_FILTER_MODE_IMPROVED;
+  else if (mode != "paper") {
+    std::fprintf(stderr, "steadyhand: unknown mode '%s'\n", mode.c_str());
+    return 2;
+  }
+  sh_tracker* t = nullptr;
+  sh_result r = sh_tracker_create(&desc, &t);
+  if (SH_FAILED(r)) return report(r, "sh_tracker_create");
+  std::vector<sh_source_id> sources;
+  for (const auto& uri : a.positional) {
+    sh_source_id id;
+    r = sh_tracker_add_source(t, uri.c_str(), &id);
+    if (SH_FAILED(r)) {
+      int rc = report(r, ("adding source '" + uri + "'").c_str());
+      sh_tracker_destroy(t);
+      return rc;
+    }
+    sources.push_back(id);
+  }
+  r = sh_tracker_start(t);
+  if (SH_FAILED(r)) {
+    sh_tracker_destroy(t);
+    return report(r, "sh_tracker_start");
+  }
+  volatile int* stop = install_interrupt_flag();
+  std::printf("# steadyhand %s: streaming %zu source(s), convention %s, mode %s\n",
+              sh_get_version_string(), sources.size(), conv.c_str(), mode.c_str());
+  std::printf("# time_s hand segment px py pz qx qy qz qw flags\n");
+  const bool all = a.has("all-segments");
+  uint64_t last_seq[SH_HAND_COUNT][SH_SEGMENT_COUNT] = {};
+  auto start = std::chrono::steady_clock::now();
+  auto period = std::chrono::duration<double>(1.0 / rate);
+  while (!*stop) {
+    double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (duration > 0 && elapsed >= duration) break;
+    sh_event e;
+    while (sh_tracker_poll_event(t, &e) == SH_OK) {
+      std::printf("# event %s (hand %d, source %u, value %.3f)\n",
+                  e.type < 9 ? kEventNames[e.type] : "?", static_cast<int>(e.hand), e.source,
+                  static_cast<double>(e.value));
+    }
+    for (int h = 0; h < SH_HAND_COUNT; ++h) {
+      sh_hand_pose hp;
+      if (SH_FAILED(sh_tracker_get_hand_pose(t, static_cast<sh_hand>(h), &hp))) continue;
+      if (!(hp.flags & SH_HAND_ACTIVE)) continue;
+      for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+        const sh_pose& p = hp.segments[s];
+        bool show = all || s == SH_SEGMENT_WRIST || (p.flags & SH_POSE_ORIENTATION_TRACKED && s != SH_SEGMENT_PALM) ||
+                    s == SH_SEGMENT_PALM || s == SH_SEGMENT_INDEX_DISTAL;
+        if (!show || p.flags == 0 || p.sequence == last_seq[h][s]) continue;
+        last_seq[h][s] = p.sequence;
+        std::printf("%.3f %s %s %.4f %.4f %.4f %.4f %.4f %.4f %.4f %s\n", elapsed,
+                    h == SH_HAND_LEFT ? "left" : "right", sh_segment_name(static_cast<sh_segment>(s)),
+                    static_cast<double>(p.position_m.x), static_cast<double>(p.position_m.y),
+                    static_cast<double>(p.position_m.z), static_cast<double>(p.orientation.x),
+                    static_cast<double>(p.orientation.y), static_cast<double>(p.orientation.z),
+                    static_cast<double>(p.orientation.w), pose_flags_string(p.flags).c_str());
+      }
+    }
+    std::fflush(stdout);
+    bool all_done = true;
+    for (sh_source_id id : sources) {
+      sh_source_status st;
+      st.struct_size = sizeof(st);
+      if (SH_SUCCEEDED(sh_tracker_get_source_status(t, id, &st)) && st.state != SH_SOURCE_FINISHED &&
+          st.state != SH_SOURCE_FAILED) {
+        all_done = false;
+      }
+    }
+    if (all_done) break;
+    std::this_thread::sleep_for(period);
+  }
+  for (sh_source_id id : sources) {
+    sh_source_status st;
+    st.struct_size = sizeof(st);
+    if (SH_SUCCEEDED(sh_tracker_get_source_status(t, id, &st))) {
+      std::printf("# source %u %s: %.1f Hz, %llu packets, %llu errors%s%s\n", id, st.uri,
+                  st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
+                  static_cast<unsigned long long>(st.errors), st.last_error[0] ? ", last error: " : "",
+                  st.last_error);
+    }
+  }
+  sh_tracker_destroy(t);
+  return 0;
+}
+
+}  // namespace steadyhand::cli
