@@ -512,7 +512,7 @@ typedef struct sh_channel_state {
   float stillness_alpha;            /**< SLERP weight of the gravity correction, 0..1 */
   float correction_gravity_rad;     /**< angle of the last gravity correction dq_A */
   float correction_mag_rad;         /**< angle of the last magnetic correction dq_M */
-  uint32_t reserved;
+  uint32_t reserved[2];             /**< zero; keeps the size a multiple of 8 explicitly */
 } sh_channel_state;
 
 /**

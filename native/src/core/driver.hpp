@@ -27,6 +27,7 @@ struct ImuSample {
   // Ground truth, simulator only.
   bool has_truth = false;
   Eigen::Quaternionf truth = Eigen::Quaternionf::Identity();  ///< sensor -> ENU
+  Eigen::Quaternionf truth_segment = Eigen::Quaternionf::Identity();  ///< segment -> ENU
   Eigen::Vector3f bias_truth_rad_s = Eigen::Vector3f::Zero();
 };
 

@@ -378,6 +378,7 @@ void Tracker::publish_imu(int slot, const ImuSample& x, SourceCounters& counters
   q_to(f.orientation_enu(), snap.q);
   q_to(s.filter_off->orientation_enu(), snap.q_off);
   q_to(x.truth.cast<double>(), snap.q_truth);
+  q_to(x.truth_segment.cast<double>(), snap.q_truth_seg);
   vd_to_f(f.bias(), snap.bias);
   vf_to(x.bias_truth_rad_s, snap.bias_truth);
   vf_to(x.gyro_rad_s, snap.gyro);
@@ -465,9 +466,9 @@ void Tracker::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) con
     if (!cs.value.load(snap) || !cs.config.load(cfg)) continue;
     bool valid = truth ? (snap.flags & SH_CHANNEL_HAS_TRUTH) != 0 : (snap.flags & SH_CHANNEL_VALID) != 0;
     if (!valid) continue;
-    // Truth is in the sensor's own frame, which for the simulator is the segment's frame.
-    Quaterniond q_sensor = q_from(truth ? snap.q_truth : snap.q);
-    Quaterniond q = truth ? yup_from_enu() * q_sensor : align * q_sensor * q_from(cfg.mount);
+    // The truth of a segment is known directly; measured ones go through the mounting.
+    Quaterniond q = truth ? yup_from_enu() * q_from(snap.q_truth_seg)
+                          : align * q_from(snap.q) * q_from(cfg.mount);
     si.valid = true;
     si.orientation = q.normalized();
     si.timestamp_ns = snap.timestamp_ns;

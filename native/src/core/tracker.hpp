@@ -33,6 +33,7 @@ struct ChannelSnapshot {
   double q[4] = {0, 0, 0, 1};        ///< sensor -> ENU, tracker mode (x y z w)
   double q_off[4] = {0, 0, 0, 1};    ///< sensor -> ENU, mode OFF
   double q_truth[4] = {0, 0, 0, 1};  ///< sensor -> ENU, truth
+  double q_truth_seg[4] = {0, 0, 0, 1};  ///< segment -> ENU, truth
   double position[3] = {0, 0, 0};    ///< tracking frame (Y-up): last tracked marker position
   double position_truth[3] = {0, 0, 0};
   double rb_q[4] = {0, 0, 0, 1};     ///< rigid body orientation, tracking frame

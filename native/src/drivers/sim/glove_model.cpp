@@ -190,6 +190,13 @@ Vector3d GloveModel::field_enu_at(double t, const Vector3d& where_enu) const {
   return b;
 }
 
+Quaterniond GloveModel::mounting(int imu) const {
+  static const Vector3d axes[kImuCount] = {Vector3d(1, 2, 0.5).normalized(),
+                                           Vector3d(-0.5, 1, 2).normalized(),
+                                           Vector3d(2, -1, 1).normalized()};
+  return Quaterniond(Eigen::AngleAxisd(config_.mount_error_deg * kDeg, axes[imu]));
+}
+
 GloveTruth GloveModel::truth_at(double t) const {
   GloveTruth out;
   out.t_s = t;
@@ -211,6 +218,12 @@ GloveTruth GloveModel::truth_at(double t) const {
   auto p_plus = sensor_positions(kinematics_at(t0 + h2));
   const Vector3d g_up(0, 0, config_.gravity_m_s2);
   for (int i = 0; i < kImuCount; ++i) {
+    // v_sensor = m v_segment m*, so sensor -> ENU is segment -> ENU times m*.
+    Quaterniond m = mounting(i);
+    q[i] = q[i] * m.conjugate();
+    q_minus[i] = q_minus[i] * m.conjugate();
+    q_plus[i] = q_plus[i] * m.conjugate();
+    out.segment_to_enu[i] = q[i] * m;
     out.sensor_to_enu[i] = q[i];
     Quaterniond d = q_minus[i].conjugate() * q_plus[i];
     if (d.w() < 0) d.coeffs() = -d.coeffs();

@@ -7,7 +7,7 @@
 // Frames: DESIGN.md §4. Each sensor's body frame is its segment's frame (x right, y out of
 // the back of the hand, z toward the wrist), unless a mounting error is configured.
 // Noise figures (defaults, docs/simulator.md): gyro 0.0012 rad/s (0.07 deg/s) RMS per sample,
-// accel 0.02 m/s^2, mag 0.3 uT, at any rate (white, per sample).
+// accel 0.01 m/s^2 (1 mg), mag 0.3 uT, at any rate (white, per sample).
 #pragma once
 
 #include <array>
@@ -43,7 +43,7 @@ struct GloveConfig {
   Motion motion = Motion::Demo;
   uint64_t seed = 1;
   double gyro_noise_rad_s = 0.0012;
-  double accel_noise_m_s2 = 0.02;
+  double accel_noise_m_s2 = 0.01;
   double mag_noise_uT = 0.3;
   /// Per-IMU constant gyro bias, sensor frame (defaults 0.5, 1.0, 2.0 deg/s on mixed axes).
   std::array<Eigen::Vector3d, kImuCount> gyro_bias_rad_s = {
@@ -59,6 +59,9 @@ struct GloveConfig {
   double disturbance_t0_s = 20.0;
   double disturbance_duration_s = 10.0;
   double disturbance_uT = 30.0;
+  /// Each sensor sits rotated by this angle from its segment (a different axis per IMU), as
+  /// a real glove's sensors do; the flat-hand tare calibrates it away. 0 = aligned.
+  double mount_error_deg = 0.0;
   /// Wrist position at rest in the tracking frame (right-handed, Y up, metres).
   Eigen::Vector3d wrist_rest_m = Eigen::Vector3d(0.0, 1.0, -0.3);
 };
@@ -66,7 +69,8 @@ struct GloveConfig {
 /// The true state of the glove at one instant.
 struct GloveTruth {
   double t_s = 0;
-  std::array<Eigen::Quaterniond, kImuCount> sensor_to_enu;  ///< orientations
+  std::array<Eigen::Quaterniond, kImuCount> sensor_to_enu;   ///< sensor orientations
+  std::array<Eigen::Quaterniond, kImuCount> segment_to_enu;  ///< their segments' orientations
   std::array<Eigen::Vector3d, kImuCount> rate_body_rad_s;   ///< true angular velocity
   std::array<Eigen::Vector3d, kImuCount> specific_force_body_m_s2;
   std::array<Eigen::Vector3d, kImuCount> field_body_uT;
@@ -108,6 +112,8 @@ class GloveModel {
   std::array<Eigen::Quaterniond, kImuCount> orientations(const Kinematics& k) const;
   std::array<Eigen::Vector3d, kImuCount> sensor_positions(const Kinematics& k) const;
   Eigen::Vector3d field_enu_at(double t_s, const Eigen::Vector3d& where_enu) const;
+  /// Segment -> sensor rotation of IMU i (the mounting).
+  Eigen::Quaterniond mounting(int imu) const;
 
   GloveConfig config_;
   std::mt19937_64 rng_;

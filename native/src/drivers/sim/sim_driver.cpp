@@ -65,6 +65,7 @@ class SimDriver final : public Driver {
         s.mag_uT = readings[i].mag_uT.cast<float>();
         s.has_truth = true;
         s.truth = truth.sensor_to_enu[i].cast<float>();
+        s.truth_segment = truth.segment_to_enu[i].cast<float>();
         s.bias_truth_rad_s = opt_.glove.gyro_bias_rad_s[i].cast<float>();
         ctx.push_imu(imu_[i], s);
       }
@@ -119,6 +120,7 @@ SimOptions parse_sim_options(const Uri& uri) {
     }
   }
   s.glove.heading_deg = o.get_double("heading_deg", 0.0, -360.0, 360.0);
+  s.glove.mount_error_deg = o.get_double("mount_error_deg", 0.0, 0.0, 90.0);
   s.glove.mag_disturbance = o.get_bool("mag_disturbance", false);
   s.glove.disturbance_t0_s = o.get_double("disturbance_t0_s", s.glove.disturbance_t0_s, 0.0, 1e6);
   s.glove.disturbance_uT = o.get_double("disturbance_uT", s.glove.disturbance_uT, 0.0, 1000.0);

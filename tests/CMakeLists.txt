@@ -1,0 +1,30 @@
+# Test suite. Every test is a CTest test; gtest executables are discovered per test case.
+include(GoogleTest)
+
+# steadyhand_gtest(NAME SOURCES... [LIBS libs...] [LABELS labels...])
+function(steadyhand_gtest name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  steadyhand_warnings(${name})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set(props TIMEOUT ${T_TIMEOUT}
+    ENVIRONMENT "STEADYHAND_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
+    ENVIRONMENT_MODIFICATION "STEADYHAND_CLI=set:$<TARGET_FILE:steadyhand_cli>")
+  if(T_LABELS)
+    list(APPEND props LABELS "${T_LABELS}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(api)
+add_subdirectory(integration)
+foreach(part drivers/yost drivers/natnet record bindings fuzz)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

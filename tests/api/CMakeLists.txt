@@ -1,0 +1,16 @@
+# The public C API, through the shared library exactly as users link it.
+steadyhand_gtest(api_tests
+  SOURCES
+    test_lifecycle.cpp
+    test_misuse.cpp
+    test_threads.cpp
+    test_calibration.cpp
+    test_standalone_filter.cpp
+  LIBS steadyhand::steadyhand)
+
+# The header compiles as strict C99 and the boundary structs have the documented layout.
+add_executable(abi_check_c99 abi_check.c)
+target_link_libraries(abi_check_c99 PRIVATE steadyhand::steadyhand)
+set_target_properties(abi_check_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(abi_check_c99 PRIVATE -std=c99 -pedantic-errors -Wall -Wextra -Werror)
+add_test(NAME abi_check_c99 COMMAND abi_check_c99)

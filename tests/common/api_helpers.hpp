@@ -1,0 +1,79 @@
+// Helpers for tests of the public C API.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <dirent.h>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "steadyhand/steadyhand.h"
+
+namespace steadyhand::testing {
+
+/// Threads of this process (entries of /proc/self/task).
+inline int thread_count() {
+  int n = 0;
+  if (DIR* d = opendir("/proc/self/task")) {
+    while (dirent* e = readdir(d)) n += e->d_name[0] != '.';
+    closedir(d);
+  }
+  return n;
+}
+
+/// A tracker made with the default descriptor (and an optional convention / mode).
+inline sh_tracker* make_tracker(sh_convention c = SH_CONVENTION_RIGHT_HANDED_Y_UP,
+                                sh_filter_mode mode = SH_FILTER_MODE_PAPER) {
+  sh_tracker_desc d;
+  EXPECT_EQ(sh_tracker_desc_init(&d), SH_OK);
+  d.convention = c;
+  d.filter_mode = mode;
+  sh_tracker* t = nullptr;
+  EXPECT_EQ(sh_tracker_create(&d, &t), SH_OK) << sh_get_last_error_message();
+  return t;
+}
+
+inline sh_source_status status_of(sh_tracker* t, sh_source_id id) {
+  sh_source_status s{};
+  s.struct_size = sizeof(s);
+  EXPECT_EQ(sh_tracker_get_source_status(t, id, &s), SH_OK) << sh_get_last_error_message();
+  return s;
+}
+
+/// Waits (at most timeout) until the source reaches `state`.
+inline bool wait_for_state(sh_tracker* t, sh_source_id id, sh_source_state state,
+                           std::chrono::milliseconds timeout = std::chrono::seconds(60)) {
+  auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (status_of(t, id).state == state) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+/// Waits until a predicate on the tracker holds.
+template <typename F>
+bool wait_until(F&& pred, std::chrono::milliseconds timeout = std::chrono::seconds(20)) {
+  auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+/// Angle of the rotation between two orientations (accurate for small angles too).
+inline double quat_angle_deg(const sh_quat& a, const sh_quat& b) {
+  // r = a^-1 b, computed in double.
+  double aw = a.w, ax = -double(a.x), ay = -double(a.y), az = -double(a.z);
+  double rw = aw * b.w - ax * b.x - ay * b.y - az * b.z;
+  double rx = aw * b.x + ax * b.w + ay * b.z - az * b.y;
+  double ry = aw * b.y - ax * b.z + ay * b.w + az * b.x;
+  double rz = aw * b.z + ax * b.y - ay * b.x + az * b.w;
+  double v = std::sqrt(rx * rx + ry * ry + rz * rz);
+  return 2.0 * std::atan2(v, std::abs(rw)) * 180.0 / M_PI;
+}
+
+}  // namespace steadyhand::testing

@@ -1,0 +1,9 @@
+steadyhand_gtest(unit_tests
+  SOURCES
+    test_uri.cpp
+    test_filter_equations.cpp
+    test_conventions.cpp
+    test_skeleton.cpp
+    test_seqlock.cpp
+    test_glove_model.cpp
+  LIBS steadyhand_static)

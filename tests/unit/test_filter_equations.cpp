@@ -1,0 +1,202 @@
+// The paper's equations one by one (DESIGN.md §1, Eqs. 2-16), on random inputs.
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "filter/conventions.hpp"
+#include "filter/orientation_filter.hpp"
+
+using namespace steadyhand;
+using Eigen::Quaterniond;
+using Eigen::Vector3d;
+
+namespace {
+
+std::mt19937 rng(1234);
+
+Quaterniond random_q() {
+  std::normal_distribution<double> n;
+  Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized();
+}
+
+Vector3d random_v(double scale) {
+  std::normal_distribution<double> n;
+  return Vector3d(n(rng), n(rng), n(rng)) * scale;
+}
+
+double angle_between(const Quaterniond& a, const Quaterniond& b) {
+  return rotation_angle(a * b.conjugate());
+}
+
+}  // namespace
+
+TEST(Eq4Integration, ConstantRateMatchesTheClosedForm) {
+  for (int trial = 0; trial < 100; ++trial) {
+    Quaterniond q0 = random_q();
+    Vector3d w = random_v(2.0);  // rad/s, body frame
+    const double dt = 0.005;
+    const int steps = 400;
+    Quaterniond q = q0;
+    for (int i = 0; i < steps; ++i) q = OrientationFilter::integrate(q, w, dt);
+    // Closed form: q(t) = q0 (x) exp(1/2 w t) for a constant body rate.
+    double T = dt * steps;
+    Quaterniond expected = q0 * Quaterniond(Eigen::AngleAxisd(w.norm() * T, w.normalized()));
+    EXPECT_LT(angle_between(q, expected), 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(Eq3Integration, ZeroRateKeepsTheOrientation) {
+  Quaterniond q0 = random_q();
+  Quaterniond q = OrientationFilter::integrate(q0, Vector3d::Zero(), 0.01);
+  EXPECT_LT(angle_between(q, q0), 1e-12);
+}
+
+TEST(Eq5Prediction, RotatesTheEarthReferenceIntoTheSensorFrame) {
+  for (int trial = 0; trial < 100; ++trial) {
+    Quaterniond q = random_q();
+    Vector3d ref = random_v(10.0);
+    Vector3d p = OrientationFilter::predict(q, ref);
+    // v_earth = q v_body q*, so the body-frame view of ref is q* ref q = R^T ref.
+    EXPECT_LT((p - q.toRotationMatrix().transpose() * ref).norm(), 1e-9);
+  }
+}
+
+TEST(Eq6to9GravityCorrection, CorrectedOrientationPredictsTheMeasuredGravity) {
+  // On random inputs the gravity predicted by q_GA equals a0/|a0| within 1e-6.
+  const Vector3d a_int(0, 0, 9.81);
+  for (int trial = 0; trial < 1000; ++trial) {
+    Quaterniond q_g = random_q();
+    Vector3d a0 = random_v(9.81);
+    Quaterniond dq = OrientationFilter::correction(a0, OrientationFilter::predict(q_g, a_int));
+    EXPECT_NEAR(dq.norm(), 1.0, 1e-12);
+    Quaterniond q_ga = q_g * dq;  // Eq. 9
+    Vector3d predicted = OrientationFilter::predict(q_ga, a_int);
+    EXPECT_LT((predicted.normalized() - a0.normalized()).norm(), 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(Eq7and8Correction, IsTheShortestRotationAndIdentityWhenAligned) {
+  Vector3d v(0.3, -1.2, 9.7);
+  Quaterniond same = OrientationFilter::correction(v, 2.0 * v);
+  EXPECT_LT(rotation_angle(same), 1e-9);
+  // Perpendicular vectors: a 90 degree correction about their common normal.
+  Quaterniond perp = OrientationFilter::correction(Vector3d::UnitX(), Vector3d::UnitY());
+  EXPECT_NEAR(rotation_angle(perp), M_PI / 2, 1e-9);
+  EXPECT_LT((perp.vec().normalized() - Vector3d::UnitZ()).norm(), 1e-9);
+  // Degenerate input (a zero vector): identity, not NaN.
+  Quaterniond zero = OrientationFilter::correction(Vector3d::Zero(), v);
+  EXPECT_TRUE(zero.coeffs().allFinite());
+  EXPECT_LT(rotation_angle(zero), 1e-12);
+}
+
+TEST(Eq10to14MagneticCorrection, CorrectedOrientationPredictsTheMeasuredField) {
+  const Vector3d m_int(0, 24.0, -41.6);
+  for (int trial = 0; trial < 1000; ++trial) {
+    Quaterniond q_g = random_q();
+    Vector3d m0 = random_v(45.0);
+    Quaterniond q_gm = q_g * OrientationFilter::correction(m0, OrientationFilter::predict(q_g, m_int));
+    Vector3d predicted = OrientationFilter::predict(q_gm, m_int);
+    EXPECT_LT((predicted.normalized() - m0.normalized()).norm(), 1e-6);
+  }
+}
+
+TEST(Eq15and16Slerp, EndpointsAndMidpoint) {
+  for (int trial = 0; trial < 100; ++trial) {
+    Quaterniond gm = random_q();
+    Quaterniond ga = random_q();
+    EXPECT_LT(angle_between(OrientationFilter::slerp(gm, ga, 1.0), ga), 1e-9);  // alpha = 1: q_GA
+    EXPECT_LT(angle_between(OrientationFilter::slerp(gm, ga, 0.0), gm), 1e-9);  // alpha = 0: q_GM
+    Quaterniond mid = OrientationFilter::slerp(gm, ga, 0.5);
+    EXPECT_NEAR(angle_between(mid, gm), angle_between(mid, ga), 1e-9);
+    EXPECT_NEAR(angle_between(mid, gm) * 2, angle_between(gm, ga), 1e-9);
+  }
+}
+
+TEST(Eq15and16Slerp, TakesTheShorterArcForNegatedQuaternions) {
+  Quaterniond a = random_q();
+  Quaterniond b = a;
+  b.coeffs() = -b.coeffs();  // the same rotation
+  EXPECT_LT(rotation_angle(OrientationFilter::slerp(a, b, 0.5) * a.conjugate()), 1e-9);
+}
+
+TEST(Initialisation, TriadGivesEnuWithHeadingFromMagneticNorth) {
+  for (int trial = 0; trial < 100; ++trial) {
+    Quaterniond truth = random_q();  // sensor -> ENU
+    Vector3d g_enu(0, 0, 9.81);
+    Vector3d b_enu(0, 20.0, -40.0);  // north and down
+    Vector3d a = truth.conjugate() * g_enu;
+    Vector3d m = truth.conjugate() * b_enu;
+    Quaterniond q = OrientationFilter::orientation_from_vectors(a, &m);
+    EXPECT_LT(angle_between(q, truth), 1e-9);
+  }
+}
+
+TEST(Eq2Bias, ConstantBiasIsRecoveredWithin5PercentUnderDefaultNoise) {
+  // A still sensor with a constant bias and the simulator's default gyro noise.
+  std::normal_distribution<double> n;
+  for (double bias_dps : {0.5, 1.0, 2.0}) {
+    OrientationFilter f;
+    Vector3d bias = Vector3d(1, -2, 0.5).normalized() * bias_dps * M_PI / 180.0;
+    Vector3d a(0.5, 0.2, 9.79);
+    a = a.normalized() * 9.81;
+    Vector3d m(10, 20, -40);
+    for (int i = 0; i < 1000; ++i) {  // 10 s at 100 Hz
+      Vector3d g = bias + Vector3d(n(rng), n(rng), n(rng)) * 0.0012;
+      f.update(g, a + Vector3d(n(rng), n(rng), n(rng)) * 0.01, &m, 0.01);
+    }
+    ASSERT_TRUE(f.bias_valid());
+    double rel = (f.bias() - bias).norm() / bias.norm();
+    std::printf("bias %.1f deg/s recovered with relative error %.3f%%\n", bias_dps, 100 * rel);
+    EXPECT_LT(rel, 0.05);
+  }
+}
+
+TEST(Eq2Bias, PaperWindowMeanUsesOnlyTheLastWindow) {
+  sh_filter_params p = OrientationFilter::default_params();
+  p.bias_average = SH_BIAS_AVERAGE_WINDOW;
+  OrientationFilter f(p);
+  Vector3d a(0, 0, 9.81), m(0, 20, -40);
+  // 1 s with bias b1, then 0.5 s with bias b2 (both "still"): the window mean is b2 only.
+  Vector3d b1(0.02, 0, 0), b2(0, 0.03, 0);
+  for (int i = 0; i < 100; ++i) f.update(b1, a, &m, 0.01);
+  for (int i = 0; i < 50; ++i) f.update(b2, a, &m, 0.01);
+  EXPECT_LT((f.bias() - b2).norm(), 1e-9);
+}
+
+TEST(Eq2Bias, MotionEndsTheStillRunAndKeepsTheLastEstimate) {
+  OrientationFilter f;
+  Vector3d a(0, 0, 9.81), m(0, 20, -40);
+  Vector3d b(0.01, 0.0, 0.0);
+  for (int i = 0; i < 100; ++i) f.update(b, a, &m, 0.01);
+  ASSERT_TRUE(f.bias_valid());
+  f.update(Vector3d(2.0, 0, 0), a, &m, 0.01);  // fast rotation: not still
+  EXPECT_FALSE(f.still());
+  EXPECT_LT((f.bias() - b).norm(), 1e-12);
+}
+
+TEST(ModeOff, IntegratesOnlyAndNeverEstimatesBias) {
+  sh_filter_params p = OrientationFilter::default_params();
+  p.mode = SH_FILTER_MODE_OFF;
+  OrientationFilter f(p);
+  Vector3d a(0, 0, 9.81), m(0, 20, -40);
+  Vector3d b(0.0, 0.0, 0.01);
+  for (int i = 0; i < 1100; ++i) f.update(b, a, &m, 0.01);  // 11 s
+  EXPECT_FALSE(f.bias_valid());
+  // Initialised after 0.25 s, then ~10.75 s of integration at 0.01 rad/s about z.
+  double drift = rotation_angle(f.orientation_enu());
+  EXPECT_NEAR(drift, 0.01 * (11.0 - 0.25), 0.002);
+}
+
+TEST(Params, InvalidParameterIsNamed) {
+  sh_filter_params p = OrientationFilter::default_params();
+  p.alpha_still = 1.5f;
+  try {
+    OrientationFilter f(p);
+    FAIL() << "accepted alpha_still = 1.5";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), SH_ERROR_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("alpha_still"), std::string::npos);
+  }
+}

@@ -1,0 +1,55 @@
+// The pose store's cell: many readers, one writer, no torn values (run under TSan in CI).
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "core/seqlock.hpp"
+
+using steadyhand::LatestValue;
+
+namespace {
+struct Stamped {
+  uint64_t words[24];  // 192 bytes: every word carries the same stamp
+};
+}  // namespace
+
+TEST(LatestValue, ReadersNeverSeeATornValue) {
+  LatestValue<Stamped> cell;
+  std::atomic<bool> done{false};
+  std::atomic<uint64_t> torn{0}, reads{0}, fresh{0};
+  std::vector<std::thread> readers;
+  for (int r = 0; r < 3; ++r) {
+    readers.emplace_back([&] {
+      uint64_t last = 0;
+      while (!done.load(std::memory_order_relaxed)) {
+        Stamped s;
+        if (!cell.load(s)) continue;
+        reads.fetch_add(1, std::memory_order_relaxed);
+        for (uint64_t w : s.words) {
+          if (w != s.words[0]) torn.fetch_add(1);
+        }
+        if (s.words[0] < last) torn.fetch_add(1);  // never goes back in time
+        if (s.words[0] != last) fresh.fetch_add(1);
+        last = s.words[0];
+      }
+    });
+  }
+  const uint64_t kWrites = 200000;
+  for (uint64_t i = 1; i <= kWrites; ++i) {
+    Stamped s;
+    for (auto& w : s.words) w = i;
+    cell.store(s);
+  }
+  done = true;
+  for (auto& t : readers) t.join();
+  std::printf("reads %llu, fresh values seen %llu, torn %llu\n",
+              static_cast<unsigned long long>(reads.load()), static_cast<unsigned long long>(fresh.load()),
+              static_cast<unsigned long long>(torn.load()));
+  EXPECT_EQ(torn.load(), 0u);
+  EXPECT_GT(fresh.load(), 100u);
+  Stamped last;
+  ASSERT_TRUE(cell.load(last));
+  EXPECT_EQ(last.words[0], kWrites);
+}
