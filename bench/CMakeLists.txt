@@ -1,0 +1,10 @@
+# Benchmarks: built with -DSTEADYHAND_BUILD_BENCH=ON (release builds), run by hand or by
+# bench/run.sh; they print their figures and never assert timings.
+add_executable(bench_core core/bench_core.cpp)
+target_link_libraries(bench_core PRIVATE steadyhand_static)
+target_include_directories(bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+foreach(part yost natnet)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
