@@ -18,8 +18,8 @@ const char* kUsage =
     "  --rate HZ         print at most HZ times a second (default 10)\n"
     "  --convention C    yup (default) | unity | enu\n"
     "  --mode M          paper (default) | off | improved\n"
-    "  --all-segments    print all 26 segments of each active hand (default: measured ones\n"
-    "                    and the wrist)\n"
+    "  --measured        print only the measured segments, the wrist and the index distal\n"
+    "                    (default: all 26 segments of each active hand)\n"
     "  Flags column: O orientation valid, P position valid, T orientation tracked,\n"
     "  t position tracked, I inferred, S stale.\n";
 
@@ -29,7 +29,7 @@ const char* kEventNames[] = {"none", "flex begin", "flex end", "source connected
 }  // namespace
 
 int cmd_stream(int argc, char** argv) {
-  Args a = parse_args(argc, argv, {"duration", "rate", "convention", "mode"}, {"all-segments", "help"});
+  Args a = parse_args(argc, argv, {"duration", "rate", "convention", "mode"}, {"measured", "help"});
   double duration = a.get_double("duration", 0);
   double rate = a.get_double("rate", 10);
   if (a.has("help")) {
@@ -79,7 +79,7 @@ int cmd_stream(int argc, char** argv) {
   std::printf("# steadyhand %s: streaming %zu source(s), convention %s, mode %s\n",
               sh_get_version_string(), sources.size(), conv.c_str(), mode.c_str());
   std::printf("# time_s hand segment px py pz qx qy qz qw flags\n");
-  const bool all = a.has("all-segments");
+  const bool all = !a.has("measured");
   uint64_t last_seq[SH_HAND_COUNT][SH_SEGMENT_COUNT] = {};
   auto start = std::chrono::steady_clock::now();
   auto period = std::chrono::duration<double>(1.0 / rate);
@@ -98,8 +98,8 @@ int cmd_stream(int argc, char** argv) {
       if (!(hp.flags & SH_HAND_ACTIVE)) continue;
       for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
         const sh_pose& p = hp.segments[s];
-        bool show = all || s == SH_SEGMENT_WRIST || (p.flags & SH_POSE_ORIENTATION_TRACKED && s != SH_SEGMENT_PALM) ||
-                    s == SH_SEGMENT_PALM || s == SH_SEGMENT_INDEX_DISTAL;
+        bool show = all || s == SH_SEGMENT_WRIST || s == SH_SEGMENT_PALM || s == SH_SEGMENT_INDEX_PROXIMAL ||
+                    s == SH_SEGMENT_INDEX_INTERMEDIATE || s == SH_SEGMENT_INDEX_DISTAL;
         if (!show || p.flags == 0 || p.sequence == last_seq[h][s]) continue;
         last_seq[h][s] = p.sequence;
         std::printf("%.3f %s %s %.4f %.4f %.4f %.4f %.4f %.4f %.4f %s\n", elapsed,

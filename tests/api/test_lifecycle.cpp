@@ -35,7 +35,7 @@ TEST(Lifecycle, SimGloveDeliversAWholeHand) {
 
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   EXPECT_EQ(sh_tracker_is_running(t), 1);
-  EXPECT_GT(thread_count(), threads_before);
+  EXPECT_EQ(thread_count(), threads_before + 1);  // one driver thread for the one source
   ASSERT_TRUE(wait_until([&] {
     sh_pose p;
     return sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_DISTAL, &p) == SH_OK &&

@@ -48,6 +48,7 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   std::atomic<bool> done{false};
   std::atomic<uint64_t> reads{0}, bad{0}, fresh{0}, backwards{0};
+  std::atomic<uint64_t> fresh_per_reader[4] = {};
   std::vector<std::thread> readers;
   for (int r = 0; r < 4; ++r) {
     readers.emplace_back([&, r] {
@@ -62,7 +63,10 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
         reads.fetch_add(1, std::memory_order_relaxed);
         if (!consistent(hp)) bad.fetch_add(1);
         const sh_pose& palm = hp.segments[SH_SEGMENT_PALM];
-        if (palm.sequence != last_seq && palm.flags) fresh.fetch_add(1, std::memory_order_relaxed);
+        if (palm.sequence != last_seq && palm.flags) {
+          fresh.fetch_add(1, std::memory_order_relaxed);
+          fresh_per_reader[r].fetch_add(1, std::memory_order_relaxed);
+        }
         // Within one source's life the palm's stamp never goes back.
         if (palm.flags && palm.timestamp_ns < last_t && palm.sequence > last_seq) backwards.fetch_add(1);
         last_seq = palm.sequence;
@@ -91,7 +95,7 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
               static_cast<unsigned long long>(bad.load()));
   EXPECT_EQ(bad.load(), 0u);
   EXPECT_EQ(backwards.load(), 0u);
-  EXPECT_GT(fresh.load(), 200u);
+  for (int r = 0; r < 4; ++r) EXPECT_GT(fresh_per_reader[r].load(), 50u) << "reader " << r;
   EXPECT_GT(reads.load(), 1000u);
   sh_tracker_destroy(t);
   EXPECT_EQ(thread_count(), threads_before);  // no thread of ours is left

@@ -3,6 +3,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <dirent.h>
 #include <string>
 #include <thread>
@@ -13,11 +15,20 @@
 
 namespace steadyhand::testing {
 
-/// Threads of this process (entries of /proc/self/task).
+/// steadyhand's threads in this process: tasks named "sh-..." (the library names every
+/// thread it starts). Sanitizer runtimes add threads of their own; those are not counted.
 inline int thread_count() {
   int n = 0;
   if (DIR* d = opendir("/proc/self/task")) {
-    while (dirent* e = readdir(d)) n += e->d_name[0] != '.';
+    while (dirent* e = readdir(d)) {
+      if (e->d_name[0] == '.') continue;
+      std::string path = std::string("/proc/self/task/") + e->d_name + "/comm";
+      if (FILE* f = std::fopen(path.c_str(), "r")) {
+        char comm[32] = {};
+        if (std::fgets(comm, sizeof(comm), f) && std::strncmp(comm, "sh-", 3) == 0) ++n;
+        std::fclose(f);
+      }
+    }
     closedir(d);
   }
   return n;

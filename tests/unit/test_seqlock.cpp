@@ -28,9 +28,15 @@ TEST(LatestValue, ReadersNeverSeeATornValue) {
         if (!cell.load(s)) continue;
         reads.fetch_add(1, std::memory_order_relaxed);
         for (uint64_t w : s.words) {
-          if (w != s.words[0]) torn.fetch_add(1);
+          if (w != s.words[0]) {
+            torn.fetch_add(1);
+            std::printf("torn: word %llu vs first %llu\n", (unsigned long long)w, (unsigned long long)s.words[0]);
+          }
         }
-        if (s.words[0] < last) torn.fetch_add(1);  // never goes back in time
+        if (s.words[0] < last) {
+          torn.fetch_add(1);  // never goes back in time
+          std::printf("backwards: %llu after %llu\n", (unsigned long long)s.words[0], (unsigned long long)last);
+        }
         if (s.words[0] != last) fresh.fetch_add(1);
         last = s.words[0];
       }

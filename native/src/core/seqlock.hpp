@@ -1,7 +1,9 @@
 // A latest-value cell for one writer and any number of readers (the pose store's building
 // block). Two slots, each guarded by its own sequence counter: the writer fills the slot the
 // readers are not being pointed at, then publishes it, so a reader only retries if the writer
-// completed a whole further update during its copy. The payload is stored as relaxed atomic
+// completed a whole further update during its copy (a writer preempted mid-write never holds
+// readers up), and a reader only returns the slot that is still published after its copy
+// (so successive reads never go back in time). The payload is stored as relaxed atomic
 // words, so there is no data race in the C++ memory model (TSan-clean) and no torn value.
 // Readers never block the writer, never allocate, and give up after a bounded number of
 // retries (reported as failure; in practice unreachable).
@@ -31,10 +33,11 @@ class LatestValue {
     Slot& s = slots_[next];
     uint64_t seq = s.seq.load(std::memory_order_relaxed);
     s.seq.store(seq + 1, std::memory_order_relaxed);  // odd: being written
-    std::atomic_thread_fence(std::memory_order_release);
     uint64_t words[kWords] = {};
     std::memcpy(words, &value, sizeof(T));
-    for (size_t i = 0; i < kWords; ++i) s.data[i].store(words[i], std::memory_order_relaxed);
+    // Release stores: the odd sequence number is visible before any new word (no fences,
+    // which ThreadSanitizer does not model).
+    for (size_t i = 0; i < kWords; ++i) s.data[i].store(words[i], std::memory_order_release);
     s.seq.store(seq + 2, std::memory_order_release);  // even: complete
     published_.store(next, std::memory_order_release);
   }
@@ -43,13 +46,17 @@ class LatestValue {
   /// writer (out is then unchanged).
   bool load(T& out, int max_retries = 64) const noexcept {
     for (int attempt = 0; attempt < max_retries; ++attempt) {
-      const Slot& s = slots_[published_.load(std::memory_order_acquire)];
+      const uint32_t index = published_.load(std::memory_order_acquire);
+      const Slot& s = slots_[index];
       uint64_t before = s.seq.load(std::memory_order_acquire);
       if (before & 1u) continue;
       uint64_t words[kWords];
-      for (size_t i = 0; i < kWords; ++i) words[i] = s.data[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      // Acquire loads: the second sequence read cannot move before any word read.
+      for (size_t i = 0; i < kWords; ++i) words[i] = s.data[i].load(std::memory_order_acquire);
       if (s.seq.load(std::memory_order_relaxed) != before) continue;
+      // The slot must still be the published one: with a stale index the copy could be a
+      // newer value than the one published, and a later read could then go back in time.
+      if (published_.load(std::memory_order_acquire) != index) continue;
       std::memcpy(&out, words, sizeof(T));
       return true;
     }

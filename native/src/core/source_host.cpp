@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include <pthread.h>
+
 #include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/tracker.hpp"
@@ -24,6 +26,10 @@ void SourceHost::start() {
     state_ = SH_SOURCE_CONNECTING;
   }
   thread_ = std::thread([this] { thread_main(); });
+  // Named (before start returns) so that users and tests can tell steadyhand's threads
+  // apart: "sh-src<id>".
+  std::string name = "sh-src" + std::to_string(id_);
+  pthread_setname_np(thread_.native_handle(), name.substr(0, 15).c_str());
 }
 
 void SourceHost::stop() {
