@@ -1,0 +1,25 @@
+# Yost Labs 3-Space 2.x driver (issue 3). Included by native/CMakeLists.txt when this file exists.
+
+# The pure protocol codec: bytes in, typed values out; no I/O, Eigen only. Tests and the
+# benchmark link it directly.
+add_library(steadyhand_yost_codec STATIC
+  codec.cpp
+  clock_mapper.cpp
+)
+target_include_directories(steadyhand_yost_codec PUBLIC ${PROJECT_SOURCE_DIR}/native/src)
+target_link_libraries(steadyhand_yost_codec PUBLIC Eigen3::Eigen)
+steadyhand_warnings(steadyhand_yost_codec)
+
+if(NOT STEADYHAND_WITH_SERIAL)
+  return()
+endif()
+
+# Transports, the command conversation and the driver live in the core library.
+target_sources(steadyhand_core PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/transport_serialport.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/transport_termios.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/device.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/yost_driver.cpp
+)
+target_link_libraries(steadyhand_core PUBLIC steadyhand_yost_codec PkgConfig::SERIALPORT)
+target_compile_definitions(steadyhand_core PRIVATE SH_WITH_YOST=1)

@@ -1,0 +1,227 @@
+// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3).
+#include <libserialport.h>
+#include <sys/stat.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "cli_args.hpp"
+#include "commands.hpp"
+#include "drivers/yost/device.hpp"
+#include "yost_emulator.hpp"
+
+namespace steadyhand::cli {
+
+int cmd_list(int argc, char** argv) {
+  Args a = parse_args(argc, argv, {}, {"help"});
+  if (!a.ok || a.has("help") || !a.positional.empty()) {
+    std::fprintf(a.has("help") ? stdout : stderr,
+                 "usage: steadyhand list\n"
+                 "Lists serial ports (libserialport). Ports with Yost Labs' USB vendor id 0x2476 "
+                 "are marked,\nwith the generation told by the product id. Pseudo-terminals "
+                 "(the emulator) are never listed.\n");
+    return a.has("help") ? 0 : 2;
+  }
+  sp_port** ports = nullptr;
+  if (sp_list_ports(&ports) != SP_OK) {
+    std::fprintf(stderr, "steadyhand list: cannot enumerate serial ports\n");
+    return 1;
+  }
+  int n = 0, yost_count = 0;
+  for (sp_port** p = ports; *p; ++p, ++n) {
+    const char* name = sp_get_port_name(*p);
+    const char* desc = sp_get_port_description(*p);
+    std::string line = std::string(name ? name : "?") + "  " + (desc ? desc : "");
+    if (sp_get_port_transport(*p) == SP_TRANSPORT_USB) {
+      int vid = 0, pid = 0;
+      if (sp_get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
+        char ids[64];
+        std::snprintf(ids, sizeof ids, "  usb %04x:%04x", vid, pid);
+        line += ids;
+        if (vid == yost::kYostUsbVendorId) {
+          ++yost_count;
+          line += yost::is_v3_usb_product(pid) ? "  [Yost 3-Space 3.0: not supported]"
+                                               : "  [Yost 3-Space 2.x]";
+        }
+      }
+      const char* serial = sp_get_port_usb_serial(*p);
+      if (serial && *serial) line += std::string("  serial ") + serial;
+    }
+    std::printf("%s\n", line.c_str());
+  }
+  sp_free_port_list(ports);
+  std::printf("%d port(s), %d Yost sensor(s)\n", n, yost_count);
+  return 0;
+}
+
+int cmd_probe(int argc, char** argv) {
+  Args a = parse_args(argc, argv, {"transport", "baud", "timeout-ms"}, {"help"});
+  if (!a.ok || a.has("help") || a.positional.size() != 1) {
+    if (!a.ok) std::fprintf(stderr, "steadyhand probe: %s\n", a.error.c_str());
+    std::fprintf(a.has("help") ? stdout : stderr,
+                 "usage: steadyhand probe PORT [--transport auto|serialport|pty] [--baud B] "
+                 "[--timeout-ms MS]\nStops any stream, reads the sensor's serial number, "
+                 "firmware and hardware version.\n");
+    return a.has("help") ? 0 : 2;
+  }
+  std::string t = a.get("transport", "auto");
+  yost::TransportKind kind = t == "pty"          ? yost::TransportKind::Pty
+                             : t == "serialport" ? yost::TransportKind::SerialPort
+                                                 : yost::TransportKind::Auto;
+  if (t != "auto" && t != "pty" && t != "serialport") {
+    std::fprintf(stderr, "steadyhand probe: --transport must be auto, serialport or pty\n");
+    return 2;
+  }
+  int baud = static_cast<int>(a.get_double("baud", 115200));
+  int timeout = static_cast<int>(a.get_double("timeout-ms", 1000));
+  const std::string port = a.positional[0];
+  try {
+    std::string resolved;
+    auto tr = yost::open_transport(port, kind, baud, &resolved);
+    yost::FrameDecoder dec;
+    yost::Device dev(*tr, dec, timeout, nullptr);
+    dev.stop_and_flush();
+    yost::Identity id = dev.identify();
+    std::printf("port      %s (%s, %s)\n", port.c_str(), resolved.c_str(), tr->name());
+    std::printf("serial    %s\n", id.serial_hex.c_str());
+    std::printf("firmware  %s\n", id.firmware.c_str());
+    std::printf("hardware  %s\n", id.hardware.c_str());
+    std::printf("family    %s\n", id.family.c_str());
+    int vid = 0, pid = 0;
+    if (tr->usb_ids(vid, pid)) std::printf("usb       %04x:%04x\n", vid, pid);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "steadyhand probe: %s: %s\n", port.c_str(), e.what());
+    return 1;
+  }
+}
+
+int cmd_emulate_yost(int argc, char** argv) {
+  Args a = parse_args(argc, argv,
+                      {"sensors", "rate", "motion", "seed", "link-dir", "serial", "firmware",
+                       "hardware", "clock-start", "fault-every", "garbage-max", "fault-limit",
+                       "stall-every-ms", "stall-ms", "reply-delay-ms", "unplug-at", "replug-at",
+                       "duration", "accel-sign"},
+                      {"help", "stream-at-open", "garbage", "checksum", "drop", "v3"});
+  if (!a.ok || a.has("help") || !a.positional.empty()) {
+    if (!a.ok) std::fprintf(stderr, "steadyhand emulate yost: %s\n", a.error.c_str());
+    std::fprintf(a.has("help") ? stdout : stderr,
+        "usage: steadyhand emulate yost [options]\n"
+        "Emulates Yost 3-Space 2.x USB sensors on pseudo-terminals (data from the glove model).\n"
+        "  --sensors N          sensors (default 3: palm, index_proximal, index_intermediate)\n"
+        "  --rate HZ            initial stream rate if a host starts without setting timing\n"
+        "  --motion NAME        static|slow_rotation|fast_rotation|fast_motion|flex|reach|demo\n"
+        "  --seed S             noise seed (default 1)\n"
+        "  --link-dir DIR       also create DIR/imu0, DIR/imu1, ... symlinks (stable names)\n"
+        "  --serial HEX         first serial number (default 12345678; +1 per sensor)\n"
+        "  --firmware STR       12-character firmware string (default 01Jan2016E00)\n"
+        "  --clock-start US     preload the microsecond clocks (e.g. 4294000000: wraps soon)\n"
+        "  --accel-sign 1|-1    +1 g up at rest (default) or the gravity direction\n"
+        "faults:\n"
+        "  --stream-at-open     already streaming (headerless, with a backlog) when created\n"
+        "  --fault-every N      fault every N-th stream packet, cycling the kinds below\n"
+        "  --garbage / --checksum / --drop   random bytes after / a flipped bit in / a byte\n"
+        "                       missing from a packet;  --garbage-max N, --fault-limit N\n"
+        "  --stall-every-ms T --stall-ms S   output stops for S ms every T ms\n"
+        "  --reply-delay-ms D   command replies come D ms late (<= 500)\n"
+        "  --unplug-at S [--replug-at S2]    unplug every sensor at S s (and replug at S2)\n"
+        "  --v3                 answer as a 3-Space 3.0 device (the driver must refuse it)\n"
+        "  --duration S         exit after S seconds (default: until Ctrl-C)\n");
+    return a.has("help") ? 0 : 2;
+  }
+  yost_emu::Config cfg;
+  cfg.sensors = static_cast<int>(a.get_double("sensors", 3));
+  cfg.glove.seed = static_cast<uint64_t>(a.get_double("seed", 1));
+  std::string motion = a.get("motion", "demo");
+  bool found = false;
+  for (int i = 0; i < 7; ++i) {
+    if (motion == sim::kMotionNames[i]) {
+      cfg.glove.motion = static_cast<sim::Motion>(i);
+      found = true;
+    }
+  }
+  if (!found) {
+    std::fprintf(stderr, "steadyhand emulate yost: unknown --motion '%s'\n", motion.c_str());
+    return 2;
+  }
+  cfg.link_dir = a.get("link-dir", "");
+  if (!cfg.link_dir.empty()) ::mkdir(cfg.link_dir.c_str(), 0755);
+  cfg.first_serial = static_cast<uint32_t>(std::stoul(a.get("serial", "12345678"), nullptr, 16));
+  cfg.firmware = a.get("firmware", cfg.firmware);
+  cfg.hardware = a.get("hardware", cfg.hardware);
+  cfg.clock_start_us = static_cast<uint32_t>(a.get_double("clock-start", 0));
+  cfg.accel_sign = a.get_double("accel-sign", 1) < 0 ? -1.0 : 1.0;
+  yost_emu::Faults& f = cfg.faults;
+  f.stream_at_open = a.has("stream-at-open");
+  f.fault_every = static_cast<uint32_t>(a.get_double("fault-every", 0));
+  f.garbage = a.has("garbage");
+  f.checksum = a.has("checksum");
+  f.drop = a.has("drop");
+  f.garbage_max = static_cast<uint32_t>(a.get_double("garbage-max", 24));
+  f.fault_limit = static_cast<uint32_t>(a.get_double("fault-limit", 0));
+  f.stall_every_ms = static_cast<uint32_t>(a.get_double("stall-every-ms", 0));
+  f.stall_ms = static_cast<uint32_t>(a.get_double("stall-ms", 0));
+  f.reply_delay_ms = static_cast<uint32_t>(a.get_double("reply-delay-ms", 0));
+  f.v3_firmware = a.has("v3");
+  double rate = a.get_double("rate", 100);
+  double unplug_at = a.get_double("unplug-at", -1);
+  double replug_at = a.get_double("replug-at", -1);
+  double duration = a.get_double("duration", -1);
+  if (!a.ok) {
+    std::fprintf(stderr, "steadyhand emulate yost: %s\n", a.error.c_str());
+    return 2;
+  }
+  (void)rate;  // the host sets the rate with command 0x52; 100 Hz is the device default
+  if (f.reply_delay_ms > 500) f.reply_delay_ms = 500;
+  volatile int* stop = install_interrupt_flag();
+  try {
+    yost_emu::Emulator emu(cfg);
+    emu.start();
+    for (int i = 0; i < emu.sensor_count(); ++i) {
+      std::string path = emu.link_path(i).empty() ? emu.slave_path(i) : emu.link_path(i);
+      std::printf("sensor %d: %s  serial %08X  %s\n", i, emu.slave_path(i).c_str(), emu.serial(i),
+                  emu.link_path(i).c_str());
+      static const char* const kSeg[] = {"palm", "index_proximal", "index_intermediate"};
+      std::printf("  source: yost:%s?segment=%s\n", path.c_str(), kSeg[yost_emu::Emulator::imu_of(i)]);
+    }
+    std::fflush(stdout);
+    const auto t0 = std::chrono::steady_clock::now();
+    bool unplugged = false, replugged = false;
+    while (!*stop) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (unplug_at >= 0 && !unplugged && t >= unplug_at) {
+        for (int i = 0; i < emu.sensor_count(); ++i) emu.unplug(i);
+        unplugged = true;
+        std::printf("unplugged at %.2f s\n", t);
+        std::fflush(stdout);
+      }
+      if (unplugged && replug_at >= 0 && !replugged && t >= replug_at) {
+        for (int i = 0; i < emu.sensor_count(); ++i) {
+          emu.replug(i);
+          std::printf("sensor %d replugged: %s\n", i, emu.slave_path(i).c_str());
+        }
+        replugged = true;
+        std::fflush(stdout);
+      }
+      if (duration >= 0 && t >= duration) break;
+    }
+    for (int i = 0; i < emu.sensor_count(); ++i) {
+      yost_emu::Stats s = emu.stats(i);
+      std::printf("sensor %d: %llu commands, %llu packets, %llu faults\n", i,
+                  static_cast<unsigned long long>(s.commands),
+                  static_cast<unsigned long long>(s.packets),
+                  static_cast<unsigned long long>(s.garbage_bursts + s.checksum_faults + s.drop_faults));
+    }
+    emu.stop();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "steadyhand emulate yost: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace steadyhand::cli
