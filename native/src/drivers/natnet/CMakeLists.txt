@@ -1,0 +1,19 @@
+# NatNet (OptiTrack Motive) client. The pure protocol code (parser, client encoder, clock
+# alignment, UDP wrapper) is its own small library so it builds and tests without the core;
+# the driver itself joins steadyhand_core.
+add_library(steadyhand_natnet_proto STATIC
+  natnet_parser.cpp
+  natnet_client_encoder.cpp
+  natnet_clock.cpp
+  natnet_udp.cpp
+)
+target_include_directories(steadyhand_natnet_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+target_compile_definitions(steadyhand_natnet_proto PRIVATE
+  SH_NATNET_APP_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
+  SH_NATNET_APP_VERSION_MINOR=${PROJECT_VERSION_MINOR}
+  SH_NATNET_APP_VERSION_PATCH=${PROJECT_VERSION_PATCH})
+steadyhand_warnings(steadyhand_natnet_proto)
+
+target_sources(steadyhand_core PRIVATE natnet_driver.cpp)
+target_link_libraries(steadyhand_core PUBLIC steadyhand_natnet_proto)
+target_compile_definitions(steadyhand_core PRIVATE SH_WITH_NATNET=1)

@@ -1,0 +1,35 @@
+# NatNet driver, emulator and CLI tests (issue 4). Every executable is discovered per test
+# case; CTest sets STEADYHAND_TEST_DATA (golden vectors) and STEADYHAND_CLI.
+
+# Pure protocol code: parser + client encoder + clock alignment (no core needed).
+steadyhand_gtest(natnet_proto_test
+  SOURCES natnet_proto_test.cpp natnet_golden.cpp
+  LIBS steadyhand_natnet_proto
+  LABELS natnet TIMEOUT 120)
+
+# The emulator's own encoder and its loopback behaviour through raw sockets.
+steadyhand_gtest(natnet_emulator_test
+  SOURCES natnet_emulator_test.cpp natnet_golden.cpp
+  LIBS steadyhand_natnet_emulator
+  LABELS natnet TIMEOUT 120)
+
+# The driver through a test SourceContext against the emulator (unicast on 127.0.0.1, and
+# multicast inside a private network namespace).
+steadyhand_gtest(natnet_driver_test
+  SOURCES natnet_driver_test.cpp natnet_golden.cpp natnet_test_util.cpp
+  LIBS steadyhand_core steadyhand_natnet_emulator
+  LABELS natnet TIMEOUT 120)
+
+# The public C API: sh_tracker_add_source("natnet://...") against the simulator-driven emulator.
+steadyhand_gtest(natnet_api_test
+  SOURCES natnet_api_test.cpp
+  LIBS steadyhand_static steadyhand_natnet_glove_scene
+  LABELS natnet TIMEOUT 120)
+
+# The command-line tool: decode natnet on the golden files, emulate natnet as a process.
+steadyhand_gtest(natnet_cli_test
+  SOURCES natnet_cli_test.cpp natnet_golden.cpp
+  LIBS steadyhand_natnet_proto nlohmann_json::nlohmann_json
+  LABELS natnet TIMEOUT 120)
+add_dependencies(natnet_cli_test steadyhand_cli)
+target_compile_definitions(natnet_cli_test PRIVATE NATNET_TEST_CLI_PATH="$<TARGET_FILE:steadyhand_cli>")
