@@ -649,6 +649,18 @@ SH_API sh_result SH_CALL sh_tracker_get_heading_alignment(const sh_tracker* trac
                                                           float* out_yaw_rad);
 
 /**
+ * Heading alignment from an optical rigid body: with a rigid-body channel bound to the hand's
+ * wrist whose axes are set (in Motive) like the hand's (-Z along the fingers, +Y out of the
+ * back of the hand), sets the heading alignment so that the palm's heading equals the rigid
+ * body's. Call with the hand still. Emits SH_EVENT_CALIBRATION_DONE.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_INVALID_STATE (not
+ *         running), SH_ERROR_NOT_READY (no valid palm orientation, or no tracked rigid body
+ *         with an orientation on the hand's wrist).
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_align_heading_to_rigid_body(sh_tracker* tracker, sh_hand hand);
+
+/**
  * Saves the calibration (mounting offsets keyed by sensor serial number, heading alignment) to
  * a JSON file at the caller's path (format: docs/calibration.md). The library never picks a
  * path itself. Channels without a serial number are skipped.

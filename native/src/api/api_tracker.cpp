@@ -223,6 +223,15 @@ SH_API sh_result SH_CALL sh_tracker_calibrate_flat_hand(sh_tracker* tracker, sh_
   });
 }
 
+SH_API sh_result SH_CALL sh_tracker_align_heading_to_rigid_body(sh_tracker* tracker, sh_hand hand) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    check_hand(hand);
+    t.align_heading_to_rigid_body(hand);
+    return SH_OK;
+  });
+}
+
 SH_API sh_result SH_CALL sh_tracker_reset_calibration(sh_tracker* tracker, sh_hand hand) {
   return guard([&] {
     auto& t = tracker_of(tracker);

@@ -410,6 +410,10 @@ void Tracker::publish_position(int slot, const PositionSample& x) {
   snap.samples += 1;
   bool finite = x.position_m.allFinite() && (!x.has_orientation || x.orientation.coeffs().allFinite());
   if (x.tracked && finite) {
+    if (snap.last_tracked_ns > 0 && x.time_ns > snap.last_tracked_ns) {
+      std::copy(snap.position, snap.position + 3, snap.prev_position);
+      snap.prev_tracked_ns = snap.last_tracked_ns;
+    }
     v_to(x.position_m.cast<double>(), snap.position);
     if (x.has_orientation) q_to(x.orientation.cast<double>().normalized(), snap.rb_q);
     snap.last_tracked_ns = x.time_ns;
@@ -490,6 +494,23 @@ void Tracker::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) con
       bool have = truth ? (snap.flags & SH_CHANNEL_HAS_TRUTH) != 0 : (snap.flags & SH_CHANNEL_VALID) != 0;
       if (have) {
         Vector3d marker = v_from(truth ? snap.position_truth : snap.position);
+        // Match the optical position to the palm sample's time: interpolate between the last
+        // two tracked frames, or extrapolate from them by at most two frame intervals (capped
+        // at 30 ms: optical frames arrive a few ms after their exposure) when the palm sample
+        // is newer than the last frame; beyond that the last position is held.
+        bool matched = false;
+        const int64_t t_palm = in.segments[SH_SEGMENT_PALM].timestamp_ns;
+        if (!truth && palm_valid && snap.prev_tracked_ns > 0 && !(snap.flags & SH_CHANNEL_OCCLUDED)) {
+          const int64_t frame_ns = snap.last_tracked_ns - snap.prev_tracked_ns;
+          const int64_t ahead_ns = std::min<int64_t>(2 * frame_ns, 30'000'000);
+          if (t_palm <= snap.prev_tracked_ns) {
+            marker = v_from(snap.prev_position);
+          } else if (t_palm <= snap.last_tracked_ns + ahead_ns) {
+            double u = static_cast<double>(t_palm - snap.prev_tracked_ns) / static_cast<double>(frame_ns);
+            marker = (1.0 - u) * v_from(snap.prev_position) + u * marker;
+            matched = true;
+          }
+        }
         Vector3d offset = v_from(cfg.marker_to_wrist);
         in.position.valid = true;
         in.position.wrist_m = marker + (palm_valid ? palm_yup : Quaterniond::Identity()) * offset;
@@ -497,7 +518,8 @@ void Tracker::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) con
         int64_t age = now - snap.last_tracked_ns;
         in.position.tracked = truth || age <= g.lost_ns;
         in.position.stale = !truth && age > g.stale_ns;
-        in.position.timestamp_ns = snap.timestamp_ns;
+        // A position matched to the palm sample describes the palm sample's instant.
+        in.position.timestamp_ns = matched ? t_palm : snap.timestamp_ns;
         in.position.sequence = snap.samples;
       }
     }
@@ -606,6 +628,10 @@ void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {
     q_to(mount.normalized(), cfg.mount);
     slots_[slot].config.store(cfg);
   }
+  emit_calibration_done(hand);
+}
+
+void Tracker::emit_calibration_done(sh_hand hand) {
   sh_event e{};
   e.type = SH_EVENT_CALIBRATION_DONE;
   e.hand = hand;
@@ -613,6 +639,38 @@ void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {
   e.channel = SH_INVALID_ID;
   e.timestamp_ns = monotonic_ns();
   emit(e);
+}
+
+namespace {
+/// Heading of a Y-up orientation: the angle of its -Z axis about +Y, CCW seen from above,
+/// 0 when it points to -Z.
+double yup_heading(const Quaterniond& q) {
+  Vector3d f = q * Vector3d(0, 0, -1);
+  return std::atan2(-f.x(), -f.z());
+}
+}  // namespace
+
+void Tracker::align_heading_to_rigid_body(sh_hand hand) {
+  check_hand(hand);
+  if (!running()) throw Error(SH_ERROR_INVALID_STATE, "heading alignment needs a running tracker");
+  int pslot = position_binding_[hand].load();
+  ChannelSnapshot rb;
+  if (pslot < 0 || slots_[pslot].desc.kind != SH_CHANNEL_RIGID_BODY || !slots_[pslot].value.load(rb) ||
+      !(rb.flags & SH_CHANNEL_VALID) || (rb.flags & SH_CHANNEL_OCCLUDED)) {
+    throw Error(SH_ERROR_NOT_READY, "no tracked rigid body is bound to this hand's wrist");
+  }
+  int palm = imu_binding_[hand][SH_SEGMENT_PALM].load();
+  ChannelSnapshot ps;
+  ChannelConfig cfg;
+  if (palm < 0 || !slots_[palm].value.load(ps) || !(ps.flags & SH_CHANNEL_VALID) ||
+      !slots_[palm].config.load(cfg)) {
+    throw Error(SH_ERROR_NOT_READY, "the palm channel has no valid orientation yet");
+  }
+  // Both headings are rotations about the vertical (ENU up = Y-up +Y), counter-clockwise.
+  double rb_heading = yup_heading(q_from(rb.rb_q));
+  double palm_heading = yup_heading(yup_from_enu() * q_from(ps.q) * q_from(cfg.mount));
+  set_heading(rb_heading - palm_heading);
+  emit_calibration_done(hand);
 }
 
 void Tracker::reset_calibration(sh_hand hand) {

@@ -38,6 +38,8 @@ struct ChannelSnapshot {
   double position_truth[3] = {0, 0, 0};
   double rb_q[4] = {0, 0, 0, 1};     ///< rigid body orientation, tracking frame
   int64_t last_tracked_ns = 0;       ///< position channels: time the marker was last seen
+  double prev_position[3] = {0, 0, 0};  ///< the tracked sample before (for time matching)
+  int64_t prev_tracked_ns = 0;          ///< its time; 0 = none
   float bias[3] = {0, 0, 0};
   float bias_truth[3] = {0, 0, 0};
   float gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0}, mag[3] = {0, 0, 0};
@@ -76,6 +78,7 @@ class Tracker {
   bool running() const { return running_.load(std::memory_order_acquire); }
   void bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segment);
   void calibrate_flat_hand(sh_hand hand, bool set_heading);
+  void align_heading_to_rigid_body(sh_hand hand);
   void reset_calibration(sh_hand hand);
   void set_mounting(sh_channel_id channel, const Eigen::Quaterniond& segment_to_sensor);
   Eigen::Quaterniond mounting(sh_channel_id channel) const;
@@ -138,6 +141,7 @@ class Tracker {
   SourceHost* find_source(sh_source_id id) const;
   void build_input(sh_hand hand, skeleton::HandInput& in, bool truth) const;
   void update_flexion(sh_hand hand, int64_t t_ns);
+  void emit_calibration_done(sh_hand hand);
   void apply_pending_calibration(int slot);
   void unbind_slot_locked(int slot);
 

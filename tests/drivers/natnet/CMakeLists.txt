@@ -33,3 +33,10 @@ steadyhand_gtest(natnet_cli_test
   LABELS natnet TIMEOUT 120)
 add_dependencies(natnet_cli_test steadyhand_cli)
 target_compile_definitions(natnet_cli_test PRIVATE NATNET_TEST_CLI_PATH="$<TARGET_FILE:steadyhand_cli>")
+
+# Position in the hand: the optical wrist and the simulated IMUs in one tracker (wrist and
+# fingertips placed by the marker, time matching, occlusion and loss, heading alignment).
+steadyhand_gtest(natnet_hand_test
+  SOURCES natnet_hand_test.cpp
+  LIBS steadyhand_static steadyhand_natnet_glove_scene
+  LABELS natnet TIMEOUT 120)
