@@ -30,6 +30,11 @@ if(STEADYHAND_WITH_SERIAL)
 endif()
 
 add_subdirectory(native)
+# The paper's experiments (static test, cube task) on the public C API, shared by the tool,
+# the demo and the tests.
+if(EXISTS ${PROJECT_SOURCE_DIR}/native/experiments/CMakeLists.txt)
+  add_subdirectory(native/experiments)
+endif()
 if(STEADYHAND_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -41,3 +46,9 @@ endif()
 if(STEADYHAND_BUILD_DEMO AND EXISTS ${PROJECT_SOURCE_DIR}/demo/CMakeLists.txt)
   add_subdirectory(demo)
 endif()
+# Engine bindings: each folder decides what it can build here (and says so when it cannot).
+foreach(part unity_plugin godot_plugin)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()

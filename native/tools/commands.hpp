@@ -23,4 +23,11 @@ int cmd_emulate_yost(int argc, char** argv);
 int cmd_decode(int argc, char** argv);
 int cmd_emulate_natnet(int argc, char** argv);
 
+// Issue 5 (recording): defined in tools/record/ (compiled with SH_CLI_WITH_RECORD).
+int cmd_record(int argc, char** argv);
+int cmd_export(int argc, char** argv);
+// Issue 5/6 (experiments): defined in tools/experiments/ (SH_CLI_WITH_EXPERIMENTS).
+int cmd_static_test(int argc, char** argv);
+int cmd_cube_stats(int argc, char** argv);
+
 }  // namespace steadyhand::cli

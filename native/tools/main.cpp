@@ -20,6 +20,14 @@ const Command kCommands[] = {
 #ifdef SH_CLI_WITH_NATNET
     {"decode", "decode natnet FILE --version X.Y   a captured NatNet datagram as JSON", &cmd_decode},
 #endif
+#ifdef SH_CLI_WITH_RECORD
+    {"record", "record URI... -o FILE [--duration S]   capture every raw sample", &cmd_record},
+    {"export", "export FILE --csv DIR   a recording as plain CSV files", &cmd_export},
+#endif
+#ifdef SH_CLI_WITH_EXPERIMENTS
+    {"static-test", "static-test [URI...|--replay FILE] --minutes M   the paper's static test", &cmd_static_test},
+    {"cube-stats", "cube-stats RESULTS.csv...   the paper's Table 1 from cube-task results", &cmd_cube_stats},
+#endif
 #if defined(SH_CLI_WITH_YOST) || defined(SH_CLI_WITH_NATNET)
     {"emulate", "emulate yost|natnet ...  device emulators for testing without hardware", &cmd_emulate},
 #endif
