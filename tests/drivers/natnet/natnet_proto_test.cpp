@@ -15,6 +15,9 @@
 #include "drivers/natnet/natnet_golden.hpp"
 
 // ---- allocation tracking: the largest single allocation while armed ----
+// The replacement operator new/delete below pair malloc with free; GCC's optimiser (-O2)
+// cannot see that and reports a mismatch through inlined library code.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 std::atomic<bool> g_track{false};
 std::atomic<size_t> g_max_alloc{0};
