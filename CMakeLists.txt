@@ -32,7 +32,7 @@ endif()
 add_subdirectory(native)
 # The paper's experiments (static test, cube task) on the public C API, shared by the tool,
 # the demo and the tests.
-if(EXISTS ${PROJECT_SOURCE_DIR}/native/experiments/CMakeLists.txt)
+if(NOT STEADYHAND_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/native/experiments/CMakeLists.txt)
   add_subdirectory(native/experiments)
 endif()
 if(STEADYHAND_BUILD_TESTS)
@@ -48,7 +48,7 @@ if(STEADYHAND_BUILD_DEMO AND EXISTS ${PROJECT_SOURCE_DIR}/demo/CMakeLists.txt)
 endif()
 # Engine bindings: each folder decides what it can build here (and says so when it cannot).
 foreach(part unity_plugin godot_plugin)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
+  if(NOT STEADYHAND_FUZZ AND EXISTS ${PROJECT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
 endforeach()

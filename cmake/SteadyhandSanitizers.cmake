@@ -5,3 +5,12 @@ if(STEADYHAND_SANITIZE)
   add_link_options(-fsanitize=${_sh_san})
   message(STATUS "steadyhand: sanitizers ${_sh_san}")
 endif()
+
+# Fuzz builds (clang): coverage instrumentation for libFuzzer on everything we compile.
+option(STEADYHAND_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(STEADYHAND_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "STEADYHAND_FUZZ needs clang (preset 'fuzz' uses clang-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()

@@ -20,10 +20,16 @@ function(steadyhand_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
 endfunction()
 
+if(STEADYHAND_FUZZ)
+  # The fuzz build (clang + libFuzzer) runs only the fuzz targets.
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 add_subdirectory(unit)
 add_subdirectory(api)
 add_subdirectory(integration)
-foreach(part drivers/yost drivers/natnet record bindings fuzz)
+foreach(part drivers/yost drivers/natnet record bindings fuzz accuracy demo experiments stress)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
