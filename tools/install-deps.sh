@@ -12,4 +12,6 @@ apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   ca-certificates g++ cmake ninja-build pkg-config make \
   libgtest-dev googletest libbenchmark-dev \
   libeigen3-dev nlohmann-json3-dev libserialport-dev \
-  socat iproute2 util-linux procps
+  socat iproute2 util-linux procps \
+  clang-14 libclang-rt-14-dev \
+  mono-mcs mono-runtime python3

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite from a fresh Debian 12 machine (as root): installs the dependencies,
-# builds, and runs the native tests three times — warnings as errors, ASan+UBSan, TSan.
+# builds, and runs the native tests three times — warnings as errors, ASan+UBSan, TSan —
+# then the libFuzzer targets for a bounded time (clang, ASan+UBSan).
 # Ends with one line "total: N passed, N failed"; exits non-zero if anything failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -8,7 +9,7 @@ if [ "${STEADYHAND_SKIP_INSTALL:-0}" != "1" ]; then
   tools/install-deps.sh || exit 1
 fi
 jobs=$(nproc 2>/dev/null || echo 2)
-presets=${STEADYHAND_PRESETS:-"dev asan tsan"}
+presets=${STEADYHAND_PRESETS:-"dev asan tsan fuzz"}
 passed=0
 failed=0
 broken=0
