@@ -3,7 +3,7 @@
 add_executable(bench_core core/bench_core.cpp)
 target_link_libraries(bench_core PRIVATE steadyhand_static)
 target_include_directories(bench_core PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-foreach(part yost natnet)
+foreach(part yost natnet accuracy)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()

@@ -42,6 +42,7 @@ int main(void) {
   failures += check("sh_event", (unsigned)sizeof(sh_event), SH_STRUCT_EVENT);
   failures += check("sh_filter_params", (unsigned)sizeof(sh_filter_params), SH_STRUCT_FILTER_PARAMS);
   failures += check("sh_filter_state", (unsigned)sizeof(sh_filter_state), SH_STRUCT_FILTER_STATE);
+  failures += check("sh_recording_status", (unsigned)sizeof(sh_recording_status), SH_STRUCT_RECORDING_STATUS);
   if (sh_get_api_version() != SH_API_VERSION) {
     printf("FAIL api version: library %u, header %u\n", sh_get_api_version(), (unsigned)SH_API_VERSION);
     ++failures;

@@ -11,7 +11,7 @@ TEST(StandaloneFilter, DefaultsCreateUpdateRead) {
   sh_filter_params p;
   ASSERT_EQ(sh_filter_params_init(&p), SH_OK);
   EXPECT_EQ(p.struct_size, sizeof(sh_filter_params));
-  EXPECT_EQ(p.mode, SH_FILTER_MODE_PAPER);
+  EXPECT_EQ(p.mode, SH_FILTER_MODE_IMPROVED);  // the default: it measures best (bench/RESULTS.md)
   EXPECT_EQ(p.earth_frame, SH_CONVENTION_ENU);
   EXPECT_FLOAT_EQ(p.bias_window_s, 0.25f);
   sh_filter* f = nullptr;

@@ -88,6 +88,16 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
     std::this_thread::sleep_for(std::chrono::milliseconds(40));
     ASSERT_EQ(sh_tracker_remove_source(t, b), SH_OK);
   }
+  // Keep streaming until every reader has seen fresh values (a loaded machine may starve
+  // some reader threads for a while), at most 30 s.
+  wait_until(
+      [&] {
+        for (auto& f : fresh_per_reader) {
+          if (f.load() <= 50) return false;
+        }
+        return true;
+      },
+      std::chrono::seconds(30));
   done = true;
   for (auto& th : readers) th.join();
   std::printf("reads %llu, fresh palm values %llu, inconsistent %llu\n",

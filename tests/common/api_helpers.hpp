@@ -34,13 +34,14 @@ inline int thread_count() {
   return n;
 }
 
-/// A tracker made with the default descriptor (and an optional convention / mode).
+/// A tracker made with the default descriptor (and an optional convention / mode; the
+/// library's default mode unless one is named).
 inline sh_tracker* make_tracker(sh_convention c = SH_CONVENTION_RIGHT_HANDED_Y_UP,
-                                sh_filter_mode mode = SH_FILTER_MODE_PAPER) {
+                                sh_filter_mode mode = SH_FILTER_MODE_MAX_ENUM) {
   sh_tracker_desc d;
   EXPECT_EQ(sh_tracker_desc_init(&d), SH_OK);
   d.convention = c;
-  d.filter_mode = mode;
+  if (mode != SH_FILTER_MODE_MAX_ENUM) d.filter_mode = mode;
   sh_tracker* t = nullptr;
   EXPECT_EQ(sh_tracker_create(&d, &t), SH_OK) << sh_get_last_error_message();
   return t;

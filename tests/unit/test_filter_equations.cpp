@@ -137,7 +137,9 @@ TEST(Eq2Bias, ConstantBiasIsRecoveredWithin5PercentUnderDefaultNoise) {
   // A still sensor with a constant bias and the simulator's default gyro noise.
   std::normal_distribution<double> n;
   for (double bias_dps : {0.5, 1.0, 2.0}) {
-    OrientationFilter f;
+    sh_filter_params p = OrientationFilter::default_params();
+    p.mode = SH_FILTER_MODE_PAPER;  // the paper's Eq. 2 estimator
+    OrientationFilter f(p);
     Vector3d bias = Vector3d(1, -2, 0.5).normalized() * bias_dps * M_PI / 180.0;
     Vector3d a(0.5, 0.2, 9.79);
     a = a.normalized() * 9.81;
@@ -155,6 +157,7 @@ TEST(Eq2Bias, ConstantBiasIsRecoveredWithin5PercentUnderDefaultNoise) {
 
 TEST(Eq2Bias, PaperWindowMeanUsesOnlyTheLastWindow) {
   sh_filter_params p = OrientationFilter::default_params();
+  p.mode = SH_FILTER_MODE_PAPER;
   p.bias_average = SH_BIAS_AVERAGE_WINDOW;
   OrientationFilter f(p);
   Vector3d a(0, 0, 9.81), m(0, 20, -40);
@@ -166,7 +169,9 @@ TEST(Eq2Bias, PaperWindowMeanUsesOnlyTheLastWindow) {
 }
 
 TEST(Eq2Bias, MotionEndsTheStillRunAndKeepsTheLastEstimate) {
-  OrientationFilter f;
+  sh_filter_params p = OrientationFilter::default_params();
+  p.mode = SH_FILTER_MODE_PAPER;
+  OrientationFilter f(p);
   Vector3d a(0, 0, 9.81), m(0, 20, -40);
   Vector3d b(0.01, 0.0, 0.0);
   for (int i = 0; i < 100; ++i) f.update(b, a, &m, 0.01);

@@ -236,8 +236,8 @@ typedef enum sh_filter_mode {
   SH_FILTER_MODE_OFF = 0,
   /** The seed paper's algorithm, Eqs. 2-16 as written. */
   SH_FILTER_MODE_PAPER = 1,
-  /** steadyhand's refinement (gated bias, proportional tilt correction, heading-only
-   *  magnetic correction); see docs/filter.md. */
+  /** steadyhand's refinement, the default (rate-independent gains, heading-only magnetic
+   *  correction, disturbance rejection, bias during motion); see docs/filter.md. */
   SH_FILTER_MODE_IMPROVED = 2,
   SH_FILTER_MODE_MAX_ENUM = 0x7FFFFFFF
 } sh_filter_mode;
@@ -330,7 +330,7 @@ typedef struct sh_tracker_desc {
 
 /**
  * Fills a descriptor with defaults: struct_size, SH_API_VERSION, SH_CONVENTION_RIGHT_HANDED_Y_UP,
- * SH_FILTER_MODE_PAPER, SH_LOG_WARNING, no callback.
+ * SH_FILTER_MODE_IMPROVED (the best-measured mode, bench/RESULTS.md), SH_LOG_WARNING, no callback.
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc);
@@ -579,6 +579,9 @@ typedef enum sh_event_type {
   SH_EVENT_SOURCE_ERROR = 6,        /**< result holds the error; see the source's last_error */
   SH_EVENT_CALIBRATION_DONE = 7,
   SH_EVENT_CHANNEL_ADDED = 8,
+  /** The recording stopped on a write error (disk full, I/O error); result holds the code
+   *  and sh_tracker_get_recording_status() the message. @since 0.1 */
+  SH_EVENT_RECORDING_ERROR = 9,
   SH_EVENT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_event_type;
 
@@ -748,9 +751,28 @@ typedef struct sh_filter_params {
   float alpha_accel_scale_m_s2;     /**< | |a| - g | at which stillness reaches 0 */
   float gravity_m_s2;               /**< g for the stillness test */
   float init_timeout_s;             /**< initialise from the current sample if not still by then */
-  float improved_tilt_tau_s;        /**< IMPROVED: tilt correction time constant */
-  float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant */
-  float improved_bias_tau_s;        /**< IMPROVED: bias low-pass time constant when still */
+  float improved_tilt_tau_s;        /**< IMPROVED: tilt correction time constant, s (gain 1/tau
+                                         in 1/s; default 1.5) */
+  float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant, s (default 30) */
+  float improved_bias_tau_s;        /**< IMPROVED: bias low-pass time constant when still, s
+                                         (default 10) */
+  /* Appended in 0.1 (issue 9); all IMPROVED only, documented in docs/filter.md. */
+  float improved_acc_lowpass_tau_s; /**< earth-frame low-pass of the accelerometer before the tilt
+                                         correction, s (default 1.5) */
+  float improved_motion_bias_tau_s; /**< bias estimation in motion from the corrections, s; 0 = off
+                                         (default 600) */
+  float improved_acc_reject_m_s2;   /**< | |a| - g | above which a sample is left out of the tilt
+                                         correction, m/s^2 (default 50) */
+  float improved_acc_reject_max_s;  /**< rejection lasts at most this long, then samples count
+                                         again, s (default 1) */
+  float improved_mag_norm_tolerance; /**< |m| off the reference by more than this fraction = a
+                                         magnetic disturbance (default 0.1) */
+  float improved_mag_dip_tolerance_rad; /**< dip angle off the reference by more = a disturbance,
+                                         rad (default 0.1) */
+  float improved_mag_reject_max_s;  /**< after this long disturbed, a steady new field becomes the
+                                         reference, s (default 20) */
+  float improved_still_gain_boost;  /**< the tilt gain is multiplied by
+                                         1 + boost * stillness (default 1) */
 } sh_filter_params;
 
 typedef enum sh_filter_state_flags {
@@ -778,7 +800,7 @@ typedef struct sh_filter_state {
 } sh_filter_state;
 
 /**
- * Fills params with the defaults (documented in docs/filter.md; mode PAPER, earth frame ENU).
+ * Fills params with the defaults (documented in docs/filter.md; mode IMPROVED, earth frame ENU).
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params);
@@ -827,6 +849,98 @@ SH_API sh_result SH_CALL sh_filter_get_state(const sh_filter* filter, sh_filter_
 SH_API sh_result SH_CALL sh_filter_reset(sh_filter* filter);
 
 /* ---------------------------------------------------------------------------------------------
+ * Recording (format: docs/recording.md) and filter parameters for replay
+ * ------------------------------------------------------------------------------------------- */
+
+typedef enum sh_recording_state {
+  SH_RECORDING_IDLE = 0,   /**< no recording (never started, or stopped cleanly) */
+  SH_RECORDING_ACTIVE = 1, /**< writing */
+  /** Stopped by a write error (see error and last_error). Everything written before the fault
+   *  is in the file; call sh_tracker_stop_recording() to close it. */
+  SH_RECORDING_FAILED = 2,
+  SH_RECORDING_STATE_MAX_ENUM = 0x7FFFFFFF
+} sh_recording_state;
+
+/** The current or last recording. 568 bytes; layout pinned (docs/abi.md). */
+typedef struct sh_recording_status {
+  uint32_t struct_size;
+  sh_recording_state state;
+  sh_result error;          /**< SH_OK, or the fault that stopped a FAILED recording */
+  uint32_t reserved;        /**< zero */
+  uint64_t records;         /**< records written to the file (header records included) */
+  uint64_t samples;         /**< raw samples accepted (IMU samples + optical frames) */
+  uint64_t dropped_samples; /**< samples lost because the writer fell behind (0 in normal use) */
+  uint64_t bytes_written;   /**< file size so far */
+  int64_t started_ns;       /**< tracker clock (sh_get_time_ns) at the start */
+  char path[256];           /**< the file, NUL-terminated (truncated to fit) */
+  char last_error[256];     /**< "" unless state is FAILED */
+} sh_recording_status;
+
+/**
+ * Starts recording every raw sample of every source (as received, with its time stamps), the
+ * sources, channels, bindings, calibration, filter parameters and `metadata` to a new file
+ * at `path` (created or truncated; the library never picks a path). Sources and channels added
+ * later, and calibration and binding changes, are recorded when they happen. Samples are
+ * queued and written by a recorder thread: driver threads never wait for the disk. Data reach
+ * the OS within 50 ms and the disk (fdatasync) within 1 s; after a crash, a kill or a power
+ * loss every complete record in the file is readable. Replay with the "replay:" source.
+ * @param path  the file, e.g. "session.shrec".
+ * @param metadata_json  NULL, or a JSON object stored verbatim in the file header, e.g.
+ *        {"subject":"S01","notes":"static test"}. Read during the call only.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL path, metadata not a JSON
+ *         object), SH_ERROR_INVALID_STATE (already recording; stop first), SH_ERROR_IO (the
+ *         file cannot be created or written: the message names the path and the OS error).
+ *         A write failure later stops the recording: state SH_RECORDING_FAILED, event
+ *         SH_EVENT_RECORDING_ERROR with result SH_ERROR_IO; the tracker keeps running.
+ * @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_start_recording(sh_tracker* tracker, const char* path,
+                                                    const char* metadata_json);
+
+/**
+ * Stops the recording: writes an end record, writes everything queued, fsyncs and closes
+ * the file. Also closes a FAILED recording. No recording is not an error (SH_OK).
+ * sh_tracker_destroy() stops a running recording the same way.
+ * @errors SH_ERROR_INVALID_HANDLE. @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_stop_recording(sh_tracker* tracker);
+
+/**
+ * The current recording's status (or the last one's after a stop).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE.
+ * @thread_safety any thread (locks the recorder briefly). @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_recording_status(const sh_tracker* tracker,
+                                                         sh_recording_status* out_status);
+
+/**
+ * Samples of one source accepted by the current (or last) recording.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_NOT_FOUND.
+ * @thread_safety any thread. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* tracker,
+                                                         sh_source_id source,
+                                                         uint64_t* out_samples);
+
+/**
+ * Sets the filter parameters of every IMU channel's filter (mode included; the uncorrected
+ * SH_FILTER_MODE_OFF companion stays OFF): existing channels keep their state (like
+ * sh_filter_set_params), channels added later start with them. Replay sources use the
+ * recording's own parameters unless opened with "filter=tracker" (docs/uris.md), which makes
+ * this the way to re-filter a session with other parameters.
+ * Default: sh_filter_params_init() with sh_tracker_desc::filter_mode.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL, a parameter out of range:
+ *         the message names it), SH_ERROR_STRUCT_SIZE, SH_ERROR_INVALID_STATE (running: stop
+ *         first). @thread_safety configuration. @since 0.1
+ */
+SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker,
+                                                      const sh_filter_params* params);
+/** Reads the tracker's filter parameters. @errors SH_ERROR_INVALID_HANDLE,
+ *  SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE. @thread_safety any thread. @since 0.1 */
+SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker,
+                                                      sh_filter_params* out_params);
+
+/* ---------------------------------------------------------------------------------------------
  * ABI self-description (for bindings' layout checks)
  * ------------------------------------------------------------------------------------------- */
 
@@ -840,7 +954,8 @@ typedef enum sh_struct_type {
   SH_STRUCT_EVENT = 6,
   SH_STRUCT_FILTER_PARAMS = 7,
   SH_STRUCT_FILTER_STATE = 8,
-  SH_STRUCT_TYPE_COUNT = 9,
+  SH_STRUCT_RECORDING_STATUS = 9,
+  SH_STRUCT_TYPE_COUNT = 10,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

@@ -17,7 +17,7 @@ SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc) {
     desc->struct_size = sizeof(sh_tracker_desc);
     desc->api_version = SH_API_VERSION;
     desc->convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
-    desc->filter_mode = SH_FILTER_MODE_PAPER;
+    desc->filter_mode = SH_FILTER_MODE_IMPROVED;
     desc->log_level = SH_LOG_WARNING;
     return SH_OK;
   });
@@ -338,6 +338,70 @@ SH_API sh_result SH_CALL sh_tracker_set_flex_thresholds(sh_tracker* tracker, flo
 SH_API sh_result SH_CALL sh_tracker_set_timeouts(sh_tracker* tracker, double stale_s, double lost_s) {
   return guard([&] {
     tracker_of(tracker).set_timeouts(stale_s, lost_s);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_start_recording(sh_tracker* tracker, const char* path,
+                                                    const char* metadata_json) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    require(path, "path");
+    if (!*path) throw Error(SH_ERROR_INVALID_ARGUMENT, "path is empty");
+    t.start_recording(path, metadata_json ? metadata_json : "");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_stop_recording(sh_tracker* tracker) {
+  return guard([&] {
+    tracker_of(tracker).stop_recording();
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_recording_status(const sh_tracker* tracker,
+                                                         sh_recording_status* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_status");
+    if (out->struct_size < sizeof(sh_recording_status)) {
+      throw Error(SH_ERROR_STRUCT_SIZE, "out_status->struct_size is " + std::to_string(out->struct_size) +
+                                            ", expected " + std::to_string(sizeof(sh_recording_status)));
+    }
+    sh_recording_status st{};
+    st.struct_size = sizeof(st);
+    t.recording_status(st);
+    write_versioned(out, st, "out_status");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* tracker, sh_source_id source,
+                                                         uint64_t* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_samples");
+    *out = t.recorded_samples(source);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker, const sh_filter_params* params) {
+  return guard([&] {
+    auto& t = tracker_of(tracker);
+    sh_filter_params p = read_versioned(params, "params");
+    p.struct_size = sizeof(sh_filter_params);
+    t.set_filter_params(p);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker, sh_filter_params* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_params");
+    write_versioned(out, t.filter_params(), "out_params");
     return SH_OK;
   });
 }

@@ -109,6 +109,7 @@ void Tracker::load_calibration(const std::string& path) {
     }
   }
   for (int slot : touched) apply_pending_calibration(slot);
+  if (recorder_.active()) record_calibration();
 }
 
 void Tracker::apply_pending_calibration(int slot) {

@@ -20,6 +20,7 @@ namespace steadyhand {
 /// One IMU sample in a right-handed sensor frame, in ABI units (DESIGN.md §4).
 struct ImuSample {
   int64_t time_ns = 0;                 ///< sample time on the source's clock
+  int64_t device_time_ns = 0;          ///< the device's own time stamp, if it has one (else 0)
   Eigen::Vector3f gyro_rad_s = Eigen::Vector3f::Zero();
   Eigen::Vector3f accel_m_s2 = Eigen::Vector3f::Zero();  ///< specific force (+g up at rest)
   Eigen::Vector3f mag_uT = Eigen::Vector3f::Zero();
@@ -35,6 +36,7 @@ struct ImuSample {
 /// (right-handed, Y up, metres, as Motive streams).
 struct PositionSample {
   int64_t time_ns = 0;
+  int64_t device_time_ns = 0;  ///< the server's own frame time stamp, if known (else 0)
   bool tracked = true;  ///< false: occluded in this frame (the value is not used)
   Eigen::Vector3f position_m = Eigen::Vector3f::Zero();
   bool has_orientation = false;
@@ -52,6 +54,12 @@ struct ChannelDesc {
   /// Position channels: the wrist joint relative to the marker, in the wrist (palm) segment
   /// frame, metres. The core applies it with the hand's current orientation.
   Eigen::Vector3f marker_to_wrist_m = Eigen::Vector3f::Zero();
+  /// Replay: the recorded filter parameters of this IMU channel (else the tracker's).
+  bool has_filter_params = false;
+  sh_filter_params filter_params{};
+  /// Replay: the recorded mounting (segment -> sensor, x y z w), applied at registration.
+  bool has_mounting = false;
+  double mounting_xyzw[4] = {0, 0, 0, 1};
 };
 
 /// Counters a driver increments; the core copies them into sh_source_status.
@@ -92,6 +100,13 @@ class SourceContext {
   /// Sources with their own time (faster-than-real-time simulation, replay) publish their
   /// current time here; staleness of their channels is judged on it.
   virtual void set_source_time(int64_t now_ns) = 0;
+  /// Replay: applies recorded calibration changes (mounting of one of this source's
+  /// channels, x y z w; the tracker's heading alignment).
+  virtual void set_channel_mounting(int channel, const double segment_to_sensor_xyzw[4]) {
+    (void)channel;
+    (void)segment_to_sensor_xyzw;
+  }
+  virtual void set_heading_alignment(double yaw_rad) { (void)yaw_rad; }
 };
 
 class Driver {

@@ -103,12 +103,14 @@ void SourceHost::count_sample(int64_t t_ns) {
 
 void SourceHost::push_imu(int channel, const ImuSample& sample) {
   int slot = slot_of(channel);
+  tracker_.record_imu(index_, slot, sample);  // raw, as received (no-op unless recording)
   tracker_.publish_imu(slot, sample, counters_);
   count_sample(sample.time_ns);
 }
 
 void SourceHost::push_position(int channel, const PositionSample& sample) {
   int slot = slot_of(channel);
+  tracker_.record_position(index_, slot, sample);
   tracker_.publish_position(slot, sample);
   count_sample(sample.time_ns);
 }
@@ -142,10 +144,25 @@ void SourceHost::set_state(sh_source_state state, std::string_view error) {
 }
 
 void SourceHost::set_identity(std::string_view device, std::string_view firmware) {
-  std::lock_guard<std::mutex> lock(status_mu_);
-  device_ = std::string(device);
-  firmware_ = std::string(firmware);
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    device_ = std::string(device);
+    firmware_ = std::string(firmware);
+  }
+  tracker_.record_source(*this);
 }
+
+void SourceHost::identity(std::string& device, std::string& firmware) const {
+  std::lock_guard<std::mutex> lock(status_mu_);
+  device = device_;
+  firmware = firmware_;
+}
+
+void SourceHost::set_channel_mounting(int channel, const double q_xyzw[4]) {
+  tracker_.apply_recorded_mounting(slot_of(channel), q_xyzw);
+}
+
+void SourceHost::set_heading_alignment(double yaw_rad) { tracker_.apply_recorded_heading(yaw_rad); }
 
 void SourceHost::set_error(std::string_view message, bool count) {
   {

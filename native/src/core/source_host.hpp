@@ -46,6 +46,11 @@ class SourceHost final : public SourceContext {
   bool stop_requested() const override { return stop_.load(std::memory_order_acquire); }
   bool wait_for_stop(std::chrono::nanoseconds d) override;
   void set_source_time(int64_t now_ns) override;
+  void set_channel_mounting(int channel, const double segment_to_sensor_xyzw[4]) override;
+  void set_heading_alignment(double yaw_rad) override;
+
+  bool has_own_clock() const { return driver_->has_own_clock(); }
+  void identity(std::string& device, std::string& firmware) const;
 
  private:
   void thread_main();

@@ -69,7 +69,7 @@ sh_pose to_pose(const skeleton::JointPose& j, sh_convention convention) {
 
 Tracker::Tracker(const sh_tracker_desc& desc)
     : convention_(desc.convention),
-      mode_(desc.filter_mode),
+      filter_params_(OrientationFilter::default_params()),
       logger_(desc.log_callback, desc.log_user, desc.log_level) {
   for (auto& hand : imu_binding_) {
     for (auto& b : hand) b.store(-1);
@@ -83,15 +83,22 @@ Tracker::Tracker(const sh_tracker_desc& desc)
     hand_config_[h].store(c);
   }
   global_.store(GlobalConfig{});
+  filter_params_.mode = desc.filter_mode;
 }
 
 Tracker::~Tracker() {
+  std::vector<SourceHost*> hosts;
+  {
+    std::lock_guard<std::mutex> lock(registry_mu_);
+    for (auto& s : sources_) hosts.push_back(s.get());
+  }
+  for (SourceHost* h : hosts) h->stop();  // every sample pushed is queued ...
+  stop_recording();                       // ... before the recording is closed
   std::vector<std::unique_ptr<SourceHost>> sources;
   {
     std::lock_guard<std::mutex> lock(registry_mu_);
     sources.swap(sources_);
   }
-  for (auto& s : sources) s->stop();
 }
 
 // --- sources -------------------------------------------------------------------------------
@@ -124,6 +131,7 @@ sh_source_id Tracker::add_source(const std::string& uri_text) {
     id = next_source_id_++;
     sources_.push_back(std::make_unique<SourceHost>(*this, index, id, uri_text, std::move(driver)));
     host = sources_.back().get();
+    if (recorder_.active()) record_source(*host);
   }
   try {
     host->declare();
@@ -217,8 +225,7 @@ int Tracker::register_channel(int source_index, const ChannelDesc& desc) {
     v_to(desc.marker_to_wrist_m.cast<double>(), cfg.marker_to_wrist);
     s.config.store(cfg);
     if (desc.kind == SH_CHANNEL_IMU) {
-      sh_filter_params p = OrientationFilter::default_params();
-      p.mode = mode_;
+      sh_filter_params p = desc.has_filter_params ? desc.filter_params : filter_params_;
       s.filter = std::make_unique<OrientationFilter>(p);
       p.mode = SH_FILTER_MODE_OFF;
       s.filter_off = std::make_unique<OrientationFilter>(p);
@@ -229,10 +236,20 @@ int Tracker::register_channel(int source_index, const ChannelDesc& desc) {
     s.source_index.store(source_index);
     s.in_use.store(true, std::memory_order_release);
   }
+  if (desc.has_mounting) {
+    ChannelConfig cfg;
+    slots_[slot].config.load(cfg);
+    std::copy(desc.mounting_xyzw, desc.mounting_xyzw + 4, cfg.mount);
+    slots_[slot].config.store(cfg);
+  }
   if (desc.hand != SH_HAND_COUNT && desc.segment != SH_SEGMENT_NONE) {
     bind_channel(slots_[slot].id, desc.hand, desc.segment);
   }
   apply_pending_calibration(slot);
+  if (recorder_.active()) {
+    std::lock_guard<std::mutex> lock(registry_mu_);
+    record_channel_locked(slot);
+  }
   sh_event e{};
   e.type = SH_EVENT_CHANNEL_ADDED;
   e.hand = desc.hand;
@@ -254,6 +271,10 @@ void Tracker::set_channel_serial(int slot, const std::string& serial) {
     slots_[slot].desc.serial = serial;
   }
   apply_pending_calibration(slot);
+  if (recorder_.active()) {
+    std::lock_guard<std::mutex> lock(registry_mu_);
+    record_channel_locked(slot);
+  }
 }
 
 int Tracker::find_slot(sh_channel_id id) const {
@@ -284,6 +305,7 @@ void Tracker::bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segme
   ChannelSlot& s = slots_[slot];
   if (segment == SH_SEGMENT_NONE) {
     unbind_slot_locked(slot);
+    if (recorder_.active()) record_channel_locked(slot);
     return;
   }
   check_hand(hand);
@@ -298,10 +320,12 @@ void Tracker::bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segme
   if (old >= 0 && old != slot) {
     slots_[old].hand = SH_HAND_COUNT;
     slots_[old].segment = SH_SEGMENT_NONE;
+    if (recorder_.active()) record_channel_locked(old);
   }
   s.hand = hand;
   s.segment = segment;
   target.store(slot, std::memory_order_release);
+  if (recorder_.active()) record_channel_locked(slot);
 }
 
 std::vector<sh_channel_info> Tracker::channels() const {
@@ -388,6 +412,7 @@ void Tracker::publish_imu(int slot, const ImuSample& x, SourceCounters& counters
   snap.corr_a = static_cast<float>(rotation_angle(f.correction_gravity()));
   snap.corr_m = static_cast<float>(rotation_angle(f.correction_mag()));
   s.value.store(snap);
+  if (observer_) observer_(s.id, snap);
 
   // Flexion events for the hand this channel drives.
   sh_hand hand = SH_HAND_COUNT;
@@ -426,6 +451,7 @@ void Tracker::publish_position(int slot, const PositionSample& x) {
     v_to(x.position_truth_m.cast<double>(), snap.position_truth);
   }
   s.value.store(snap);
+  if (observer_) observer_(s.id, snap);
 }
 
 void Tracker::update_flexion(sh_hand hand, int64_t t_ns) {
@@ -605,6 +631,7 @@ void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {
   if (palm < 0 || !sensor_q(palm, q_palm)) {
     throw Error(SH_ERROR_NOT_READY, "the palm channel has no valid orientation yet");
   }
+  std::unique_lock<std::mutex> glock(global_mu_);
   GlobalConfig g;
   global_.load(g);
   if (set_heading) {
@@ -615,6 +642,7 @@ void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {
     g.heading_rad = -yaw;
     global_.store(g);
   }
+  glock.unlock();
   const Quaterniond align = yup_from_enu() * heading_rotation(g.heading_rad);
   for (int seg = 0; seg < SH_SEGMENT_COUNT; ++seg) {
     int slot = imu_binding_[hand][seg].load();
@@ -629,6 +657,7 @@ void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {
     slots_[slot].config.store(cfg);
   }
   emit_calibration_done(hand);
+  if (recorder_.active()) record_calibration_locked();
 }
 
 void Tracker::emit_calibration_done(sh_hand hand) {
@@ -684,10 +713,14 @@ void Tracker::reset_calibration(sh_hand hand) {
     q_to(Quaterniond::Identity(), cfg.mount);
     slots_[slot].config.store(cfg);
   }
-  GlobalConfig g;
-  global_.load(g);
-  g.heading_rad = 0;
-  global_.store(g);
+  {
+    std::lock_guard<std::mutex> glock(global_mu_);
+    GlobalConfig g;
+    global_.load(g);
+    g.heading_rad = 0;
+    global_.store(g);
+  }
+  if (recorder_.active()) record_calibration_locked();
 }
 
 void Tracker::set_mounting(sh_channel_id channel, const Quaterniond& q) {
@@ -701,6 +734,7 @@ void Tracker::set_mounting(sh_channel_id channel, const Quaterniond& q) {
   slots_[slot].config.load(cfg);
   q_to(q.normalized(), cfg.mount);
   slots_[slot].config.store(cfg);
+  if (recorder_.active()) record_calibration_locked();
 }
 
 Quaterniond Tracker::mounting(sh_channel_id channel) const {
@@ -714,10 +748,14 @@ Quaterniond Tracker::mounting(sh_channel_id channel) const {
 
 void Tracker::set_heading(double yaw_rad) {
   if (!std::isfinite(yaw_rad)) throw Error(SH_ERROR_INVALID_ARGUMENT, "heading must be finite");
-  GlobalConfig g;
-  global_.load(g);
-  g.heading_rad = std::remainder(yaw_rad, 2.0 * M_PI);
-  global_.store(g);
+  {
+    std::lock_guard<std::mutex> glock(global_mu_);
+    GlobalConfig g;
+    global_.load(g);
+    g.heading_rad = std::remainder(yaw_rad, 2.0 * M_PI);
+    global_.store(g);
+  }
+  if (recorder_.active()) record_calibration();
 }
 
 double Tracker::heading() const {
@@ -769,6 +807,7 @@ void Tracker::set_timeouts(double stale_s, double lost_s) {
       lost_s > 3600.0) {
     throw Error(SH_ERROR_INVALID_ARGUMENT, "timeouts need 0 < stale_s <= lost_s <= 3600");
   }
+  std::lock_guard<std::mutex> glock(global_mu_);
   GlobalConfig g;
   global_.load(g);
   g.stale_ns = seconds_to_ns(stale_s);

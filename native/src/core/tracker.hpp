@@ -4,6 +4,7 @@
 
 #include <array>
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -17,6 +18,7 @@
 #include "core/log.hpp"
 #include "core/seqlock.hpp"
 #include "filter/orientation_filter.hpp"
+#include "record/recorder.hpp"
 #include "skeleton/flexion.hpp"
 #include "skeleton/hand_model.hpp"
 #include "steadyhand/steadyhand.h"
@@ -91,6 +93,15 @@ class Tracker {
   void set_anchor(sh_hand hand, const Eigen::Vector3d& position_in_convention);
   void set_flex_thresholds(double begin_rad, double end_rad);
   void set_timeouts(double stale_s, double lost_s);
+  /// Filter parameters of every IMU channel without recorded ones (stopped tracker only).
+  void set_filter_params(const sh_filter_params& params);
+  sh_filter_params filter_params() const;
+
+  // --- recording (record/tracker_record.cpp; docs/recording.md) ---
+  void start_recording(const std::string& path, const std::string& metadata_json);
+  void stop_recording();
+  void recording_status(sh_recording_status& out) const { recorder_.status(out); }
+  uint64_t recorded_samples(sh_source_id source) const;
 
   // --- reads (any thread) ---
   /// Wait-free. Returns false if a seqlock read gave up (never in practice).
@@ -113,6 +124,18 @@ class Tracker {
 
   /// Test hook: make every IMU filter of this tracker one of the broken variants.
   void set_filter_fault(FilterFault fault) { fault_.store(static_cast<int>(fault)); }
+  /// Test hook: called on the driver thread after every published IMU or position sample,
+  /// with the channel id and the snapshot just published. Set it while stopped.
+  using SampleObserver = std::function<void(sh_channel_id, const ChannelSnapshot&)>;
+  void set_sample_observer(SampleObserver fn) { observer_ = std::move(fn); }
+
+  // --- recording hooks (driver threads and configuration calls) ---
+  void record_imu(int source_index, int slot, const ImuSample& sample);
+  void record_position(int source_index, int slot, const PositionSample& sample);
+  void record_source(const SourceHost& host);  ///< no lock needed
+  /// Replay: a recorded mounting / heading change, applied from the replay thread.
+  void apply_recorded_mounting(int slot, const double q_xyzw[4]);
+  void apply_recorded_heading(double yaw_rad);
 
  private:
   struct ChannelSlot {
@@ -144,9 +167,17 @@ class Tracker {
   void emit_calibration_done(sh_hand hand);
   void apply_pending_calibration(int slot);
   void unbind_slot_locked(int slot);
+  // Recording (record/tracker_record.cpp).
+  std::string session_json() const;
+  std::string channel_json_locked(int slot) const;
+  std::string source_json_locked(const SourceHost& host) const;
+  std::string calibration_json_locked() const;
+  void record_channel_locked(int slot);  ///< registry_mu_ held
+  void record_calibration();             ///< takes registry_mu_
+  void record_calibration_locked();      ///< registry_mu_ held
 
   const sh_convention convention_;
-  const sh_filter_mode mode_;
+  sh_filter_params filter_params_;  // configuration; read under registry_mu_
   Logger logger_;
   EventQueue events_;
   std::atomic<bool> running_{false};
@@ -170,6 +201,10 @@ class Tracker {
   std::array<skeleton::FlexDetector, SH_HAND_COUNT> flex_;
   std::atomic<double> flex_begin_rad_{1.0}, flex_end_rad_{0.7};
   std::array<std::atomic<bool>, SH_HAND_COUNT> flexed_{};
+
+  std::mutex global_mu_;  // serialises writers of global_ (configuration and replay threads)
+  SampleObserver observer_;
+  record::Recorder recorder_;
 };
 
 }  // namespace steadyhand

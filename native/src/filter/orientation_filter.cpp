@@ -38,7 +38,7 @@ bool finite_pos(float v) { return std::isfinite(v) && v > 0.0f; }
 sh_filter_params OrientationFilter::default_params() {
   sh_filter_params p{};
   p.struct_size = sizeof(sh_filter_params);
-  p.mode = SH_FILTER_MODE_PAPER;
+  p.mode = SH_FILTER_MODE_IMPROVED;
   p.earth_frame = SH_CONVENTION_ENU;
   p.bias_average = SH_BIAS_AVERAGE_RUN;
   p.bias_window_s = 0.25f;
@@ -50,9 +50,17 @@ sh_filter_params OrientationFilter::default_params() {
   p.alpha_accel_scale_m_s2 = 2.0f;
   p.gravity_m_s2 = 9.81f;
   p.init_timeout_s = 1.0f;
-  p.improved_tilt_tau_s = 0.5f;
-  p.improved_heading_tau_s = 2.0f;
+  p.improved_tilt_tau_s = 1.5f;
+  p.improved_heading_tau_s = 30.0f;
   p.improved_bias_tau_s = 10.0f;
+  p.improved_acc_lowpass_tau_s = 1.5f;
+  p.improved_motion_bias_tau_s = 600.0f;
+  p.improved_acc_reject_m_s2 = 50.0f;
+  p.improved_acc_reject_max_s = 1.0f;
+  p.improved_mag_norm_tolerance = 0.1f;
+  p.improved_mag_dip_tolerance_rad = 0.1f;
+  p.improved_mag_reject_max_s = 20.0f;
+  p.improved_still_gain_boost = 1.0f;
   return p;
 }
 
@@ -77,6 +85,21 @@ void OrientationFilter::validate(const sh_filter_params& p) {
   check(finite_pos(p.improved_tilt_tau_s), "improved_tilt_tau_s", "> 0");
   check(finite_pos(p.improved_heading_tau_s), "improved_heading_tau_s", "> 0");
   check(finite_pos(p.improved_bias_tau_s), "improved_bias_tau_s", "> 0");
+  check(finite_pos(p.improved_acc_lowpass_tau_s), "improved_acc_lowpass_tau_s", "> 0");
+  check(std::isfinite(p.improved_motion_bias_tau_s) && p.improved_motion_bias_tau_s >= 0.0f,
+        "improved_motion_bias_tau_s", ">= 0 (0 = off)");
+  check(finite_pos(p.improved_acc_reject_m_s2), "improved_acc_reject_m_s2", "> 0");
+  check(std::isfinite(p.improved_acc_reject_max_s) && p.improved_acc_reject_max_s >= 0.0f,
+        "improved_acc_reject_max_s", ">= 0");
+  check(finite_pos(p.improved_mag_norm_tolerance) && p.improved_mag_norm_tolerance < 1.0f,
+        "improved_mag_norm_tolerance", "in (0, 1)");
+  check(finite_pos(p.improved_mag_dip_tolerance_rad) && p.improved_mag_dip_tolerance_rad <= 3.2f,
+        "improved_mag_dip_tolerance_rad", "in (0, pi]");
+  check(std::isfinite(p.improved_mag_reject_max_s) && p.improved_mag_reject_max_s >= 0.0f,
+        "improved_mag_reject_max_s", ">= 0");
+  check(std::isfinite(p.improved_still_gain_boost) && p.improved_still_gain_boost >= 0.0f &&
+            p.improved_still_gain_boost <= 100.0f,
+        "improved_still_gain_boost", "in [0, 100]");
 }
 
 OrientationFilter::OrientationFilter(const sh_filter_params& params) {
@@ -87,6 +110,7 @@ OrientationFilter::OrientationFilter(const sh_filter_params& params) {
 
 void OrientationFilter::set_params(const sh_filter_params& params) {
   validate(params);
+  if (params.mode != params_.mode) improved_ready_ = false;  // IMPROVED restarts its low-pass
   params_ = params;
   params_.struct_size = sizeof(sh_filter_params);
 }
@@ -200,8 +224,14 @@ void OrientationFilter::update_bias(const Eigen::Vector3d& gyro, const Eigen::Ve
   // The still test: PAPER tests the raw rate, IMPROVED the unbiased rate (so a threshold well
   // below the bias works). Both also require |a| near g.
   Eigen::Vector3d test_rate = gyro;
-  if (params_.mode == SH_FILTER_MODE_IMPROVED && bias_valid_) test_rate -= bias_;
-  bool still_sample = test_rate.norm() < params_.still_gyro_threshold_rad_s &&
+  double rate_threshold = params_.still_gyro_threshold_rad_s;
+  if (params_.mode == SH_FILTER_MODE_IMPROVED && bias_valid_) {
+    // Once a bias is known, IMPROVED tests the unbiased rate against a quarter of the
+    // threshold: slow motion passing through a low rate is not taken for stillness.
+    test_rate -= bias_;
+    rate_threshold *= 0.25;
+  }
+  bool still_sample = test_rate.norm() < rate_threshold &&
                       std::abs(accel.norm() - params_.gravity_m_s2) <
                           params_.still_accel_threshold_m_s2;
   if (!still_sample) {
@@ -315,41 +345,141 @@ void OrientationFilter::step_paper(const Eigen::Vector3d& w_b, const Eigen::Vect
   q_ = slerp(q_gm, q_ga, alpha_);  // Eqs. 15-16; q_OUT is q0 of the next sample
 }
 
+void OrientationFilter::improved_start(const Eigen::Vector3d& accel) {
+  // Entering IMPROVED (at initialisation or by a mode switch): the low-pass starts at the
+  // current specific force in the earth frame, the magnetic reference at M_int.
+  acc_lp_ = q_ * accel;
+  acc_rejected_s_ = mag_rejected_s_ = 0;
+  double n = m_int_.norm();
+  mag_ref_norm_ = mag_cand_norm_ = n;
+  mag_ref_sin_dip_ = mag_cand_sin_dip_ = n > 0 ? -m_int_.z() / n : 0.0;
+  mag_trusted_ = true;
+  improved_time_s_ = 0;
+  improved_ready_ = true;
+}
+
 void OrientationFilter::step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                                       const Eigen::Vector3d* mag, double dt_s) {
-  // Gyro integration as the paper, then a proportional tilt correction weighted by stillness,
-  // and a heading-only magnetic correction that never touches tilt and is skipped when the
-  // field's norm or dip disagree with the reference (a disturbance).
-  q_gyro_ = integrate(q_, w_b, dt_s);
-  double s = stillness(w_b, accel);
+  // The paper's structure with gains: gyro integration (Eqs. 3-4); a tilt correction towards
+  // the accelerometer low-passed in the earth frame (linear accelerations average out), with
+  // samples far from g rejected for at most improved_acc_reject_max_s; a heading-only
+  // magnetic correction about the vertical, skipped while the field's norm or dip disagree
+  // with the reference; both gains in 1/s, raised smoothly by stillness; and the bias
+  // estimated slowly from the corrections during motion (besides the still periods).
+  if (!improved_ready_) improved_start(accel);
+  const auto& p = params_;
+  // Eqs. 3-4 in the body-frame form q0 (x) exp(w dt / 2) (the same rotation), with sin/cos by
+  // their series for the small angle of one sample (error < 1e-12 below 0.05 rad).
+  {
+    Eigen::Vector3d h = (0.5 * dt_s) * w_b;
+    double t2 = h.squaredNorm();
+    Eigen::Quaterniond e;
+    if (t2 < 0.0025) {
+      double c = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0 - t2 / 720.0));
+      double sc = 1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 / 5040.0));
+      e = Eigen::Quaterniond(c, sc * h.x(), sc * h.y(), sc * h.z());
+    } else {
+      e = exp_pure(h);
+    }
+    q_gyro_ = (q_ * e).normalized();
+  }
+  // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
+  double xg = w_b.norm() / p.alpha_gyro_scale_rad_s;
+  double anorm = accel.norm();
+  double xa = (anorm - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
+  double s = 1.0 / ((1.0 + xg * xg) * (1.0 + xa * xa));
   alpha_ = s;
-  dq_a_ = correction(accel, predict(q_gyro_, a_int_));
-  if (fault_ == FilterFault::NoCorrections) dq_a_ = Eigen::Quaterniond::Identity();
-  if (fault_ == FilterFault::InvertedCorrection) dq_a_ = dq_a_.conjugate();
-  double gain_a = std::min(1.0, dt_s / params_.improved_tilt_tau_s) * (0.1 + 0.9 * s);
-  if (fault_ == FilterFault::AlphaZero) gain_a = 0;
-  if (fault_ == FilterFault::AlphaOne) gain_a = 1;
-  Eigen::Quaterniond q = q_gyro_ * Eigen::Quaterniond::Identity().slerp(gain_a, dq_a_);
+  double boost = 1.0 + p.improved_still_gain_boost * s;
+  // Start-up: the time constants grow from 1 s to their values over the first seconds, so
+  // an initial orientation taken in motion converges quickly.
+  improved_time_s_ += dt_s;
+  double ramp = 1.0 + improved_time_s_;
+  double tilt_tau = std::min<double>(p.improved_tilt_tau_s, ramp);
+  double heading_tau = std::min<double>(p.improved_heading_tau_s, ramp);
+
+  // Tilt.
+  Eigen::Quaterniond q = q_gyro_;
+  Eigen::Vector3d a_e = q * accel;
+  bool acc_ok = std::abs(anorm - p.gravity_m_s2) < p.improved_acc_reject_m_s2;
+  if (!acc_ok) {
+    acc_rejected_s_ += dt_s;
+    if (acc_rejected_s_ > p.improved_acc_reject_max_s) acc_ok = true;  // bounded rejection
+  } else {
+    acc_rejected_s_ = 0;
+  }
+  Eigen::Vector3d corr_e = Eigen::Vector3d::Zero();  // rotation vector applied, earth frame
+  if (acc_ok) acc_lp_ += std::min(1.0, dt_s / p.improved_acc_lowpass_tau_s) * (a_e - acc_lp_);
+  double lp_n = acc_lp_.norm();
+  dq_a_ = Eigen::Quaterniond::Identity();
+  if (lp_n > kTiny && fault_ != FilterFault::NoCorrections) {
+    // acc_lp x up = sin(angle) * axis of the rotation taking acc_lp to up.
+    Eigen::Vector3d e(acc_lp_.y() / lp_n, -acc_lp_.x() / lp_n, 0.0);
+    double gain = std::min(1.0, boost * dt_s / tilt_tau);
+    if (fault_ == FilterFault::AlphaZero) gain = 0;
+    if (fault_ == FilterFault::AlphaOne) gain = 1;
+    if (fault_ == FilterFault::InvertedCorrection) e = -e;
+    Eigen::Vector3d rv = gain * e;
+    Eigen::Quaterniond r = Eigen::Quaterniond(1.0, 0.5 * rv.x(), 0.5 * rv.y(), 0.0).normalized();
+    q = r * q;
+    acc_lp_ = r * acc_lp_;  // the low-passed history lives in the corrected frame
+    corr_e += rv;
+    dq_a_ = q_gyro_.conjugate() * r * q_gyro_;
+  }
+
+  // Heading.
   dq_m_ = Eigen::Quaterniond::Identity();
+  mag_trusted_ = false;
   if (mag && has_mag_ref_ && fault_ != FilterFault::NoCorrections) {
-    Eigen::Vector3d m_e = q * *mag;  // measured field in the earth frame
-    double ref_norm = m_int_.norm();
-    double ref_dip = std::atan2(-m_int_.z(), m_int_.head<2>().norm());
-    double dip = std::atan2(-m_e.z(), m_e.head<2>().norm());
-    bool trusted = std::abs(m_e.norm() - ref_norm) < 0.15 * ref_norm &&
-                   std::abs(dip - ref_dip) < 10.0 * M_PI / 180.0;
-    if (trusted && m_e.head<2>().norm() > 1e-6) {
-      // Heading error: angle from the measured horizontal field to the reference's.
-      double err = std::atan2(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
-                              m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
-      if (fault_ == FilterFault::InvertedCorrection) err = -err;
-      double gain_m = std::min(1.0, dt_s / params_.improved_heading_tau_s);
-      Eigen::Quaterniond r(Eigen::AngleAxisd(gain_m * err, Eigen::Vector3d::UnitZ()));
-      dq_m_ = q.conjugate() * r * q;  // the same rotation, in the sensor frame
-      q = r * q;
+    Eigen::Vector3d m_e = q * *mag;
+    double mn = m_e.norm();
+    if (mn > kTiny && mag_ref_norm_ > kTiny) {
+      double sin_dip = -m_e.z() / mn;
+      double k_c = std::min(1.0, dt_s);  // the candidate reference: ~1 s low-pass
+      mag_cand_norm_ += k_c * (mn - mag_cand_norm_);
+      mag_cand_sin_dip_ += k_c * (sin_dip - mag_cand_sin_dip_);
+      // Dip difference from the sines: d(sin dip) = cos(dip) d(dip), so no asin per sample.
+      auto agrees = [&](double norm, double sdip) {
+        double cos_dip = std::sqrt(std::max(0.0, 1.0 - sdip * sdip));
+        return std::abs(mn - norm) < p.improved_mag_norm_tolerance * norm &&
+               std::abs(sin_dip - sdip) < p.improved_mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
+      };
+      bool ok = agrees(mag_ref_norm_, mag_ref_sin_dip_);
+      if (ok) {
+        mag_rejected_s_ = 0;
+      } else {
+        mag_rejected_s_ += dt_s;
+        // Bounded: a field that has been steady long enough becomes the reference.
+        if (mag_rejected_s_ > p.improved_mag_reject_max_s && agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
+          mag_ref_norm_ = mag_cand_norm_;
+          mag_ref_sin_dip_ = mag_cand_sin_dip_;
+          mag_rejected_s_ = 0;
+          ok = true;
+        }
+      }
+      double h = std::sqrt(m_e.x() * m_e.x() + m_e.y() * m_e.y());
+      if (ok && h > 1e-6) {
+        mag_trusted_ = true;
+        // Heading error: angle from the measured horizontal field to the reference's.
+        double err = std::atan2(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
+                                m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
+        if (fault_ == FilterFault::InvertedCorrection) err = -err;
+        double gain = std::min(1.0, dt_s / heading_tau);
+        if (fault_ == FilterFault::AlphaZero) gain = 0;
+        double ang = gain * err;
+        Eigen::Quaterniond r = Eigen::Quaterniond(1.0, 0, 0, 0.5 * ang).normalized();
+        dq_m_ = q.conjugate() * r * q;  // the same rotation, in the sensor frame
+        q = r * q;
+        corr_e.z() += ang;
+      }
     }
   }
   q_ = q.normalized();
+
+  // Bias during motion: a persistent correction rate is a bias error (integral action).
+  if (p.improved_motion_bias_tau_s > 0 && fault_ == FilterFault::None) {
+    Eigen::Vector3d corr_s = q_.conjugate() * corr_e;  // sensor frame, rad
+    bias_ -= corr_s / (p.improved_motion_bias_tau_s * boost);
+  }
 }
 
 void OrientationFilter::get_state(sh_filter_state* out) const {

@@ -57,6 +57,8 @@ class OrientationFilter {
   const Eigen::Vector3d& gravity_ref() const { return a_int_; }
   const Eigen::Vector3d& mag_ref() const { return m_int_; }
   uint64_t samples() const { return samples_; }
+  /// IMPROVED: whether the last magnetometer sample was trusted (not a disturbance).
+  bool mag_trusted() const { return mag_trusted_; }
 
   /// Fills the C read-out struct (orientations in params().earth_frame).
   void get_state(sh_filter_state* out) const;
@@ -87,6 +89,7 @@ class OrientationFilter {
                   const Eigen::Vector3d* mag, double dt_s);
   void step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                      const Eigen::Vector3d* mag, double dt_s);
+  void improved_start(const Eigen::Vector3d& accel);
 
   sh_filter_params params_;
   FilterFault fault_ = FilterFault::None;
@@ -102,6 +105,17 @@ class OrientationFilter {
   double alpha_ = 0;
   uint64_t samples_ = 0;
   double elapsed_s_ = 0;
+
+  // IMPROVED: the accelerometer low-passed in the earth frame, disturbance timers, and the
+  // magnetic reference's norm and dip (re-learnt after a long steady disturbance).
+  bool improved_ready_ = false;
+  Eigen::Vector3d acc_lp_ = Eigen::Vector3d(0, 0, 9.81);
+  double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
+  double acc_rejected_s_ = 0;
+  double mag_rejected_s_ = 0;
+  double mag_ref_norm_ = 0, mag_ref_sin_dip_ = 0;
+  double mag_cand_norm_ = 0, mag_cand_sin_dip_ = 0;
+  bool mag_trusted_ = true;
 
   // Bias estimation: the current still run.
   Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();

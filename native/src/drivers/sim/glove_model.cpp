@@ -67,7 +67,64 @@ double flex_pulse(double t, double t0, double len) {
 Vector3d tracking_from_enu(const Vector3d& enu) { return Vector3d(enu.x(), enu.z(), -enu.y()); }
 Vector3d enu_from_tracking(const Vector3d& t) { return Vector3d(t.x(), -t.z(), t.y()); }
 
-GloveModel::GloveModel(const GloveConfig& config) : config_(config), rng_(config.seed) {}
+GloveModel::GloveModel(const GloveConfig& config) : config_(config), rng_(config.seed) {
+  if (config_.motion != Motion::CubeTask) return;
+  // The simulated participant of docs/cube-task.md: at home (the task's origin) until 3 s,
+  // then trial after trial: flex at home (the blue start cube), then reach each red cube in
+  // turn (front, left, right, up, down, 0.25 m from home in the output frame), hold still in
+  // it and flex; after the last one, back home. Reaction, movement and settle times vary with
+  // the seed like a person's; movement time grows with the distance (Fitts-like).
+  std::mt19937_64 rng(config_.seed * 0x9E3779B97F4A7C15ull + 7);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto between = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
+  const Vector3d targets[5] = {Vector3d(0, 0, -0.25), Vector3d(-0.25, 0, 0), Vector3d(0.25, 0, 0),
+                               Vector3d(0, 0.25, 0), Vector3d(0, -0.25, 0)};
+  double t = 3.0;
+  Vector3d at = Vector3d::Zero();
+  auto hold = [&](double len) {
+    participant_.push_back({t, t + len, at, at, false});
+    t += len;
+  };
+  auto flex_here = [&]() {
+    double len = between(0.6, 0.9);
+    participant_.push_back({t, t + len, at, at, true});
+    t += len;
+  };
+  auto move_to = [&](const Vector3d& to) {
+    double len = (0.7 + 2.4 * (to - at).norm()) * between(0.85, 1.3);
+    participant_.push_back({t, t + len, at, to, false});
+    t += len;
+    at = to;
+  };
+  for (int trial = 0; trial < 100; ++trial) {
+    hold(between(0.3, 0.8));  // reaction: sees the blue cube
+    flex_here();              // acquires it
+    for (const Vector3d& target : targets) {
+      hold(between(0.25, 0.7));  // reaction: sees the red cube
+      move_to(target);
+      hold(between(0.15, 0.45));  // settles inside the cube
+      flex_here();
+    }
+    hold(between(0.2, 0.5));
+    move_to(Vector3d::Zero());  // back to the start cube
+  }
+  participant_period_s_ = t - 3.0;
+}
+
+void GloveModel::participant_at(double t, Vector3d* disp, double* flex_amount) const {
+  *disp = Vector3d::Zero();
+  *flex_amount = 0.0;
+  if (participant_.empty() || t < participant_.front().t0_s) return;
+  double tt =
+      participant_.front().t0_s + std::fmod(t - participant_.front().t0_s, participant_period_s_);
+  // Phases are sorted and contiguous: binary search for the one containing tt.
+  auto it = std::upper_bound(participant_.begin(), participant_.end(), tt,
+                             [](double v, const ParticipantPhase& p) { return v < p.t0_s; });
+  const ParticipantPhase& p = *(it == participant_.begin() ? it : it - 1);
+  double x = (tt - p.t0_s) / (p.t1_s - p.t0_s);
+  *disp = p.from_m + minjerk(x) * (p.to_m - p.from_m);
+  if (p.flex) *flex_amount = flex_pulse(tt, p.t0_s, p.t1_s - p.t0_s);
+}
 
 Vector3d GloveModel::earth_field_enu() const {
   double dip = config_.dip_deg * kDeg;
@@ -154,6 +211,19 @@ GloveModel::Kinematics GloveModel::kinematics_at(double t) const {
       k.pip_rad = e * 1.3 * f;
       break;
     }
+    case Motion::CubeTask: {
+      Vector3d disp_tracking;
+      double f = 0;
+      participant_at(t, &disp_tracking, &f);
+      disp = enu_from_tracking(disp_tracking);
+      k.mcp_rad = 1.1 * f;
+      k.pip_rad = 1.4 * f;
+      break;
+    }
+  }
+  if (!config_.index_flexes) {
+    k.mcp_rad = 0.0;
+    k.pip_rad = 0.0;
   }
   k.hand_enu = (motion * base).normalized();
   k.wrist_enu_m = rest + disp;

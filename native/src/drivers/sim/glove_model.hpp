@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -30,9 +31,20 @@ enum class Motion {
   Flex = 4,           ///< the hand still, the index finger flexing and extending
   Reach = 5,          ///< reaching to the paper's five cube positions, flexing at each
   Demo = 6,           ///< a calm mix for the demo: gentle waving and flexing
+  CubeTask = 7,       ///< a simulated participant doing the cube task of docs/cube-task.md
 };
 inline constexpr const char* kMotionNames[] = {"static", "slow_rotation", "fast_rotation",
-                                                "fast_motion", "flex", "reach", "demo"};
+                                                "fast_motion", "flex", "reach", "demo",
+                                                "cube_task"};
+
+/// One phase of the simulated cube-task participant: the hand's displacement from home
+/// (tracking frame, metres) blends from `from_m` to `to_m` over [t0, t1] (min-jerk), and a
+/// flex pulse runs over [t0, t1] when `flex` is set (the hand then holds still).
+struct ParticipantPhase {
+  double t0_s = 0, t1_s = 0;
+  Eigen::Vector3d from_m = Eigen::Vector3d::Zero(), to_m = Eigen::Vector3d::Zero();
+  bool flex = false;
+};
 
 constexpr int kImuCount = 3;  ///< 0 = palm, 1 = index proximal, 2 = index intermediate
 inline constexpr sh_segment kImuSegments[kImuCount] = {
@@ -64,6 +76,8 @@ struct GloveConfig {
   double mount_error_deg = 0.0;
   /// Wrist position at rest in the tracking frame (right-handed, Y up, metres).
   Eigen::Vector3d wrist_rest_m = Eigen::Vector3d(0.0, 1.0, -0.3);
+  /// false: the index finger never flexes, whatever the motion (URI key flex=0).
+  bool index_flexes = true;
 };
 
 /// The true state of the glove at one instant.
@@ -102,6 +116,9 @@ class GloveModel {
   /// Earth magnetic field in ENU (without disturbance), uT.
   Eigen::Vector3d earth_field_enu() const;
 
+  /// motion=cube_task: the participant's script (phases from the seed), for tests.
+  const std::vector<ParticipantPhase>& participant_script() const { return participant_; }
+
  private:
   struct Kinematics {
     Eigen::Quaterniond hand_enu;  ///< palm frame -> ENU
@@ -114,8 +131,12 @@ class GloveModel {
   Eigen::Vector3d field_enu_at(double t_s, const Eigen::Vector3d& where_enu) const;
   /// Segment -> sensor rotation of IMU i (the mounting).
   Eigen::Quaterniond mounting(int imu) const;
+  /// The cube-task participant's displacement from home and flex pulse (0..1) at t.
+  void participant_at(double t_s, Eigen::Vector3d* disp_m, double* flex) const;
 
   GloveConfig config_;
+  std::vector<ParticipantPhase> participant_;  ///< motion=cube_task only
+  double participant_period_s_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

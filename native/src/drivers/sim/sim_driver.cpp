@@ -46,6 +46,7 @@ class SimDriver final : public Driver {
     const double period_s = 1.0 / opt_.rate_hz;
     const int64_t period_ns = seconds_to_ns(period_s);
     const int64_t start_ns = opt_.realtime ? monotonic_ns() : 1'000'000'000;  // sim time from 1 s
+    const int64_t wall_start_ns = monotonic_ns();  // pacing of speed=K
     for (uint64_t k = 0;; ++k) {
       if (ctx.stop_requested()) return;
       double t = static_cast<double>(k) * period_s;
@@ -53,6 +54,10 @@ class SimDriver final : public Driver {
       int64_t stamp = start_ns + static_cast<int64_t>(k) * period_ns;
       if (opt_.realtime) {
         int64_t wait = stamp - monotonic_ns();
+        if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
+      } else if (opt_.speed > 0) {
+        int64_t due = wall_start_ns + static_cast<int64_t>(t / opt_.speed * 1e9);
+        int64_t wait = due - monotonic_ns();
         if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
       }
       GloveTruth truth = model_.truth_at(t);
@@ -102,7 +107,8 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
   s.glove.motion = static_cast<Motion>(o.get_choice(
       "motion", static_cast<int>(Motion::Demo),
-      {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach", "demo"}));
+      {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach", "demo",
+       "cube_task"}));
   s.rate_hz = o.get_double("rate_hz", 100.0, 1.0, 2000.0);
   s.glove.seed = static_cast<uint64_t>(o.get_int("seed", 1, 0, INT64_MAX));
   s.realtime = o.get_bool("realtime", true);
@@ -124,7 +130,14 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.mag_disturbance = o.get_bool("mag_disturbance", false);
   s.glove.disturbance_t0_s = o.get_double("disturbance_t0_s", s.glove.disturbance_t0_s, 0.0, 1e6);
   s.glove.disturbance_uT = o.get_double("disturbance_uT", s.glove.disturbance_uT, 0.0, 1000.0);
+  s.glove.index_flexes = o.get_bool("flex", true);
+  bool has_speed = o.has("speed");
+  s.speed = o.get_double("speed", 0.0, 0.0, 1e6);
   o.finish();
+  if (has_speed && s.realtime) {
+    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
+                                  "': speed applies to realtime=0 (simulated time) only");
+  }
   if (!s.realtime && s.duration_s <= 0.0) {
     throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
                                   "': realtime=0 needs duration_s (it would never end)");

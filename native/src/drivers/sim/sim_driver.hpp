@@ -15,6 +15,8 @@ struct SimOptions {
   bool realtime = true;
   double duration_s = 0.0;  ///< 0 = endless (real time only)
   bool marker = true;
+  /// realtime=0 only: simulated seconds per host second (0 = as fast as possible).
+  double speed = 0.0;
 };
 
 /// Parses and validates the URI's options (throws Error(SH_ERROR_URI) naming the key).

@@ -1,0 +1,262 @@
+#!/usr/bin/env python3
+"""Issue 9's benchmark, second half (tools/bench.sh runs the native half first).
+
+Scores steadyhand PAPER / IMPROVED (quaternions written by steadyhand_bench_accuracy through
+the public C API), VQF 9D (PyPI vqf) and x-io Fusion 9D (PyPI imufusion) on the BROAD trials
+with one metric (BROAD's: q_err = q_est * conj(q_ref); total angle, heading about the vertical,
+inclination = the remaining tilt; RMSE over movement samples with valid truth; group figures
+are means of per-trial RMSEs). Also runs an independent double-precision implementation of the
+paper's Eqs. 2-16 written here, and reports how far it is from the native PAPER run. Writes
+bench/RESULTS.md and the table in README.md between the bench:summary markers.
+"""
+import argparse, json, math, os, sys
+from importlib.metadata import version
+
+import numpy as np
+import scipy.io
+import imufusion
+import vqf
+
+
+def qmul(a, b):
+    w1, x1, y1, z1 = a.T
+    w2, x2, y2, z2 = b.T
+    return np.stack([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                     w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2], 1)
+
+
+def errors(q_est, q_ref):
+    e = qmul(q_est / np.linalg.norm(q_est, axis=1)[:, None], q_ref * np.array([1, -1, -1, -1]))
+    e *= np.where(e[:, :1] < 0, -1.0, 1.0)
+    w, z = e[:, 0], e[:, 3]
+    total = 2 * np.arccos(np.clip(w, -1, 1))
+    head = np.abs((2 * np.arctan2(z, w) + np.pi) % (2 * np.pi) - np.pi)
+    incl = 2 * np.arccos(np.clip(np.sqrt(w * w + z * z), -1, 1))
+    return [float(np.degrees(np.sqrt(np.mean(v * v)))) for v in (total, head, incl)]
+
+
+# --- The paper's filter, written independently from the paper (Eqs. 2-16), double precision.
+def paper_filter(gyr, acc, mag, dt, p):
+    """Same documented choices as steadyhand's defaults (docs/filter.md): still test on |w| and
+    | |a| - g |, bias = mean of the still run once bias_window_s long, init from the first still
+    period's mean (TRIAD), full corrections blended by SLERP with alpha from stillness."""
+    n = len(gyr)
+    out = np.zeros((n, 4)); out[:, 0] = 1
+    def mul(a, b):
+        return (a[0]*b[0]-a[1]*b[1]-a[2]*b[2]-a[3]*b[3], a[0]*b[1]+a[1]*b[0]+a[2]*b[3]-a[3]*b[2],
+                a[0]*b[2]-a[1]*b[3]+a[2]*b[0]+a[3]*b[1], a[0]*b[3]+a[1]*b[2]-a[2]*b[1]+a[3]*b[0])
+    def conj(a): return (a[0], -a[1], -a[2], -a[3])
+    def norm(a):
+        s = math.sqrt(sum(v*v for v in a)); return tuple(v / s for v in a)
+    def rot_inv(q, v):  # q* (x) v (x) q
+        r = mul(mul(conj(q), (0.0, v[0], v[1], v[2])), q); return (r[1], r[2], r[3])
+    def corr(m, pr):
+        c = (m[1]*pr[2]-m[2]*pr[1], m[2]*pr[0]-m[0]*pr[2], m[0]*pr[1]-m[1]*pr[0])
+        nm = math.sqrt(m[0]**2+m[1]**2+m[2]**2); np_ = math.sqrt(pr[0]**2+pr[1]**2+pr[2]**2)
+        w = nm*np_ + m[0]*pr[0]+m[1]*pr[1]+m[2]*pr[2]
+        d = (w, c[0], c[1], c[2]); s = math.sqrt(sum(v*v for v in d))
+        return (1.0, 0.0, 0.0, 0.0) if s < 1e-9 * max(1.0, nm*np_) else tuple(v / s for v in d)
+    def triad(a, m):
+        an = math.sqrt(sum(v*v for v in a)); up = [v / an for v in a]
+        e = (m[1]*up[2]-m[2]*up[1], m[2]*up[0]-m[0]*up[2], m[0]*up[1]-m[1]*up[0])
+        en = math.sqrt(sum(v*v for v in e)); e = [v / en for v in e]
+        nn = (up[1]*e[2]-up[2]*e[1], up[2]*e[0]-up[0]*e[2], up[0]*e[1]-up[1]*e[0])
+        R = [e, nn, up]  # rows: earth axes in sensor coordinates -> matrix sensor->earth
+        tr = R[0][0] + R[1][1] + R[2][2]
+        if tr > 0:
+            s = 0.5 / math.sqrt(tr + 1); q = (0.25 / s, (R[2][1]-R[1][2])*s, (R[0][2]-R[2][0])*s, (R[1][0]-R[0][1])*s)
+        elif R[0][0] > R[1][1] and R[0][0] > R[2][2]:
+            s = 2 * math.sqrt(1 + R[0][0] - R[1][1] - R[2][2]); q = ((R[2][1]-R[1][2])/s, 0.25*s, (R[0][1]+R[1][0])/s, (R[0][2]+R[2][0])/s)
+        elif R[1][1] > R[2][2]:
+            s = 2 * math.sqrt(1 + R[1][1] - R[0][0] - R[2][2]); q = ((R[0][2]-R[2][0])/s, (R[0][1]+R[1][0])/s, 0.25*s, (R[1][2]+R[2][1])/s)
+        else:
+            s = 2 * math.sqrt(1 + R[2][2] - R[0][0] - R[1][1]); q = ((R[1][0]-R[0][1])/s, (R[0][2]+R[2][0])/s, (R[1][2]+R[2][1])/s, 0.25*s)
+        return norm(q)
+    g0 = p["gravity"]; bias = (0.0, 0.0, 0.0)
+    run_t = 0.0; rs = [0.0]*9; rn = 0; q = None; aint = mint = None; t = 0.0
+    for k in range(n):
+        g = gyr[k]; a = acc[k]; m = mag[k]; t += dt
+        an = math.sqrt(a[0]**2+a[1]**2+a[2]**2)
+        still = math.sqrt(g[0]**2+g[1]**2+g[2]**2) < p["still_gyro"] and abs(an - g0) < p["still_acc"]
+        if still:
+            run_t += dt; rn += 1
+            for i in range(3): rs[i] += g[i]; rs[3+i] += a[i]; rs[6+i] += m[i]
+            if run_t + 1e-9 >= p["window"]:
+                bias = (rs[0]/rn, rs[1]/rn, rs[2]/rn)  # Eq. 2: mean of the still run
+        else:
+            run_t = 0.0; rs = [0.0]*9; rn = 0
+        if q is None:
+            if still and run_t + 1e-9 >= p["window"]:
+                am = [rs[3+i]/rn for i in range(3)]; mm = [rs[6+i]/rn for i in range(3)]
+            elif t >= p["init_timeout"]:
+                am, mm = a, m
+            else:
+                continue
+            q = triad(am, mm)
+            aint = (0.0, 0.0, math.sqrt(sum(v*v for v in am)))
+            r = mul(mul(q, (0.0, mm[0], mm[1], mm[2])), conj(q)); mint = (r[1], r[2], r[3])
+            out[k] = q
+            continue
+        w = (g[0]-bias[0], g[1]-bias[1], g[2]-bias[2])
+        # Eqs. 3-4: q_G = exp(dt/2 * w_earth) (x) q0
+        we = mul(mul(q, (0.0, w[0], w[1], w[2])), conj(q))
+        v = (0.5*dt*we[1], 0.5*dt*we[2], 0.5*dt*we[3]); th = math.sqrt(sum(x*x for x in v))
+        ex = (1.0, v[0], v[1], v[2]) if th < 1e-12 else (math.cos(th),) + tuple(math.sin(th)/th*x for x in v)
+        qg = norm(mul(ex, q))
+        qa = mul(qg, corr(a, rot_inv(qg, aint)))      # Eqs. 5-9
+        qm = mul(qg, corr(m, rot_inv(qg, mint)))      # Eqs. 10-14
+        sg = min(1.0, max(0.0, 1 - math.sqrt(sum(x*x for x in w)) / p["alpha_gyro"]))
+        sa = min(1.0, max(0.0, 1 - abs(an - g0) / p["alpha_acc"]))
+        al = p["alpha_moving"] + (p["alpha_still"] - p["alpha_moving"]) * sg * sa
+        c = sum(qm[i]*qa[i] for i in range(4))
+        if c < 0: qa = tuple(-x for x in qa); c = -c
+        om = math.acos(min(1.0, c)); so = math.sin(om)
+        if so < 1e-9: qo = tuple((1-al)*qm[i] + al*qa[i] for i in range(4))
+        else: qo = tuple((math.sin((1-al)*om)*qm[i] + math.sin(al*om)*qa[i]) / so for i in range(4))
+        q = norm(qo)
+        out[k] = q
+    return out
+
+
+PAPER_DEFAULTS = dict(gravity=9.81, still_gyro=0.1, still_acc=0.5, window=0.25, init_timeout=1.0,
+                      alpha_still=0.98, alpha_moving=0.0, alpha_gyro=1.0, alpha_acc=2.0)
+
+
+def run_fusion(gyr, acc, mag, rate):
+    ahrs = imufusion.Ahrs()
+    st = imufusion.AhrsSettings()
+    st.sample_rate = rate; st.convention = imufusion.CONVENTION_ENU; st.gain = 0.5
+    st.gyroscope_range = 2000; st.acceleration_rejection = 10; st.magnetic_rejection = 10
+    st.rejection_timeout = 5.0
+    ahrs.set_settings(st)
+    out = np.empty((len(gyr), 4))
+    gd = np.degrees(gyr); ag = acc / 9.81
+    for k in range(len(gyr)):
+        ahrs.update(gd[k], ag[k], mag[k])
+        out[k] = ahrs.get_quaternion()  # [w x y z]
+    return out
+
+
+def md_table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--data", required=True)
+    ap.add_argument("--native", required=True, help="output dir of steadyhand_bench_accuracy")
+    ap.add_argument("--cost", required=True, help="Google Benchmark JSON files, comma separated")
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--readme", required=True)
+    ap.add_argument("--export", help="write trial 01's gyr/acc/mag as N x 9 float64 and exit")
+    ap.add_argument("--skip-paper-check", action="store_true")
+    a = ap.parse_args()
+    trials = json.load(open(os.path.join(a.data, "trials.json")))["trials"]
+    names = sorted(f[:-4] for f in os.listdir(a.data) if f.endswith(".mat"))
+    if a.export:
+        m = scipy.io.loadmat(os.path.join(a.data, names[0] + ".mat"))
+        np.hstack([m["imu_gyr"], m["imu_acc"], m["imu_mag"]]).astype("<f8").tofile(a.export)
+        print(float(np.ravel(m["sampling_rate"])[0]))
+        return 0
+    native = json.load(open(os.path.join(a.native, "steadyhand.json")))
+    filters = ["steadyhand PAPER", "steadyhand IMPROVED", "VQF 9D", "Fusion 9D"]
+    res = {}
+    paper_check = {}
+    for name in names:
+        m = scipy.io.loadmat(os.path.join(a.data, name + ".mat"))
+        gyr = np.ascontiguousarray(m["imu_gyr"], float); acc = np.ascontiguousarray(m["imu_acc"], float)
+        mag = np.ascontiguousarray(m["imu_mag"], float); ref = np.asarray(m["opt_quat"], float)
+        rate = float(np.ravel(m["sampling_rate"])[0]); mv = np.ravel(m["movement"]).astype(bool)
+        valid = mv & np.all(np.isfinite(ref), axis=1) & (np.linalg.norm(np.nan_to_num(ref), axis=1) > 0.7)
+        est = {}
+        for mode, label in (("paper", filters[0]), ("improved", filters[1])):
+            q = np.fromfile(os.path.join(a.native, f"{name}.{mode}.f64"), dtype="<f8").reshape(-1, 4)
+            est[label] = q
+            nat = native["trials"][name][mode]["total_deg"]
+            mine = errors(q[valid], ref[valid])[0]
+            if abs(nat - mine) > 1e-3:
+                print(f"metric mismatch on {name} {mode}: native {nat:.4f} vs {mine:.4f}", file=sys.stderr)
+                return 1
+        est[filters[2]] = vqf.VQF(1.0 / rate).updateBatch(gyr, acc, mag)["quat9D"]
+        est[filters[3]] = run_fusion(gyr, acc, mag, rate)
+        res[name] = {f: errors(est[f][valid], ref[valid]) for f in filters}
+        if not a.skip_paper_check:
+            qp = paper_filter(gyr.astype(np.float32).astype(float).tolist(),
+                              acc.astype(np.float32).astype(float).tolist(),
+                              mag.astype(np.float32).astype(float).tolist(), 1.0 / rate, PAPER_DEFAULTS)
+            py = errors(qp[valid], ref[valid])[0]
+            d = errors(qp[valid], est[filters[0]][valid])[0]
+            paper_check[name] = (py, res[name][filters[0]][0], d)
+        print(name, "  ".join(f"{f}: {res[name][f][0]:.2f}" for f in filters), flush=True)
+    groups = {"undisturbed": [n for n in names if "undisturbed" in trials[n]["groups"]],
+              "disturbed": [n for n in names if "disturbed" in trials[n]["groups"]], "all": names}
+    cost = {}
+    for path in a.cost.split(","):
+        for b in json.load(open(path))["benchmarks"]:
+            cost[b["name"]] = b["cpu_time"]  # ns (Google Benchmark default unit); CPU time: the machine may be shared
+    per_sample = {filters[0]: cost.get("BM_filter_update/steadyhand_paper"),
+                  filters[1]: cost.get("BM_filter_update/steadyhand_improved"),
+                  filters[2]: cost.get("BM_vqf_9d"), filters[3]: cost.get("BM_fusion_9d")}
+    fmt = lambda v: "—" if v is None else f"{v:.0f}"
+    summary_rows = []
+    for f in filters:
+        row = [f]
+        for g in ("undisturbed", "disturbed", "all"):
+            row.append("%.2f / %.2f / %.2f" % tuple(np.mean([res[n][f][i] for n in groups[g]]) for i in range(3)))
+        row.append(fmt(per_sample[f]))
+        summary_rows.append(row)
+    summary = md_table(["filter", f"undisturbed ({len(groups['undisturbed'])} trials)",
+                        f"disturbed ({len(groups['disturbed'])} trials)", f"all ({len(names)})", "ns/sample"],
+                       summary_rows)
+    summary_block = ("<!-- bench:summary:begin -->\nMean RMSE in degrees, total / heading / inclination, "
+                     "over the shared BROAD trials; cost per sample natively (Google Benchmark).\n\n"
+                     + summary + "\n<!-- bench:summary:end -->")
+    trial_rows = [[n, trials[n]["groups"][1]] + ["%.2f / %.2f / %.2f" % tuple(res[n][f]) for f in filters] for n in names]
+    reads = [[k, fmt(cost.get(v))] for k, v in (
+        ("sh_tracker_get_segment_pose, uncontended", "BM_segment_pose/writers:0/real_time"),
+        ("sh_tracker_get_segment_pose, 3 writer threads at 1 kHz", "BM_segment_pose/writers:3/real_time"),
+        ("sh_tracker_get_hand_pose (whole hand), uncontended", "BM_hand_pose/writers:0/real_time"),
+        ("sh_tracker_get_hand_pose (whole hand), 3 writer threads at 1 kHz", "BM_hand_pose/writers:3/real_time"))]
+    sim = native.get("sim", {})
+    sim_rows = []
+    for case, segs in sim.items():
+        for seg, modes in segs.items():
+            sim_rows.append([case, seg] + ["%.2f / %.2f / %.2f" % (modes[m]["total_deg"], modes[m]["heading_deg"],
+                                                                    modes[m]["inclination_deg"]) for m in ("paper", "improved")])
+    text = ["# Benchmark results", "",
+            "Generated by `bash tools/bench.sh` (do not edit by hand). One run: steadyhand through the public C API "
+            "(`sh_filter_*`, earth frame ENU, library defaults, one parameter set for every trial), VQF 9D "
+            f"(PyPI `vqf` {version('vqf')}, defaults) and x-io Fusion 9D "
+            f"(PyPI `imufusion` {version('imufusion')}, ENU, gain 0.5, rejection 10°, timeout 5 s). "
+            "Metric: BROAD's (docs/filter.md).", "",
+            "## Summary", "", summary_block, "",
+            "## Per trial (RMSE in degrees: total / heading / inclination)", "",
+            md_table(["trial", "group"] + filters, trial_rows), "",
+            "## Pose reads (ns per call, Google Benchmark, CPU time)", "", md_table(["read", "ns"], reads), "",
+            "## Simulator (exact truth, 100 Hz, RMSE after 3 s, total / heading / inclination)", "",
+            md_table(["scenario", "segment", "steadyhand PAPER", "steadyhand IMPROVED"], sim_rows), ""]
+    if paper_check:
+        worst = max(v[2] for v in paper_check.values())
+        text += ["## Independent paper implementation", "",
+                 "A double-precision Python implementation of Eqs. 2–16 written in `bench/accuracy/broad_bench.py` "
+                 "(not a binding of the library) against the native PAPER run. `difference` is the RMSE of the "
+                 f"angle between the two estimates; target ≤ 0.05°. Worst: {worst:.3f}° "
+                 f"({'met' if worst <= 0.05 else 'NOT met'}).", "",
+                 md_table(["trial", "Python total RMSE", "native total RMSE", "difference"],
+                          [[n, f"{v[0]:.2f}", f"{v[1]:.2f}", f"{v[2]:.3f}"] for n, v in paper_check.items()]), ""]
+    open(a.results, "w").write("\n".join(text))
+    readme = open(a.readme).read()
+    b, e = "<!-- bench:summary:begin -->", "<!-- bench:summary:end -->"
+    if b in readme and e in readme:
+        readme = readme[:readme.index(b)] + summary_block + readme[readme.index(e) + len(e):]
+        open(a.readme, "w").write(readme)
+    print(summary)
+    if paper_check:
+        print("independent paper implementation vs native, worst difference %.3f deg" % max(v[2] for v in paper_check.values()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,317 @@
+#include "drivers/replay/replay_driver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "core/clock.hpp"
+#include "core/error.hpp"
+#include "core/names.hpp"
+#include "record/meta.hpp"
+#include "record/reader.hpp"
+
+namespace steadyhand::replay {
+namespace {
+
+using nlohmann::json;
+
+struct Options {
+  std::string path;
+  double speed = 1.0;  ///< 0 = as fast as possible
+  bool tracker_filter = false;
+  int mode = -1;       ///< override of the recorded mode, -1 none
+  bool calibration = true;
+};
+
+/// A recorded channel declaration (a CHANNEL record).
+ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
+  auto bad = [](const std::string& why) { throw Error(SH_ERROR_FORMAT, "channel record: " + why); };
+  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned()) bad("missing \"id\"");
+  id = j["id"].get<uint32_t>();
+  ChannelDesc d;
+  int kind = j.contains("kind") && j["kind"].is_string() ? record::channel_kind_from_name(j["kind"]) : -1;
+  if (kind < 0) bad("missing or unknown \"kind\"");
+  d.kind = static_cast<sh_channel_kind>(kind);
+  if (j.contains("name") && j["name"].is_string()) d.name = j["name"].get<std::string>();
+  if (j.contains("serial") && j["serial"].is_string()) d.serial = j["serial"].get<std::string>();
+  if (j.contains("hand") && j["hand"].is_string()) {
+    std::string h = j["hand"];
+    if (h == "left") d.hand = SH_HAND_LEFT;
+    else if (h == "right") d.hand = SH_HAND_RIGHT;
+    else bad("unknown \"hand\" '" + h + "'");
+  }
+  if (j.contains("segment") && j["segment"].is_string()) {
+    int s = segment_from_name(j["segment"].get<std::string>().c_str());
+    if (s < 0) bad("unknown \"segment\"");
+    d.segment = static_cast<sh_segment>(s);
+  }
+  if (d.hand == SH_HAND_COUNT || d.segment == SH_SEGMENT_NONE) {
+    d.hand = SH_HAND_COUNT;
+    d.segment = SH_SEGMENT_NONE;
+  }
+  if (j.contains("marker_to_wrist_m")) {
+    const json& m = j["marker_to_wrist_m"];
+    if (!m.is_array() || m.size() != 3) bad("\"marker_to_wrist_m\" needs 3 numbers");
+    for (size_t i = 0; i < 3; ++i) {
+      if (!m[i].is_number()) bad("\"marker_to_wrist_m\" needs 3 numbers");
+      d.marker_to_wrist_m[static_cast<int>(i)] = m[i].get<float>();
+    }
+  }
+  if (o.calibration && j.contains("mounting_xyzw")) {
+    const json& m = j["mounting_xyzw"];
+    if (!m.is_array() || m.size() != 4) bad("\"mounting_xyzw\" needs 4 numbers");
+    for (size_t i = 0; i < 4; ++i) {
+      if (!m[i].is_number()) bad("\"mounting_xyzw\" needs 4 numbers");
+      d.mounting_xyzw[i] = m[i].get<double>();
+    }
+    double n = std::sqrt(d.mounting_xyzw[0] * d.mounting_xyzw[0] + d.mounting_xyzw[1] * d.mounting_xyzw[1] +
+                         d.mounting_xyzw[2] * d.mounting_xyzw[2] + d.mounting_xyzw[3] * d.mounting_xyzw[3]);
+    if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3) bad("\"mounting_xyzw\" is not a unit quaternion");
+    d.has_mounting = true;
+  }
+  if (d.kind == SH_CHANNEL_IMU && !o.tracker_filter) {
+    d.filter_params = record::filter_params_from_json(j.contains("filter") ? j["filter"] : json::object());
+    if (o.mode >= 0) d.filter_params.mode = static_cast<sh_filter_mode>(o.mode);
+    d.has_filter_params = true;
+  }
+  return d;
+}
+
+json parse_json(const record::Record& r, const std::string& path) {
+  json j = json::parse(r.payload.begin(), r.payload.end(), nullptr, false);
+  if (j.is_discarded() || !j.is_object()) {
+    throw Error(SH_ERROR_FORMAT, "recording '" + path + "': the " + record::record_type_name(r.type) +
+                                     " record at byte " + std::to_string(r.offset) + " is not a JSON object");
+  }
+  return j;
+}
+
+class ReplayDriver final : public Driver {
+ public:
+  explicit ReplayDriver(const Options& o) : opt_(o) {
+    // Validate the file now (SH_ERROR_IO / SH_ERROR_FORMAT at add_source) and read the
+    // leading metadata up to the first sample.
+    record::Reader r(opt_.path);
+    record::Record rec;
+    while (r.next(rec)) {
+      if (rec.type == record::kImu || rec.type == record::kPosition) break;
+      head_end_ = rec.offset;
+      if (rec.type == record::kSession) {
+        session_ = parse_json(rec, opt_.path);
+      } else if (rec.type == record::kChannel) {
+        json j = parse_json(rec, opt_.path);
+        uint32_t id = 0;
+        ChannelDesc d;
+        try {
+          d = channel_from_json(j, opt_, id);
+        } catch (const Error& e) {
+          throw Error(SH_ERROR_FORMAT, "recording '" + opt_.path + "', byte " + std::to_string(rec.offset) +
+                                           ": " + e.what());
+        }
+        if (!head_index_.count(id)) {
+          head_index_[id] = head_channels_.size();
+          head_channels_.push_back({id, d});
+        } else {
+          head_channels_[head_index_[id]].second = d;  // a later update of the same channel
+        }
+      } else if (rec.type == record::kCalibration) {
+        json j = parse_json(rec, opt_.path);
+        if (j.contains("heading_alignment_rad") && j["heading_alignment_rad"].is_number()) {
+          heading_ = j["heading_alignment_rad"].get<double>();
+          has_heading_ = true;
+        }
+      }
+    }
+    if (session_.is_null()) {
+      throw Error(SH_ERROR_FORMAT, "recording '" + opt_.path + "' has no intact session record at its start");
+    }
+  }
+
+  bool has_own_clock() const override { return true; }
+
+  void declare(SourceContext& ctx) override {
+    for (const auto& [id, d] : head_channels_) channel_[id] = ctx.add_channel(d);
+    if (opt_.calibration && has_heading_) ctx.set_heading_alignment(heading_);
+  }
+
+  void run(SourceContext& ctx) override {
+    std::string lib = session_.contains("library_version") && session_["library_version"].is_string()
+                          ? session_["library_version"].get<std::string>()
+                          : "?";
+    ctx.set_identity("replay of " + opt_.path, "recording format 1, recorded by steadyhand " + lib);
+    record::Reader r(opt_.path);
+    ctx.set_state(SH_SOURCE_CONNECTED);
+    record::Record rec;
+    size_t issues_seen = 0;
+    bool first = true;
+    int64_t t0 = 0, wall0 = 0, t_max = 0;
+    while (!ctx.stop_requested()) {
+      if (!r.next(rec)) break;
+      report_issues(ctx, r, issues_seen);
+      switch (rec.type) {
+        case record::kImu: {
+          record::ImuRecord s;
+          bool ok = record::decode_imu(rec.payload.data(), rec.payload.size(), s);
+          int ch = sample_channel(ctx, ok, s.channel, rec);
+          if (ch < 0) break;
+          if (!pace(ctx, s.arrival_ns, first, t0, wall0)) return;
+          ctx.set_source_time(s.arrival_ns);
+          ctx.push_imu(ch, s.sample);
+          t_max = std::max({t_max, s.arrival_ns, s.sample.time_ns});
+          ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
+          break;
+        }
+        case record::kPosition: {
+          record::PositionRecord s;
+          bool ok = record::decode_position(rec.payload.data(), rec.payload.size(), s);
+          int ch = sample_channel(ctx, ok, s.channel, rec);
+          if (ch < 0) break;
+          if (!pace(ctx, s.arrival_ns, first, t0, wall0)) return;
+          ctx.set_source_time(s.arrival_ns);
+          ctx.push_position(ch, s.sample);
+          t_max = std::max({t_max, s.arrival_ns, s.sample.time_ns});
+          ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
+          break;
+        }
+        case record::kChannel: channel_record(ctx, rec); break;
+        case record::kCalibration:
+          if (rec.offset > head_end_) calibration_record(ctx, rec);
+          break;
+        default: break;  // session, source, end, and types of later minor versions
+      }
+    }
+    report_issues(ctx, r, issues_seen);
+    if (ctx.stop_requested()) return;
+    if (t_max > 0) ctx.set_source_time(t_max);
+    ctx.set_state(SH_SOURCE_FINISHED);
+  }
+
+ private:
+  /// Waits until the sample's turn; false if stop was requested.
+  bool pace(SourceContext& ctx, int64_t t, bool& first, int64_t& t0, int64_t& wall0) {
+    if (opt_.speed <= 0) return true;
+    if (first) {
+      first = false;
+      t0 = t;
+      wall0 = monotonic_ns();
+      return true;
+    }
+    int64_t due = wall0 + static_cast<int64_t>(static_cast<double>(t - t0) / opt_.speed);
+    int64_t wait = due - monotonic_ns();
+    if (wait > 0) return !ctx.wait_for_stop(std::chrono::nanoseconds(wait));
+    return !ctx.stop_requested();
+  }
+
+  int sample_channel(SourceContext& ctx, bool decoded, uint32_t id, const record::Record& rec) {
+    auto it = channel_.find(id);
+    if (decoded && it != channel_.end()) return it->second;
+    ctx.counters().malformed_packets.fetch_add(1, std::memory_order_relaxed);
+    ctx.set_error(std::string(decoded ? "sample of an undeclared channel " + std::to_string(id)
+                                      : "malformed " + std::string(record::record_type_name(rec.type)) + " record") +
+                      " at byte " + std::to_string(rec.offset) + "; skipped",
+                  true);
+    return -1;
+  }
+
+  void channel_record(SourceContext& ctx, const record::Record& rec) {
+    try {
+      json j = parse_json(rec, opt_.path);
+      uint32_t id = 0;
+      ChannelDesc d = channel_from_json(j, opt_, id);
+      auto it = channel_.find(id);
+      if (it == channel_.end()) {
+        channel_[id] = ctx.add_channel(d);  // a channel that appeared during the recording
+      } else if (!d.serial.empty() && d.serial != serials_[id]) {
+        ctx.set_channel_serial(it->second, d.serial);
+      }
+      serials_[id] = d.serial;
+    } catch (const Error& e) {
+      ctx.counters().malformed_packets.fetch_add(1, std::memory_order_relaxed);
+      ctx.set_error(e.what(), true);
+    }
+  }
+
+  void calibration_record(SourceContext& ctx, const record::Record& rec) {
+    if (!opt_.calibration) return;
+    try {
+      json j = parse_json(rec, opt_.path);
+      if (j.contains("heading_alignment_rad") && j["heading_alignment_rad"].is_number()) {
+        ctx.set_heading_alignment(j["heading_alignment_rad"].get<double>());
+      }
+      if (j.contains("mounting_xyzw") && j["mounting_xyzw"].is_object()) {
+        for (const auto& [key, q] : j["mounting_xyzw"].items()) {
+          auto it = channel_.find(static_cast<uint32_t>(std::strtoul(key.c_str(), nullptr, 10)));
+          if (it == channel_.end() || !q.is_array() || q.size() != 4) continue;
+          double v[4];
+          bool ok = true;
+          for (size_t i = 0; i < 4; ++i) {
+            ok = ok && q[i].is_number();
+            v[i] = ok ? q[i].get<double>() : 0.0;
+          }
+          if (ok) ctx.set_channel_mounting(it->second, v);
+        }
+      }
+    } catch (const Error& e) {
+      ctx.counters().malformed_packets.fetch_add(1, std::memory_order_relaxed);
+      ctx.set_error(e.what(), true);
+    }
+  }
+
+  void report_issues(SourceContext& ctx, const record::Reader& r, size_t& seen) {
+    const auto& issues = r.issues();
+    for (; seen < issues.size(); ++seen) {
+      const record::ReadIssue& i = issues[seen];
+      ctx.counters().checksum_errors.fetch_add(1, std::memory_order_relaxed);
+      ctx.counters().resyncs.fetch_add(i.at_end ? 0 : 1, std::memory_order_relaxed);
+      ctx.counters().dropped_bytes.fetch_add(i.length, std::memory_order_relaxed);
+      ctx.set_error("recording '" + opt_.path + "': " + record::Reader::describe(i), true);
+    }
+  }
+
+  Options opt_;
+  json session_;
+  uint64_t head_end_ = 0;
+  std::vector<std::pair<uint32_t, ChannelDesc>> head_channels_;
+  std::map<uint32_t, size_t> head_index_;
+  std::map<uint32_t, int> channel_;  ///< recorded channel id -> this source's channel index
+  std::map<uint32_t, std::string> serials_;
+  double heading_ = 0;
+  bool has_heading_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
+  Options o;
+  o.path = uri.path;
+  if (o.path.empty()) {
+    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': replay needs a file (replay:FILE)");
+  }
+  UriOptions q(uri);
+  std::string speed = q.get_string("speed", "1");
+  if (speed == "max") {
+    o.speed = 0;
+  } else {
+    char* end = nullptr;
+    o.speed = std::strtod(speed.c_str(), &end);
+    if (end == speed.c_str() || *end != '\0' || !std::isfinite(o.speed) || o.speed < 0.01 || o.speed > 1000) {
+      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': speed must be 'max' or a number in [0.01, 1000]");
+    }
+  }
+  o.tracker_filter = q.get_choice("filter", 0, {"recorded", "tracker"}) == 1;
+  o.mode = q.has("mode") ? q.get_choice("mode", 1, {"off", "paper", "improved"}) : -1;
+  o.calibration = q.get_choice("calibration", 0, {"recorded", "none"}) == 0;
+  q.finish();
+  if (o.tracker_filter && o.mode >= 0) {
+    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
+                                  "': mode= changes the recorded parameters; with filter=tracker set the "
+                                  "tracker's (sh_tracker_set_filter_params)");
+  }
+  return std::make_unique<ReplayDriver>(o);
+}
+
+}  // namespace steadyhand::replay

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Accuracy and cost benchmark (issue 9): steadyhand PAPER and IMPROVED against VQF 9D and
+# x-io Fusion 9D on the BROAD trials, in one run; regenerates bench/RESULTS.md and the table
+# in README.md. The anchors are benchmark dependencies only: installed into a virtual
+# environment here (PyPI), their C/C++ sources compiled here for native timing; nothing of
+# theirs is committed or linked into the library.
+#   bash tools/bench.sh [--data DIR]     (default: ../shared/data/broad beside the clone)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+data="$root/../shared/data/broad"
+if [ "${1:-}" = "--data" ] && [ -n "${2:-}" ]; then data=$2; fi
+if [ ! -f "$data/trials.json" ]; then
+  echo "bench: BROAD data not found at $data: skipped (pass --data DIR)"
+  exit 0
+fi
+data=$(cd "$data" && pwd)
+build="$root/build/bench"
+work="$build/work"
+mkdir -p "$work"
+jobs=${STEADYHAND_BENCH_JOBS:-2}
+
+echo "=== build (release, benchmarks on) ==="
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEADYHAND_BUILD_TESTS=OFF \
+  -DSTEADYHAND_BUILD_BENCH=ON -DSTEADYHAND_BROAD_DIR="$data" >"$work/configure.log"
+cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost
+
+echo "=== anchors: virtual environment (PyPI: numpy scipy vqf imufusion) ==="
+venv="$build/venv"
+[ -x "$venv/bin/python" ] || python3 -m venv "$venv"
+"$venv/bin/pip" install -q --upgrade pip setuptools wheel
+"$venv/bin/pip" install -q numpy scipy vqf imufusion
+# Sources for native timing: VQF's wheel ships its C++ core; Fusion's sdist its C sources.
+vqf_src=$("$venv/bin/python" -c 'import vqf, os; print(os.path.join(os.path.dirname(vqf.__file__), "cpp"))')
+rm -rf "$work/fusion" && mkdir -p "$work/fusion"
+"$venv/bin/pip" download -q --no-deps --no-binary :all: --no-build-isolation -d "$work/fusion" imufusion
+tar -xzf "$work"/fusion/imufusion-*.tar.gz -C "$work/fusion"
+fusion_src=$(ls -d "$work"/fusion/imufusion-*/Fusion)
+gcc -O2 -c "$fusion_src"/*.c -I"$fusion_src" && mv ./*.o "$work/fusion/"
+g++ -O2 -std=c++17 -o "$work/anchor_cost" "$root/bench/accuracy/anchor_cost.cpp" "$vqf_src/vqf.cpp" \
+  -I"$vqf_src" -I"$fusion_src" "$work"/fusion/*.o -lbenchmark -lpthread -lm
+
+echo "=== steadyhand accuracy (public C API) and simulator ==="
+"$build/bench/accuracy/steadyhand_bench_accuracy" --data "$data" --out "$work/native"
+
+echo "=== cost per sample and pose reads (Google Benchmark) ==="
+"$build/bench/accuracy/steadyhand_bench_cost" --data "$data" --benchmark_min_time=0.5 \
+  --benchmark_out="$work/cost_steadyhand.json" --benchmark_out_format=json
+rate=$("$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" --native x --cost x \
+  --results x --readme x --export "$work/trial01.f64")
+"$work/anchor_cost" "$work/trial01.f64" "$rate" --benchmark_min_time=0.5 \
+  --benchmark_out="$work/cost_anchors.json" --benchmark_out_format=json
+
+echo "=== scoring every filter with one metric; writing bench/RESULTS.md and README.md ==="
+"$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" --native "$work/native" \
+  --cost "$work/cost_steadyhand.json,$work/cost_anchors.json" \
+  --results "$root/bench/RESULTS.md" --readme "$root/README.md"
