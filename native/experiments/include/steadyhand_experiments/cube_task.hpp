@@ -1,0 +1,136 @@
+// The cube task of the seed paper (§3.2), as defined once for every front end in
+// docs/cube-task.md: a blue start cube at the origin, then five red cubes one at a time
+// (front, left, right, up, down), each acquired by touching it with the hand and flexing the
+// index finger. The state machine is fed only what a person produces: the hand poses read
+// every frame and the flex events. Written against the public C API only.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "steadyhand/steadyhand.h"
+
+namespace steadyhand::experiments {
+
+/// Geometry of docs/cube-task.md (metres, the tracker's output frame).
+inline constexpr double kCubeEdge_m = 0.10;      ///< edge of every cube
+inline constexpr double kCubeDistance_m = 0.25;  ///< red cube centres from the origin
+inline constexpr int kRedCubes = 5;
+/// The segment whose joint position must be inside a cube (the index knuckle: it does not
+/// move when the index flexes, so "touch, then flex" is well defined).
+inline constexpr sh_segment kTouchSegment = SH_SEGMENT_INDEX_PROXIMAL;
+
+/// "front", "left", "right", "up", "down" for 0..4.
+const char* cube_name(int red_cube);
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+};
+
+/// Offset of red cube i (0..4) from the origin in the given output convention.
+Vec3 red_cube_offset(int red_cube, sh_convention convention);
+
+/// One completed trial: the acquisition time of each red cube (s since the previous
+/// acquisition, the blue cube's for the first) and their sum.
+struct TrialResult {
+  std::string subject_id;
+  int trial = 0;  ///< 1, 2, ...
+  std::array<double, kRedCubes> time_s{};
+  double total_s = 0;
+};
+
+enum class CubePhase {
+  WaitingForHand = 0,  ///< started; no valid touch-segment pose yet (origin unknown)
+  Blue = 1,            ///< the blue start cube is shown
+  Red = 2,             ///< red cube current_red() is shown
+  Done = 3,            ///< all trials completed
+};
+
+struct CubeTaskConfig {
+  std::string subject_id = "subject";
+  int trials = 3;  ///< trials before Done (>= 1)
+  sh_hand hand = SH_HAND_RIGHT;
+  sh_convention convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
+};
+
+class CubeTask {
+ public:
+  explicit CubeTask(const CubeTaskConfig& config);
+
+  /// Feed the hand's pose every frame (read before the frame's events are handled). The first
+  /// pose with a valid touch-segment position sets the origin and shows the blue cube.
+  void on_pose(const sh_hand_pose& pose);
+  /// Feed every event polled from the tracker; only SH_EVENT_FLEX_BEGIN of the configured
+  /// hand acts: it acquires the current cube if the touch segment is inside it.
+  void on_event(const sh_event& event);
+
+  CubePhase phase() const { return phase_; }
+  int current_red() const { return red_; }     ///< 0..4 in phase Red
+  int trial() const { return trial_; }         ///< 1-based number of the current trial
+  bool touching() const { return touching_; }  ///< touch segment inside the shown cube
+  bool flexed() const { return flexed_; }      ///< SH_HAND_INDEX_FLEXED of the last pose
+  Vec3 origin() const { return origin_; }
+  /// Centre of the cube currently shown (blue or red); the origin before that.
+  Vec3 current_cube_centre() const;
+  Vec3 touch_point() const { return touch_; }
+  int acquisitions() const { return acquisitions_; }  ///< blue and red acquisitions so far
+  int flex_events() const { return flex_events_; }    ///< FLEX_BEGIN events seen
+  const std::vector<TrialResult>& results() const { return results_; }
+  /// Red-cube times of the trial in progress (those acquired so far).
+  const std::vector<double>& current_times() const { return current_; }
+  const CubeTaskConfig& config() const { return config_; }
+
+ private:
+  static bool inside(const Vec3& p, const Vec3& centre);
+  /// Was the touch point inside the shown cube at the flex? The newest pose, or the newest
+  /// one sampled at or before the event's time (frames may lag the event).
+  bool touched_at(int64_t event_ns) const;
+  CubeTaskConfig config_;
+  struct Sample {
+    int64_t t_ns;
+    Vec3 p;
+  };
+  std::array<Sample, 32> recent_{};  ///< ring of the last touch-point positions
+  size_t recent_count_ = 0, recent_next_ = 0;
+  CubePhase phase_ = CubePhase::WaitingForHand;
+  int red_ = 0;
+  int trial_ = 1;
+  bool touching_ = false;
+  bool flexed_ = false;
+  Vec3 origin_, touch_;
+  int64_t last_acquired_ns_ = 0;
+  int acquisitions_ = 0;
+  int flex_events_ = 0;
+  std::vector<double> current_;
+  std::vector<TrialResult> results_;
+};
+
+/// Results CSV of docs/cube-task.md: header
+/// "subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s", one row per completed trial.
+bool write_results_csv(const std::string& path, const std::vector<TrialResult>& results,
+                       std::string* error);
+/// Reads such a file (appends to `out`). A bad header, a short row or a bad number is an error
+/// naming the file and line.
+bool read_results_csv(const std::string& path, std::vector<TrialResult>* out, std::string* error);
+
+/// Descriptive statistics of one column (SD is the sample SD, n - 1; 0 when n < 2).
+struct Stat {
+  int n = 0;
+  double mean = 0, sd = 0, min = 0, max = 0;
+};
+Stat describe(const std::vector<double>& values);
+
+/// The paper's Table 1: per red cube and for the total.
+struct Table1 {
+  std::array<Stat, kRedCubes> cube;
+  Stat total;
+};
+Table1 table1(const std::vector<TrialResult>& results);
+/// "statistic,front_s,...,total_s" with rows n, mean, sd, min, max.
+bool write_table1_csv(const std::string& path, const Table1& table, std::string* error);
+/// The table as aligned text, the paper's layout.
+std::string format_table1(const Table1& table);
+
+}  // namespace steadyhand::experiments

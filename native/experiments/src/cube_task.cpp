@@ -1,0 +1,325 @@
+#include "steadyhand_experiments/cube_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace steadyhand::experiments {
+
+namespace {
+const char* const kCubeNames[kRedCubes] = {"front", "left", "right", "up", "down"};
+// Right-handed Y-up: front is -Z (forward), left -X, right +X, up +Y, down -Y.
+const Vec3 kOffsetsYUp[kRedCubes] = {{0, 0, -kCubeDistance_m},
+                                     {-kCubeDistance_m, 0, 0},
+                                     {kCubeDistance_m, 0, 0},
+                                     {0, kCubeDistance_m, 0},
+                                     {0, -kCubeDistance_m, 0}};
+const char* const kResultsHeader = "subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s";
+}  // namespace
+
+const char* cube_name(int i) {
+  return i >= 0 && i < kRedCubes ? kCubeNames[i] : "?";
+}
+
+Vec3 red_cube_offset(int i, sh_convention convention) {
+  Vec3 v = kOffsetsYUp[std::clamp(i, 0, kRedCubes - 1)];
+  switch (convention) {
+    case SH_CONVENTION_UNITY:
+      return {v.x, v.y, -v.z};
+    case SH_CONVENTION_ENU:
+      return {v.x, -v.z, v.y};
+    default:
+      return v;
+  }
+}
+
+CubeTask::CubeTask(const CubeTaskConfig& config) : config_(config) {
+  if (config_.trials < 1) config_.trials = 1;
+}
+
+bool CubeTask::inside(const Vec3& p, const Vec3& c) {
+  const double h = 0.5 * kCubeEdge_m;
+  return std::fabs(p.x - c.x) <= h && std::fabs(p.y - c.y) <= h && std::fabs(p.z - c.z) <= h;
+}
+
+Vec3 CubeTask::current_cube_centre() const {
+  if (phase_ != CubePhase::Red) return origin_;
+  Vec3 o = red_cube_offset(red_, config_.convention);
+  return {origin_.x + o.x, origin_.y + o.y, origin_.z + o.z};
+}
+
+void CubeTask::on_pose(const sh_hand_pose& pose) {
+  flexed_ = (pose.flags & SH_HAND_INDEX_FLEXED) != 0;
+  const sh_pose& p = pose.segments[kTouchSegment];
+  // The knuckle's position is the wrist's plus the bones turned by the palm's orientation:
+  // both must be known (a filter that has not initialised gives no orientation).
+  const uint32_t need = SH_POSE_POSITION_VALID | SH_POSE_ORIENTATION_VALID;
+  if ((p.flags & need) != need) {
+    touching_ = false;
+    return;
+  }
+  touch_ = {p.position_m.x, p.position_m.y, p.position_m.z};
+  size_t newest = (recent_next_ + recent_.size() - 1) % recent_.size();
+  if (recent_count_ > 0 && recent_[newest].t_ns == p.timestamp_ns) {
+    recent_[newest].p = touch_;  // the same sample read again
+  } else {
+    recent_[recent_next_] = {p.timestamp_ns, touch_};
+    recent_next_ = (recent_next_ + 1) % recent_.size();
+    recent_count_ = std::min(recent_count_ + 1, recent_.size());
+  }
+  if (phase_ == CubePhase::WaitingForHand) {
+    origin_ = touch_;
+    phase_ = CubePhase::Blue;
+  }
+  touching_ = phase_ != CubePhase::Done && inside(touch_, current_cube_centre());
+}
+
+bool CubeTask::touched_at(int64_t event_ns) const {
+  if (touching_) return true;
+  // The newest pose sampled at or before the flex.
+  const Sample* best = nullptr;
+  for (size_t i = 0; i < recent_count_; ++i) {
+    const Sample& s = recent_[i];
+    if (s.t_ns <= event_ns && (!best || s.t_ns > best->t_ns)) best = &s;
+  }
+  return best && inside(best->p, current_cube_centre());
+}
+
+void CubeTask::on_event(const sh_event& e) {
+  if (e.type != SH_EVENT_FLEX_BEGIN || e.hand != config_.hand) return;
+  ++flex_events_;
+  if (phase_ == CubePhase::Done || phase_ == CubePhase::WaitingForHand ||
+      !touched_at(e.timestamp_ns))
+    return;
+  ++acquisitions_;
+  touching_ = false;  // the next cube is elsewhere; the next pose decides
+  recent_count_ = 0;
+  if (phase_ == CubePhase::Blue) {
+    last_acquired_ns_ = e.timestamp_ns;
+    current_.clear();
+    phase_ = CubePhase::Red;
+    red_ = 0;
+    return;
+  }
+  current_.push_back(static_cast<double>(e.timestamp_ns - last_acquired_ns_) * 1e-9);
+  last_acquired_ns_ = e.timestamp_ns;
+  if (++red_ < kRedCubes) return;
+  TrialResult r;
+  r.subject_id = config_.subject_id;
+  r.trial = trial_;
+  r.total_s = 0;
+  for (int i = 0; i < kRedCubes; ++i) {
+    r.time_s[static_cast<size_t>(i)] = current_[static_cast<size_t>(i)];
+    r.total_s += current_[static_cast<size_t>(i)];
+  }
+  results_.push_back(r);
+  current_.clear();
+  red_ = 0;
+  if (trial_ >= config_.trials) {
+    phase_ = CubePhase::Done;
+  } else {
+    ++trial_;
+    phase_ = CubePhase::Blue;
+  }
+}
+
+bool write_results_csv(const std::string& path, const std::vector<TrialResult>& results,
+                       std::string* error) {
+  std::ofstream f(path);
+  if (!f) {
+    if (error) *error = "cannot write '" + path + "'";
+    return false;
+  }
+  f << kResultsHeader << "\n";
+  char buf[64];
+  for (const TrialResult& r : results) {
+    std::string id = r.subject_id;
+    for (char& ch : id) {
+      if (ch == ',' || ch == '\n' || ch == '\r' || ch == '"') ch = '_';
+    }
+    f << id << "," << r.trial;
+    for (double t : r.time_s) {
+      std::snprintf(buf, sizeof buf, ",%.3f", t);
+      f << buf;
+    }
+    std::snprintf(buf, sizeof buf, ",%.3f", r.total_s);
+    f << buf << "\n";
+  }
+  f.flush();
+  if (!f) {
+    if (error) *error = "error writing '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+bool parse_number(const std::string& s, double* out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  double v = std::strtod(s.c_str(), &end);
+  if (*end != '\0' || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream ss(line);
+  while (std::getline(ss, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+}  // namespace
+
+bool read_results_csv(const std::string& path, std::vector<TrialResult>* out, std::string* error) {
+  std::ifstream f(path);
+  if (!f) {
+    if (error) *error = "cannot open '" + path + "'";
+    return false;
+  }
+  std::string line;
+  int lineno = 0;
+  bool header = false;
+  while (std::getline(f, line)) {
+    ++lineno;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    if (!header) {
+      if (line != kResultsHeader) {
+        if (error) {
+          *error = path + ":" + std::to_string(lineno) +
+                   ": not a cube-task results file (expected header '" + kResultsHeader + "')";
+        }
+        return false;
+      }
+      header = true;
+      continue;
+    }
+    std::vector<std::string> c = split(line);
+    auto fail = [&](const std::string& what) {
+      if (error) *error = path + ":" + std::to_string(lineno) + ": " + what;
+      return false;
+    };
+    if (c.size() != 8) return fail("expected 8 columns, found " + std::to_string(c.size()));
+    TrialResult r;
+    r.subject_id = c[0];
+    double trial = 0;
+    if (!parse_number(c[1], &trial) || trial < 0 || trial != std::floor(trial)) {
+      return fail("trial must be a whole number, got '" + c[1] + "'");
+    }
+    r.trial = static_cast<int>(trial);
+    for (size_t i = 0; i < 6; ++i) {
+      double v = 0;
+      if (!parse_number(c[2 + i], &v) || v < 0) {
+        return fail("column " + std::to_string(3 + i) + " must be a time >= 0 in seconds, got '" +
+                    c[2 + i] + "'");
+      }
+      if (i < 5)
+        r.time_s[i] = v;
+      else
+        r.total_s = v;
+    }
+    out->push_back(r);
+  }
+  if (!header) {
+    if (error)
+      *error = path + ": empty file (expected header '" + std::string(kResultsHeader) + "')";
+    return false;
+  }
+  return true;
+}
+
+Stat describe(const std::vector<double>& v) {
+  Stat s;
+  s.n = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  double sum = 0;
+  s.min = v[0];
+  s.max = v[0];
+  for (double x : v) {
+    sum += x;
+    s.min = std::min(s.min, x);
+    s.max = std::max(s.max, x);
+  }
+  s.mean = sum / static_cast<double>(v.size());
+  if (v.size() > 1) {
+    double ss = 0;
+    for (double x : v) ss += (x - s.mean) * (x - s.mean);
+    s.sd = std::sqrt(ss / static_cast<double>(v.size() - 1));
+  }
+  return s;
+}
+
+Table1 table1(const std::vector<TrialResult>& results) {
+  Table1 t;
+  for (int i = 0; i < kRedCubes; ++i) {
+    std::vector<double> col;
+    for (const TrialResult& r : results) col.push_back(r.time_s[static_cast<size_t>(i)]);
+    t.cube[static_cast<size_t>(i)] = describe(col);
+  }
+  std::vector<double> tot;
+  for (const TrialResult& r : results) tot.push_back(r.total_s);
+  t.total = describe(tot);
+  return t;
+}
+
+bool write_table1_csv(const std::string& path, const Table1& t, std::string* error) {
+  std::ofstream f(path);
+  if (!f) {
+    if (error) *error = "cannot write '" + path + "'";
+    return false;
+  }
+  f << "statistic,front_s,left_s,right_s,up_s,down_s,total_s\n";
+  const char* names[] = {"n", "mean", "sd", "min", "max"};
+  char buf[64];
+  for (int row = 0; row < 5; ++row) {
+    f << names[row];
+    for (int c = 0; c < kRedCubes + 1; ++c) {
+      const Stat& s = c < kRedCubes ? t.cube[static_cast<size_t>(c)] : t.total;
+      if (row == 0) {
+        f << "," << s.n;
+        continue;
+      }
+      double v = row == 1 ? s.mean : row == 2 ? s.sd : row == 3 ? s.min : s.max;
+      std::snprintf(buf, sizeof buf, ",%.3f", v);
+      f << buf;
+    }
+    f << "\n";
+  }
+  f.flush();
+  if (!f) {
+    if (error) *error = "error writing '" + path + "'";
+    return false;
+  }
+  return true;
+}
+
+std::string format_table1(const Table1& t) {
+  std::string out;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%-6s %9s %9s %9s %9s %9s %9s\n", "", "1 front", "2 left",
+                "3 right", "4 up", "5 down", "total");
+  out += buf;
+  const char* names[] = {"Mean", "SD", "Min", "Max"};
+  for (int row = 0; row < 4; ++row) {
+    std::snprintf(buf, sizeof buf, "%-6s", names[row]);
+    out += buf;
+    for (int c = 0; c < kRedCubes + 1; ++c) {
+      const Stat& s = c < kRedCubes ? t.cube[static_cast<size_t>(c)] : t.total;
+      double v = row == 0 ? s.mean : row == 1 ? s.sd : row == 2 ? s.min : s.max;
+      std::snprintf(buf, sizeof buf, " %9.2f", v);
+      out += buf;
+    }
+    out += "\n";
+  }
+  std::snprintf(buf, sizeof buf, "(n = %d trials; times in seconds; SD is the sample SD)\n",
+                t.total.n);
+  out += buf;
+  return out;
+}
+
+}  // namespace steadyhand::experiments

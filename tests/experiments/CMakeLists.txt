@@ -1,0 +1,11 @@
+# The experiments library and its commands (issue 5, second half): the cube-task state machine
+# and Table 1, `steadyhand cube-stats` and `steadyhand static-test`.
+if(NOT TARGET steadyhand_experiments)
+  return()
+endif()
+pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
+steadyhand_gtest(experiments_tests
+  SOURCES test_cube_task.cpp test_cube_participant.cpp test_experiment_cli.cpp
+  LIBS steadyhand_experiments steadyhand::steadyhand PkgConfig::STB_TESTS
+  TIMEOUT 120)
+target_include_directories(experiments_tests SYSTEM PRIVATE ${STB_TESTS_INCLUDE_DIRS})
