@@ -1,0 +1,788 @@
+// The Unity package's plain C# layer and interop, compiled with mcs and run with mono against
+// the freshly built libsteadyhand.so. A self-contained runner: every public static method named
+// Test* is a test; it prints PASS/FAIL per test and ends with "N passed, N failed".
+//
+// Usage: mono csharp_binding_tests.exe --abi tests/api/abi_layout.h
+//            --header native/include/steadyhand/steadyhand.h --version 0.1.0 [--only NAME]
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+using System.Reflection;
+using System.Runtime.InteropServices;
+using System.Text.RegularExpressions;
+using System.Threading;
+using Steadyhand;
+using Steadyhand.Interop;
+using Steadyhand.Samples.CubeTask;
+
+internal sealed class SkipException : Exception
+{
+    public SkipException(string why) : base(why)
+    {
+    }
+}
+
+internal static class Check
+{
+    public static void True(bool cond, string what)
+    {
+        if (!cond)
+            throw new Exception("expected: " + what);
+    }
+
+    public static void Equal<T>(T expected, T actual, string what)
+    {
+        if (!EqualityComparer<T>.Default.Equals(expected, actual))
+            throw new Exception(string.Format("{0}: expected {1}, got {2}", what, expected, actual));
+    }
+
+    public static void Near(double expected, double actual, double tol, string what)
+    {
+        if (double.IsNaN(actual) || Math.Abs(expected - actual) > tol)
+            throw new Exception(string.Format(CultureInfo.InvariantCulture,
+                                              "{0}: expected {1} +- {2}, got {3}", what, expected,
+                                              tol, actual));
+    }
+
+    public static T Throws<T>(Action a, string what) where T : Exception
+    {
+        try
+        {
+            a();
+        }
+        catch (T e)
+        {
+            return e;
+        }
+        catch (Exception e)
+        {
+            throw new Exception(string.Format("{0}: expected {1}, got {2}: {3}", what,
+                                              typeof(T).Name, e.GetType().Name, e.Message));
+        }
+        throw new Exception(string.Format("{0}: expected {1}, nothing thrown", what, typeof(T).Name));
+    }
+}
+
+public static class BindingTests
+{
+    private static string s_abiPath;
+    private static string s_headerPath;
+    private static string s_version;
+
+    public static int Main(string[] args)
+    {
+        string only = null;
+        for (int i = 0; i + 1 < args.Length; i += 2)
+        {
+            if (args[i] == "--abi") s_abiPath = args[i + 1];
+            else if (args[i] == "--header") s_headerPath = args[i + 1];
+            else if (args[i] == "--version") s_version = args[i + 1];
+            else if (args[i] == "--only") only = args[i + 1];
+            else
+            {
+                Console.Error.WriteLine("unknown argument " + args[i]);
+                return 2;
+            }
+        }
+        if (s_abiPath == null || s_headerPath == null || s_version == null)
+        {
+            Console.Error.WriteLine("usage: csharp_binding_tests.exe --abi abi_layout.h --header steadyhand.h --version X.Y.Z");
+            return 2;
+        }
+        int passed = 0, failed = 0;
+        var tests = typeof(BindingTests).GetMethods(BindingFlags.Public | BindingFlags.Static)
+                        .Where(m => m.Name.StartsWith("Test", StringComparison.Ordinal))
+                        .OrderBy(m => m.MetadataToken);
+        foreach (var m in tests)
+        {
+            if (only != null && m.Name != only)
+                continue;
+            var sw = System.Diagnostics.Stopwatch.StartNew();
+            try
+            {
+                m.Invoke(null, null);
+                ++passed;
+                Console.WriteLine("PASS {0} ({1} ms)", m.Name, sw.ElapsedMilliseconds);
+            }
+            catch (TargetInvocationException e)
+            {
+                if (e.InnerException is SkipException)
+                {
+                    // Counted as passed but said plainly: only for parts a build leaves out.
+                    ++passed;
+                    Console.WriteLine("SKIP {0}: {1}", m.Name, e.InnerException.Message);
+                }
+                else
+                {
+                    ++failed;
+                    Console.WriteLine("FAIL {0}: {1}", m.Name, e.InnerException);
+                }
+            }
+            Tracker.DisposeAll();  // a failed test must not leave threads to the next one
+        }
+        Console.WriteLine("{0} passed, {1} failed", passed, failed);
+        return failed == 0 && passed > 0 ? 0 : 1;
+    }
+
+    // Helpers -------------------------------------------------------------------------------
+
+    /// Threads of this process named "sh-*" (the library names every thread it starts).
+    private static int NativeThreadCount()
+    {
+        int n = 0;
+        foreach (var dir in Directory.GetDirectories("/proc/self/task"))
+        {
+            try
+            {
+                if (File.ReadAllText(Path.Combine(dir, "comm")).StartsWith("sh-", StringComparison.Ordinal))
+                    ++n;
+            }
+            catch (IOException)
+            {
+                // the task ended while we looked
+            }
+        }
+        return n;
+    }
+
+    private static bool WaitFor(Func<bool> cond, double seconds)
+    {
+        var sw = System.Diagnostics.Stopwatch.StartNew();
+        while (sw.Elapsed.TotalSeconds < seconds)
+        {
+            if (cond())
+                return true;
+            Thread.Sleep(5);
+        }
+        return cond();
+    }
+
+    private static void WaitForState(Tracker t, uint source, SourceState state)
+    {
+        SourceStatus s = default(SourceStatus);
+        bool ok = WaitFor(() => t.TryGetSourceStatus(source, out s) && s.State == state, 60);
+        Check.True(ok, "source " + source + " reaches " + state + " (is " + s.State + ")");
+    }
+
+    private static string Pascal(string snake)
+    {
+        return string.Concat(snake.Split('_').Select(p => char.ToUpperInvariant(p[0]) + p.Substring(1)));
+    }
+
+    private static double QuatNorm(Quat q)
+    {
+        return Math.Sqrt(q.X * q.X + q.Y * q.Y + q.Z * q.Z + q.W * q.W);
+    }
+
+    /// v' = q v q* (test-side arithmetic only, to check hand-computed directions).
+    private static double[] Rotate(Quat q, double x, double y, double z)
+    {
+        double qx = q.X, qy = q.Y, qz = q.Z, qw = q.W;
+        double tx = 2 * (qy * z - qz * y), ty = 2 * (qz * x - qx * z), tz = 2 * (qx * y - qy * x);
+        return new[] { x + qw * tx + (qy * tz - qz * ty), y + qw * ty + (qz * tx - qx * tz),
+                       z + qw * tz + (qx * ty - qy * tx) };
+    }
+
+    // Tests ---------------------------------------------------------------------------------
+
+    public static void TestVersionsAgree()
+    {
+        Check.Equal(s_version, Library.NativeVersion, "native library version = CMake project version");
+        Check.Equal(s_version, Library.BindingVersion, "binding version = CMake project version");
+        string msg;
+        Check.True(Library.IsCompatible(out msg), "binding compatible: " + msg);
+        var parts = s_version.Split('.');
+        Check.Equal(Library.MakeApiVersion(int.Parse(parts[0]), int.Parse(parts[1])),
+                    Library.NativeApiVersion, "sh_get_api_version");
+    }
+
+    public static void TestEveryCFunctionIsBoundWithItsExactEntryPoint()
+    {
+        var header = File.ReadAllText(s_headerPath);
+        var declared = new HashSet<string>();
+        foreach (Match m in Regex.Matches(header, @"^SH_API\s+[^;]*?\bSH_CALL\s+(sh_\w+)\s*\(",
+                                          RegexOptions.Multiline))
+            declared.Add(m.Groups[1].Value);
+        Check.True(declared.Count >= 40, "header parsed (" + declared.Count + " functions)");
+        var bound = new HashSet<string>();
+        foreach (var m in typeof(NativeMethods).GetMethods(BindingFlags.NonPublic | BindingFlags.Static))
+        {
+            var attr = (DllImportAttribute)Attribute.GetCustomAttribute(m, typeof(DllImportAttribute));
+            if (attr == null)
+                continue;
+            Check.Equal(CallingConvention.Cdecl, attr.CallingConvention, m.Name + " calling convention");
+            Check.Equal(m.Name, attr.EntryPoint, "entry point of " + m.Name);
+            Check.Equal("steadyhand", attr.Value, "library of " + m.Name);
+            // Resolves the symbol in the loaded library now (EntryPointNotFoundException if absent).
+            Marshal.Prelink(m);
+            bound.Add(attr.EntryPoint);
+        }
+        var missing = declared.Except(bound).OrderBy(s => s).ToArray();
+        var extra = bound.Except(declared).OrderBy(s => s).ToArray();
+        Check.True(missing.Length == 0, "every C function bound; missing: " + string.Join(", ", missing));
+        Check.True(extra.Length == 0, "no binding without a C function; extra: " + string.Join(", ", extra));
+        Console.WriteLine("  {0} C functions, all bound and resolved", declared.Count);
+    }
+
+    public static void TestStructLayoutsMatchTheCoresLiteralTable()
+    {
+        var types = new Dictionary<string, Type>
+        {
+            { "sh_vec3", typeof(Vec3) }, { "sh_quat", typeof(Quat) }, { "sh_pose", typeof(SegmentPose) },
+            { "sh_hand_pose", typeof(HandPose) }, { "sh_tracker_desc", typeof(TrackerDesc) },
+            { "sh_channel_info", typeof(ChannelInfo) }, { "sh_channel_state", typeof(ChannelState) },
+            { "sh_source_status", typeof(SourceStatus) }, { "sh_event", typeof(TrackerEvent) },
+            { "sh_filter_params", typeof(FilterParams) }, { "sh_filter_state", typeof(FilterState) },
+            { "sh_recording_status", typeof(RecordingStatus) },
+        };
+        var runtime = new Dictionary<string, StructType>
+        {
+            { "sh_pose", StructType.Pose }, { "sh_hand_pose", StructType.HandPose },
+            { "sh_tracker_desc", StructType.TrackerDesc }, { "sh_channel_info", StructType.ChannelInfo },
+            { "sh_channel_state", StructType.ChannelState }, { "sh_source_status", StructType.SourceStatus },
+            { "sh_event", StructType.TrackerEvent }, { "sh_filter_params", StructType.FilterParams },
+            { "sh_filter_state", StructType.FilterState },
+            { "sh_recording_status", StructType.RecordingStatus },
+        };
+        int sizes = 0, fields = 0;
+        var fieldsSeen = new Dictionary<string, int>();
+        foreach (var raw in File.ReadAllLines(s_abiPath))
+        {
+            var line = raw.Trim();
+            var ms = Regex.Match(line, @"^SH_ABI_SIZE\((\w+),\s*(\d+)\)$");
+            var mf = Regex.Match(line, @"^SH_ABI_FIELD\((\w+),\s*(\w+),\s*(\d+)\)$");
+            if (ms.Success)
+            {
+                string c = ms.Groups[1].Value;
+                Check.True(types.ContainsKey(c), "a C# struct for " + c);
+                int expected = int.Parse(ms.Groups[2].Value);
+                Check.Equal(expected, Marshal.SizeOf(types[c]), "Marshal.SizeOf(" + types[c].Name + ")");
+                StructType st;
+                if (runtime.TryGetValue(c, out st))
+                    Check.Equal(expected, Library.NativeStructSize(st), "sh_get_struct_size(" + c + ")");
+                ++sizes;
+            }
+            else if (mf.Success)
+            {
+                string c = mf.Groups[1].Value, f = Pascal(mf.Groups[2].Value);
+                Type t = types[c];
+                Check.True(t.GetField(f) != null, t.Name + " has field " + f);
+                Check.Equal(int.Parse(mf.Groups[3].Value), (int)Marshal.OffsetOf(t, f),
+                            "Marshal.OffsetOf(" + t.Name + ", " + f + ")");
+                int n;
+                fieldsSeen.TryGetValue(c, out n);
+                fieldsSeen[c] = n + 1;
+                ++fields;
+            }
+        }
+        Check.True(sizes == types.Count, "every struct in the table (" + sizes + ")");
+        // No C# field the table does not know (a field added on one side only).
+        foreach (var kv in fieldsSeen)
+        {
+            int csFields = types[kv.Key].GetFields(BindingFlags.Public | BindingFlags.NonPublic |
+                                                   BindingFlags.Instance).Length;
+            Check.Equal(kv.Value, csFields, "field count of " + types[kv.Key].Name);
+        }
+        Console.WriteLine("  {0} sizes and {1} offsets checked", sizes, fields);
+    }
+
+    public static void TestSimGloveEverySegmentForHundredsOfFrames()
+    {
+        using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        {
+            uint src = t.AddSource("sim:?motion=demo&rate_hz=200");
+            t.Start();
+            Check.True(t.IsRunning, "running");
+            SegmentPose p;
+            Check.True(WaitFor(() => t.TryGetSegmentPose(Hand.Right, Segment.IndexDistal, out p), 20),
+                       "index distal becomes valid");
+            const int frames = 300;
+            long firstStamp = 0, lastStamp = 0, reads = 0;
+            var distinct = new HashSet<long>();
+            HandPose hp;
+            for (int f = 0; f < frames; ++f)
+            {
+                Check.True(t.TryGetHandPose(Hand.Right, out hp), "hand pose frame " + f);
+                for (int s = 0; s < HandPose.SegmentCount; ++s)
+                {
+                    var seg = (Segment)s;
+                    Check.True(t.TryGetSegmentPose(Hand.Right, seg, out p), "segment " + seg + " frame " + f);
+                    Check.True(p.IsPositionValid, "position valid " + seg);
+                    Check.Near(1.0, QuatNorm(p.Orientation), 1e-4, "unit quaternion " + seg);
+                    Check.True(Math.Abs(p.PositionM.X) < 5 && Math.Abs(p.PositionM.Y) < 5 &&
+                                   Math.Abs(p.PositionM.Z) < 5, "plausible position " + seg);
+                    var fromHand = hp.GetSegment(seg);
+                    Check.True((fromHand.Flags & PoseFlags.OrientationValid) != 0, "hand-pose segment valid " + seg);
+                    Check.True(p.TimestampNs >= fromHand.TimestampNs, "time never goes back " + seg);
+                    ++reads;
+                }
+                if (f == 0) firstStamp = hp.TimestampNs;
+                lastStamp = hp.TimestampNs;
+                distinct.Add(hp.TimestampNs);
+                Thread.Sleep(4);
+            }
+            Check.True(lastStamp > firstStamp, "live data: the hand's timestamp advances");
+            Check.True(distinct.Count > frames / 4, "fresh samples on most frames (" + distinct.Count + ")");
+            // Measured segments vs inferred ones, as documented.
+            var hp2 = t.GetHandPose(Hand.Right);
+            Check.True((hp2.GetSegment(Segment.IndexProximal).Flags & PoseFlags.OrientationTracked) != 0,
+                       "index proximal tracked");
+            Check.True((hp2.GetSegment(Segment.IndexDistal).Flags & PoseFlags.Inferred) != 0,
+                       "index distal inferred");
+            // The left hand has nothing bound: not an error, just no flags.
+            Check.True(!t.TryGetSegmentPose(Hand.Left, Segment.Palm, out p), "left hand has no data");
+            Check.Equal(PoseFlags.None, p.Flags, "left palm flags");
+            var status = t.GetSourceStatus(src);
+            Check.Equal(SourceState.Connected, status.State, "source state");
+            Check.Equal("sim:?motion=demo&rate_hz=200", status.GetUri(), "status uri");
+            Check.True(status.Packets > 0, "packets counted");
+            var channels = t.GetChannels();
+            Check.Equal(4, channels.Length, "sim glove channels");
+            Check.Equal(Segment.Palm, channels[0].Segment, "channel 0 binds the palm");
+            Check.True(channels[0].GetSerial().Length > 0, "channel 0 has a serial");
+            Check.Equal(ChannelKind.Position, channels[3].Kind, "channel 3 is the wrist marker");
+            Console.WriteLine("  {0} frames, {1} segment reads, {2} distinct hand timestamps, {3:F0} Hz",
+                              frames, reads, distinct.Count, status.SampleRateHz);
+        }
+    }
+
+    public static void TestUnityConventionEqualsHandComputedValues()
+    {
+        // A still glove turned 90 deg CCW (seen from above) from magnetic north: it points west.
+        // Right-handed Y-up (x east, y up, z south): a rotation of +90 deg about +Y,
+        //   q_rh = (0, sin 45, 0, cos 45); the fingers (-Z of the joint) point to -X (west).
+        // Unity (z mirrored): q_u = (-qx, -qy, qz, qw) = (0, -sin 45, 0, cos 45); fingers are +Z of
+        //   a Unity joint and point to -X as well.
+        const string uri = "sim:?motion=static&realtime=0&duration_s=4&heading_deg=90&seed=7";
+        double s45 = Math.Sqrt(0.5);
+        using (var rh = new Tracker(new TrackerOptions { Convention = Convention.RightHandedYUp }))
+        using (var u = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        {
+            uint a = rh.AddSource(uri), b = u.AddSource(uri);
+            rh.Start();
+            u.Start();
+            WaitForState(rh, a, SourceState.Finished);
+            WaitForState(u, b, SourceState.Finished);
+
+            SegmentPose tr, tu;
+            Check.True(rh.TryGetSegmentTruth(Hand.Right, Segment.Palm, out tr), "right-handed truth");
+            Check.True(u.TryGetSegmentTruth(Hand.Right, Segment.Palm, out tu), "Unity truth");
+            var qr = tr.Orientation;
+            var qu = tu.Orientation;
+            double sign = qr.W < 0 ? -1 : 1;  // q and -q are the same rotation
+            Check.Near(0, sign * qr.X, 1e-4, "rh qx");
+            Check.Near(s45, sign * qr.Y, 1e-4, "rh qy");
+            Check.Near(0, sign * qr.Z, 1e-4, "rh qz");
+            Check.Near(s45, sign * qr.W, 1e-4, "rh qw");
+            sign = qu.W < 0 ? -1 : 1;
+            Check.Near(0, sign * qu.X, 1e-4, "unity qx");
+            Check.Near(-s45, sign * qu.Y, 1e-4, "unity qy");
+            Check.Near(0, sign * qu.Z, 1e-4, "unity qz");
+            Check.Near(s45, sign * qu.W, 1e-4, "unity qw");
+            var fr = Rotate(qr, 0, 0, -1);
+            var fu = Rotate(qu, 0, 0, 1);
+            Check.Near(-1, fr[0], 1e-4, "rh fingers point west (-x)");
+            Check.Near(-1, fu[0], 1e-4, "Unity fingers point west (-x)");
+            // Positions: the same point with z negated.
+            Check.Near(tr.PositionM.X, tu.PositionM.X, 1e-6, "wrist x");
+            Check.Near(tr.PositionM.Y, tu.PositionM.Y, 1e-6, "wrist y");
+            Check.Near(-tr.PositionM.Z, tu.PositionM.Z, 1e-6, "wrist z mirrored");
+
+            // The filtered estimate agrees with the truth after 4 s of stillness (within 3 deg).
+            var er = rh.GetSegmentPose(Hand.Right, Segment.Palm).Orientation;
+            double dot = Math.Abs(er.X * qr.X + er.Y * qr.Y + er.Z * qr.Z + er.W * qr.W);
+            double errDeg = 2 * Math.Acos(Math.Min(1.0, dot)) * 180 / Math.PI;
+            Check.True(errDeg < 3, "estimate within 3 deg of truth (" + errDeg.ToString("F2") + ")");
+
+            // Every segment, estimated, from the same seeded run: exactly mirrored.
+            var hr = rh.GetHandPose(Hand.Right);
+            var hu = u.GetHandPose(Hand.Right);
+            for (int s = 0; s < HandPose.SegmentCount; ++s)
+            {
+                var y = hr.GetSegment((Segment)s);
+                var x = hu.GetSegment((Segment)s);
+                string n = ((Segment)s).ToString();
+                Check.Equal(y.PositionM.X, x.PositionM.X, n + " px");
+                Check.Equal(y.PositionM.Y, x.PositionM.Y, n + " py");
+                Check.Equal(-y.PositionM.Z, x.PositionM.Z, n + " pz");
+                Check.Equal(-y.Orientation.X, x.Orientation.X, n + " qx");
+                Check.Equal(-y.Orientation.Y, x.Orientation.Y, n + " qy");
+                Check.Equal(y.Orientation.Z, x.Orientation.Z, n + " qz");
+                Check.Equal(y.Orientation.W, x.Orientation.W, n + " qw");
+                Check.Equal(y.Flags, x.Flags, n + " flags");
+                Check.Equal(y.TimestampNs, x.TimestampNs, n + " time");
+            }
+            Console.WriteLine("  palm truth rh {0} unity {1}; estimate error {2:F2} deg", qr, qu, errDeg);
+        }
+    }
+
+    public static void TestErrorsSurfaceWithTheNativeMessage()
+    {
+        using (var t = new Tracker())
+        {
+            var e = Check.Throws<SteadyhandException>(() => t.AddSource("bogus:thing"), "unknown scheme");
+            Check.Equal(Result.ErrorUnknownScheme, e.Result, "result");
+            Check.Equal("sh_tracker_add_source", e.Operation, "operation");
+            Check.True(e.NativeMessage.Length > 0, "a native message");
+            Check.True(e.Message.Contains("SH_ERROR_UNKNOWN_SCHEME") && e.Message.Contains(e.NativeMessage),
+                       "the exception message names the code and carries the native text: " + e.Message);
+            e = Check.Throws<SteadyhandException>(() => t.AddSource("sim:?rate_hz=0"), "bad value");
+            Check.Equal(Result.ErrorUri, e.Result, "result");
+            Check.True(e.NativeMessage.Contains("rate_hz"), "message names the key: " + e.NativeMessage);
+            e = Check.Throws<SteadyhandException>(() => t.Stop(), "stop while stopped");
+            Check.Equal(Result.ErrorInvalidState, e.Result, "result");
+            e = Check.Throws<SteadyhandException>(() => t.CalibrateFlatHand(Hand.Right, true), "calibrate stopped");
+            Check.Equal(Result.ErrorInvalidState, e.Result, "result");
+            e = Check.Throws<SteadyhandException>(() => t.SetFlexThresholds(0.5f, 0.9f), "end >= begin");
+            Check.Equal(Result.ErrorInvalidArgument, e.Result, "result");
+            e = Check.Throws<SteadyhandException>(() => t.GetSegmentPose(Hand.Right, (Segment)40), "bad segment");
+            Check.Equal(Result.ErrorInvalidArgument, e.Result, "result");
+            uint id;
+            string err;
+            Check.True(!t.TryAddSource("sim:?motion=sideways", out id, out err), "TryAddSource fails");
+            Check.True(err.StartsWith("SH_ERROR_URI: ", StringComparison.Ordinal) && err.Contains("motion"),
+                       "Try error text: " + err);
+            Check.Equal(0, t.Sources.Count, "failed sources are not listed");
+            Check.Throws<ArgumentOutOfRangeException>(() => Library.SegmentName((Segment)99), "segment name");
+            Check.Equal("index_proximal", Library.SegmentName(Segment.IndexProximal), "segment name");
+            Segment seg;
+            Check.True(Library.TryParseSegment("little_tip", out seg) && seg == Segment.LittleTip, "parse name");
+            Check.True(!Library.TryParseSegment("pinky", out seg), "unknown name");
+            string path = Path.Combine(Path.GetTempPath(), "sh-cs-bad-" + Guid.NewGuid().ToString("N") + ".json");
+            File.WriteAllText(path, "{ not json");
+            try
+            {
+                e = Check.Throws<SteadyhandException>(() => t.LoadCalibration(path), "bad calibration file");
+                Check.Equal(Result.ErrorFormat, e.Result, "result");
+                Check.True(e.NativeMessage.Length > 0, "message: " + e.NativeMessage);
+            }
+            finally
+            {
+                File.Delete(path);
+            }
+            t.Dispose();
+            Check.Throws<ObjectDisposedException>(() => t.AddSource("sim:"), "use after dispose");
+            SegmentPose p;
+            Check.True(!t.TryGetSegmentPose(Hand.Right, Segment.Palm, out p), "Try read after dispose is false");
+        }
+        // The library refuses a binding of another major version, with its message.
+        TrackerDesc d;
+        Check.Equal(Result.Ok, NativeMethods.sh_tracker_desc_init(out d), "desc init");
+        d.ApiVersion = Library.MakeApiVersion(Library.BindingVersionMajor + 1, 0);
+        IntPtr raw;
+        Check.Equal(Result.ErrorVersionMismatch, NativeMethods.sh_tracker_create(ref d, out raw), "version check");
+        Check.True(raw == IntPtr.Zero, "no tracker on failure");
+        Check.True(Library.LastErrorMessage().Length > 0, "version message: " + Library.LastErrorMessage());
+    }
+
+    public static void TestLogCallbackWorksFromANativeThread()
+    {
+        const string uri = "yost:/dev/steadyhand-no-such-port?segment=palm";
+        int main = Thread.CurrentThread.ManagedThreadId;
+        using (var t = new Tracker(new TrackerOptions { LogLevel = LogLevel.Debug }))
+        {
+            uint id;
+            string err;
+            if (!t.TryAddSource(uri, out id, out err))
+            {
+                if (err.StartsWith("SH_ERROR_UNSUPPORTED", StringComparison.Ordinal))
+                    throw new SkipException("this build has no yost driver: " + err);
+                throw new Exception(err);
+            }
+            // A message logged on the calling thread first (the source was added).
+            LogMessage m;
+            Check.True(t.TryDequeueLog(out m), "a message from add_source");
+            Check.Equal(main, m.ThreadId, "add_source logs on the caller's thread");
+            t.Start();
+            var fromDriver = new List<LogMessage>();
+            bool ok = WaitFor(() =>
+            {
+                GC.Collect();  // the callback delegate must survive collections
+                LogMessage x;
+                while (t.TryDequeueLog(out x))
+                    if (x.ThreadId != main)
+                        fromDriver.Add(x);
+                return fromDriver.Count > 0;
+            }, 20);
+            Check.True(ok, "a log message from the driver thread");
+            var first = fromDriver[0];
+            Check.True(first.Text.Contains("steadyhand-no-such-port"), "it names the port: " + first.Text);
+            Check.True(first.Level >= LogLevel.Warning, "a warning or error (" + first.Level + ")");
+            Console.WriteLine("  driver thread {0} logged: [{1}] {2}", first.ThreadId, first.Level, first.Text);
+        }
+    }
+
+    public static void TestDisposeStopsThreads()
+    {
+        int before = NativeThreadCount();
+        var t = new Tracker();
+        t.AddSource("sim:?rate_hz=100");
+        t.AddSource("sim:?hand=left&rate_hz=100");
+        t.AddSource("sim:?motion=flex&rate_hz=100");
+        t.Start();
+        Check.Equal(before + 3, NativeThreadCount(), "one sh-* thread per source while running");
+        t.Stop();
+        Check.Equal(before, NativeThreadCount(), "Stop joins them");
+        t.Start();
+        Check.Equal(before + 3, NativeThreadCount(), "restarted");
+        t.Dispose();
+        Check.Equal(before, NativeThreadCount(), "Dispose joins them");
+        t.Dispose();  // idempotent
+
+        // What the editor does on play-mode exit and before a domain reload.
+        var a = new Tracker();
+        var b = new Tracker();
+        a.AddSource("sim:");
+        b.AddSource("sim:");
+        a.Start();
+        b.Start();
+        Check.Equal(before + 2, NativeThreadCount(), "two trackers running");
+        Check.True(Tracker.DisposeAll() >= 2, "DisposeAll found them");
+        Check.Equal(0, Tracker.LiveCount, "no live tracker left");
+        Check.Equal(before, NativeThreadCount(), "DisposeAll joined every thread");
+        Check.True(a.IsDisposed && b.IsDisposed, "both disposed");
+        Console.WriteLine("  sh-* threads: {0} before, 3 while running, {0} after Dispose", before);
+    }
+
+    public static void TestPoseReadsAllocateNothing()
+    {
+        // Mono 6.8 has GC.GetAllocatedBytesForCurrentThread (a per-thread byte counter), so the
+        // measure is exact for this thread; GC.CollectionCount(0) is checked as well.
+        using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        {
+            t.AddSource("sim:?motion=demo&rate_hz=500");
+            t.Start();
+            SegmentPose p;
+            Check.True(WaitFor(() => t.TryGetSegmentPose(Hand.Right, Segment.Palm, out p), 20), "valid data");
+            HandPose hp;
+            for (int i = 0; i < 200; ++i)  // warm up: JIT, marshalling stubs
+            {
+                t.TryGetSegmentPose(Hand.Right, (Segment)(i % 26), out p);
+                t.TryGetHandPose(Hand.Right, out hp);
+                hp.GetSegment(Segment.IndexTip);
+            }
+            const int n = 10000;
+            int valid = 0;
+            int gc0 = GC.CollectionCount(0);
+            long before = GC.GetAllocatedBytesForCurrentThread();
+            for (int i = 0; i < n; ++i)
+            {
+                if (t.TryGetSegmentPose(Hand.Right, (Segment)(i % 26), out p))
+                    ++valid;
+            }
+            long afterSegments = GC.GetAllocatedBytesForCurrentThread();
+            for (int i = 0; i < n; ++i)
+            {
+                if (t.TryGetHandPose(Hand.Right, out hp) && hp.GetSegment(Segment.IndexTip).IsOrientationValid)
+                    ++valid;
+            }
+            long afterHands = GC.GetAllocatedBytesForCurrentThread();
+            int gc1 = GC.CollectionCount(0);
+            // Positive control: the same counter sees a small allocation per iteration.
+            object sink = null;
+            long c0 = GC.GetAllocatedBytesForCurrentThread();
+            for (int i = 0; i < n; ++i)
+                sink = i;  // boxes
+            long c1 = GC.GetAllocatedBytesForCurrentThread();
+            GC.KeepAlive(sink);
+            Console.WriteLine("  {0} segment reads: {1} bytes; {0} hand reads: {2} bytes; gen0 collections {3}; control (boxing): {4} bytes",
+                              n, afterSegments - before, afterHands - afterSegments, gc1 - gc0, c1 - c0);
+            Check.True(c1 - c0 >= n * 8, "the counter detects allocations");
+            Check.Equal(2 * n, valid, "every read valid");
+            Check.Equal(0L, afterSegments - before, "bytes allocated by 10,000 segment reads");
+            Check.Equal(0L, afterHands - afterSegments, "bytes allocated by 10,000 hand reads");
+            Check.Equal(gc0, gc1, "no collection during the reads");
+        }
+    }
+
+    public static void TestFlexAndSourceEvents()
+    {
+        using (var t = new Tracker())
+        {
+            uint src = t.AddSource("sim:?motion=flex&realtime=0&duration_s=12");
+            t.Start();
+            WaitForState(t, src, SourceState.Finished);
+            int begins = 0, ends = 0, finished = 0;
+            ulong lastSeq = 0;
+            TrackerEvent e;
+            while (t.TryPollEvent(out e))
+            {
+                Check.True(e.Sequence > lastSeq, "sequence increases");
+                lastSeq = e.Sequence;
+                if (e.Type == TrackerEventType.FlexBegin)
+                {
+                    ++begins;
+                    Check.Equal(Hand.Right, e.Hand, "flex hand");
+                    Check.True(e.Value > 0.9f, "flexion past the begin threshold (" + e.Value + ")");
+                }
+                else if (e.Type == TrackerEventType.FlexEnd)
+                {
+                    ++ends;
+                }
+                else if (e.Type == TrackerEventType.SourceFinished)
+                {
+                    Check.Equal(src, e.Source, "finished source");
+                    ++finished;
+                }
+            }
+            // 10 s of flexing after the 2 s lead-in, one flex every 4 s.
+            Check.True(begins >= 2 && begins <= 3, "flex begins: " + begins);
+            Check.True(ends >= begins - 1 && ends <= begins, "flex ends: " + ends);
+            Check.Equal(1, finished, "one finished event");
+            Console.WriteLine("  {0} flex begins, {1} ends", begins, ends);
+        }
+    }
+
+    public static void TestCalibrationRoundTrip()
+    {
+        string path = Path.Combine(Path.GetTempPath(), "sh-cs-cal-" + Guid.NewGuid().ToString("N") + ".json");
+        try
+        {
+            using (var t = new Tracker())
+            {
+                t.AddSource("sim:?motion=static&rate_hz=200&heading_deg=30&mount_error_deg=10");
+                t.Start();
+                SegmentPose p;
+                Check.True(WaitFor(() => t.TryGetSegmentPose(Hand.Right, Segment.Palm, out p), 20), "palm valid");
+                string err = null;
+                Check.True(WaitFor(() => t.TryCalibrateFlatHand(Hand.Right, true, out err), 20),
+                           "flat-hand tare: " + err);
+                bool done = false;
+                TrackerEvent e;
+                while (t.TryPollEvent(out e))
+                    done |= e.Type == TrackerEventType.CalibrationDone;
+                Check.True(done, "calibration-done event");
+                float yaw = t.HeadingAlignmentRad;
+                Check.True(yaw != 0f, "a heading alignment was set");
+                var palm = t.GetChannels()[0];
+                var mount = t.GetMounting(palm.Id);
+                Check.Near(1.0, QuatNorm(mount), 1e-4, "mounting is a unit quaternion");
+                t.SaveCalibration(path);
+                using (var t2 = new Tracker())
+                {
+                    t2.AddSource("sim:?motion=static&rate_hz=200&heading_deg=30&mount_error_deg=10");
+                    t2.LoadCalibration(path);
+                    Check.Near(yaw, t2.HeadingAlignmentRad, 1e-4, "heading restored");
+                    var m2 = t2.GetMounting(t2.GetChannels()[0].Id);
+                    Check.Near(mount.W, m2.W, 1e-4, "mounting restored (w)");
+                    Check.Near(mount.X, m2.X, 1e-4, "mounting restored (x)");
+                }
+            }
+        }
+        finally
+        {
+            if (File.Exists(path))
+                File.Delete(path);
+        }
+    }
+    private static int RunCubeTask(CubeTaskLogic task, bool flex, out double seconds)
+    {
+        // A scripted participant at 100 Hz: flex in the blue cube, then for each red cube move
+        // out for 0.8 s, hold 0.2 s (flexing once on arrival), come back for 0.8 s; a flex at the
+        // origin on the way (not touching the shown cube) must be ignored.
+        double t = 0;
+        int acquired = 0;
+        for (int trial = 0; trial < task.Trials; ++trial)
+        {
+            task.OnPose(task.Origin);
+            t += 0.5;
+            if (flex && task.OnFlexBegin(t) != -2)
+                throw new Exception("a flex in the blue cube starts the trial");
+            for (int c = 0; c < 5; ++c)
+            {
+                Vec3 target = task.CubeCenter(c);
+                for (int i = 0; i <= 180; ++i, t += 0.01)
+                {
+                    double u = i < 80 ? i / 80.0 : i < 100 ? 1.0 : 1.0 - (i - 100) / 80.0;
+                    task.OnPose(new Vec3((float)(task.Origin.X + u * (target.X - task.Origin.X)),
+                                         (float)(task.Origin.Y + u * (target.Y - task.Origin.Y)),
+                                         (float)(task.Origin.Z + u * (target.Z - task.Origin.Z))));
+                    if (flex && (i == 85 || i == 0) && task.OnFlexBegin(t) >= 0) ++acquired;
+                }
+            }
+        }
+        seconds = t;
+        return acquired;
+    }
+
+    public static void TestCubeTaskRulesOfTheSample()
+    {
+        var origin = new Vec3(0.15f, 1.0f, 0.3f);
+        var task = new CubeTaskLogic(origin) { Trials = 2 };
+        Check.Near(0.25, task.CubeCenter(0).Z - origin.Z, 1e-6, "front is +Z in Unity");
+        Check.Near(-0.25, task.CubeCenter(1).X - origin.X, 1e-6, "left is -X");
+        Check.Near(0.25, task.CubeCenter(3).Y - origin.Y, 1e-6, "up is +Y");
+        Check.True(task.Touches(new Vec3(0, 0, 0), new Vec3(0.05f, -0.05f, 0.05f)), "boundary counts as touching");
+        Check.True(!task.Touches(new Vec3(0, 0, 0), new Vec3(0.0501f, 0, 0)), "just outside does not");
+        double seconds;
+        int n = RunCubeTask(task, true, out seconds);
+        Check.Equal(10, n, "five red acquisitions per trial, two trials");
+        Check.Equal(CubeTaskPhase.Finished, task.Phase, "finished");
+        foreach (var trial in task.Results)
+        {
+            Check.Near(0.85, trial[0], 1e-6, "first cube: from the blue flex to the arrival flex");
+            for (int c = 1; c < 5; ++c)
+                Check.Near(1.81, trial[c], 1e-6, "cube " + c + ": one cycle");
+        }
+        var table = task.Table();
+        Check.Equal(2.0, table[0, 0], "n");
+        Check.Near(0.85 + 4 * 1.81, table[1, 5], 1e-6, "mean total");
+        Check.Near(0.0, table[2, 5], 1e-9, "sd of identical trials");
+        string csv = task.ResultsCsv("S,01");
+        Check.True(csv.StartsWith("subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s\n", StringComparison.Ordinal),
+                   "results header");
+        Check.True(csv.Contains("\nS_01,2,0.850,1.810,1.810,1.810,1.810,8.090\n"), "result row: " + csv);
+        Check.True(task.TableCsv().StartsWith("statistic,front_s,left_s,right_s,up_s,down_s,total_s\nn,2,2,2,2,2,2\nmean,0.850,", StringComparison.Ordinal),
+                   "table: " + task.TableCsv());
+
+        var lazy = new CubeTaskLogic(origin) { Trials = 2 };
+        Check.Equal(0, RunCubeTask(lazy, false, out seconds), "a participant who never flexes acquires nothing");
+        Check.Equal(CubeTaskPhase.WaitingForStart, lazy.Phase, "still at the blue cube");
+    }
+
+    public static void TestCubeTaskOnTheSimulatedParticipant()
+    {
+        // The sample's rules on sim:?motion=cube_task (live): one trial, driven like the sample's
+        // controller: each frame the knuckle position, then every FLEX_BEGIN with its timestamp.
+        using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        {
+            t.AddSource("sim:?motion=cube_task&seed=3&rate_hz=200");
+            t.Start();
+            CubeTaskLogic task = null;
+            var sw = System.Diagnostics.Stopwatch.StartNew();
+            int acquired = 0, ignored = 0;
+            while (sw.Elapsed.TotalSeconds < 60 && (task == null || task.Phase != CubeTaskPhase.Finished))
+            {
+                HandPose hp;
+                if (t.TryGetHandPose(Hand.Right, out hp))
+                {
+                    var k = hp.GetSegment(Segment.IndexProximal);
+                    if (task == null && k.IsPositionValid)
+                        task = new CubeTaskLogic(k.PositionM) { Trials = 1 };
+                    if (task != null)
+                        task.OnPose(k.PositionM);
+                }
+                TrackerEvent e;
+                while (t.TryPollEvent(out e))
+                {
+                    if (e.Type != TrackerEventType.FlexBegin || task == null)
+                        continue;
+                    int r = task.OnFlexBegin(e.TimestampNs * 1e-9);
+                    if (r >= 0) ++acquired;
+                    else if (r == -1) ++ignored;
+                }
+                Thread.Sleep(5);
+            }
+            Check.True(task != null, "a valid pose");
+            Check.Equal(CubeTaskPhase.Finished, task.Phase, "the participant finished one trial");
+            Check.Equal(5, acquired, "five red cubes acquired");
+            foreach (var x in task.Results[0])
+                Check.True(x > 1.0 && x < 6.0, "plausible cube time " + x);
+            Console.WriteLine("  times {0} s; {1} flexes touched nothing; {2:F1} s wall",
+                              string.Join(", ", task.Results[0].Select(x => x.ToString("F2", CultureInfo.InvariantCulture))),
+                              ignored, sw.Elapsed.TotalSeconds);
+        }
+    }
+}

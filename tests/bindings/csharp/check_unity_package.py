@@ -1,0 +1,290 @@
+#!/usr/bin/env python3
+"""Checks the Unity package (standard library only).
+
+  check_unity_package.py --package unity_plugin --version X.Y.Z [--tarball PKG.tgz]
+  check_unity_package.py --self-test --package unity_plugin --version X.Y.Z
+
+- package.json parses, has a valid UPM name, version == the CMake project version, a Unity
+  minimum version, and samples whose paths exist; the binding's C# version constant agrees;
+- every .asmdef parses, names are unique, references resolve, test assemblies carry the
+  UNITY_INCLUDE_TESTS constraint and editor assemblies are Editor-only;
+- every file and folder Unity imports (and every file of a sample) has a .meta with
+  fileFormatVersion 2 and a well-formed GUID, GUIDs are unique, no .meta is orphaned (except the
+  committed .meta of gitignored native binaries), scripts referenced from sample scenes exist;
+- the plain C# layer (Runtime/Interop, Runtime/Core) never mentions UnityEngine/UnityEditor;
+- with --tarball: the tarball holds package/ with the same checks plus the native binaries,
+  and libsteadyhand.so has RPATH/RUNPATH $ORIGIN and its libserialport beside it.
+--self-test breaks copies of the package in known ways and expects each to be caught.
+Prints every problem and exits 1 if there is any.
+"""
+import argparse
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tarfile
+import tempfile
+
+GUID = re.compile(r"^guid: ([0-9a-f]{32})\s*$", re.M)
+NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*\.[a-z0-9._-]+$")
+UNITY_ASSEMBLIES = {"UnityEngine.TestRunner", "UnityEditor.TestRunner"}
+BINARIES = ("Runtime/Plugins/Linux/x86_64/libsteadyhand.so",
+            "Runtime/Plugins/Linux/x86_64/libserialport.so.0")
+
+
+def hidden(name):
+    return name.startswith(".") or name.endswith("~")
+
+
+def unity_assets(root):
+    """Package-relative paths Unity imports (need a .meta), plus every entry of Samples~/*."""
+    out = []
+    for dirpath, dirnames, filenames in os.walk(root):
+        rel = os.path.relpath(dirpath, root)
+        parts = [] if rel == "." else rel.split(os.sep)
+        in_sample = len(parts) >= 1 and parts[0] == "Samples~"
+        if any(hidden(p) for p in parts) and not in_sample:
+            dirnames[:] = []
+            continue
+        keep = []
+        for d in sorted(dirnames):
+            if hidden(d) and not (d == "Samples~" and not parts):
+                continue
+            keep.append(d)
+            if not (d == "Samples~" and not parts):
+                out.append(os.path.join(rel, d) if parts else d)
+        dirnames[:] = keep
+        for f in sorted(filenames):
+            if f.endswith(".meta") or (hidden(f) and not in_sample):
+                continue
+            if f.startswith("."):
+                continue
+            out.append(os.path.join(rel, f) if parts else f)
+    return [p.replace(os.sep, "/") for p in out]
+
+
+def check_tree(root, version, errors, need_binaries):
+    def err(msg):
+        errors.append(msg)
+
+    # package.json -------------------------------------------------------------------------
+    try:
+        with open(os.path.join(root, "package.json"), encoding="utf-8") as f:
+            pkg = json.load(f)
+    except (OSError, ValueError) as e:
+        err("package.json: does not parse: %s" % e)
+        pkg = {}
+    if pkg:
+        if not NAME.match(pkg.get("name", "")):
+            err("package.json: name %r is not a lowercase reverse-domain UPM name" % pkg.get("name"))
+        if pkg.get("version") != version:
+            err("package.json: version %r != project version %s" % (pkg.get("version"), version))
+        if not re.match(r"^\d{4}\.\d+$", str(pkg.get("unity", ""))):
+            err("package.json: 'unity' minimum version missing or malformed")
+        for key in ("displayName", "description"):
+            if not pkg.get(key):
+                err("package.json: %s missing" % key)
+        for s in pkg.get("samples", []):
+            if not os.path.isdir(os.path.join(root, s.get("path", "?"))):
+                err("package.json: sample path %r does not exist" % s.get("path"))
+    lib_cs = os.path.join(root, "Runtime/Core/Library.cs")
+    if os.path.exists(lib_cs):
+        m = re.search(r'BindingVersion = "([^"]+)"', open(lib_cs, encoding="utf-8").read())
+        if not m or m.group(1) != version:
+            err("Runtime/Core/Library.cs: BindingVersion %r != %s" % (m and m.group(1), version))
+    else:
+        err("Runtime/Core/Library.cs missing")
+
+    # asmdef -------------------------------------------------------------------------------
+    asmdefs = {}
+    for dirpath, _, filenames in os.walk(root):
+        for f in filenames:
+            if f.endswith(".asmdef"):
+                p = os.path.join(dirpath, f)
+                rel = os.path.relpath(p, root).replace(os.sep, "/")
+                try:
+                    with open(p, encoding="utf-8") as fh:
+                        d = json.load(fh)
+                except ValueError as e:
+                    err("%s: does not parse: %s" % (rel, e))
+                    continue
+                if not d.get("name"):
+                    err("%s: no name" % rel)
+                elif d["name"] in asmdefs:
+                    err("%s: duplicate assembly name %s" % (rel, d["name"]))
+                asmdefs[d.get("name")] = (rel, d)
+    for name, (rel, d) in asmdefs.items():
+        for r in d.get("references", []):
+            if r not in asmdefs and r not in UNITY_ASSEMBLIES and not r.startswith("GUID:"):
+                err("%s: reference %s resolves to nothing" % (rel, r))
+        if rel.startswith("Tests/") and "UNITY_INCLUDE_TESTS" not in d.get("defineConstraints", []):
+            err("%s: test assembly without the UNITY_INCLUDE_TESTS constraint" % rel)
+        if rel.startswith("Tests/") and d.get("autoReferenced", True):
+            err("%s: test assembly must not be autoReferenced" % rel)
+        if (rel.startswith("Editor/") or rel.startswith("Tests/Editor/")) and d.get("includePlatforms") != ["Editor"]:
+            err("%s: editor assembly must be Editor-only" % rel)
+    for needed in ("Runtime/Steadyhand.Runtime.asmdef", "Editor/Steadyhand.Editor.asmdef",
+                   "Tests/Runtime/Steadyhand.Tests.Runtime.asmdef",
+                   "Tests/Editor/Steadyhand.Tests.Editor.asmdef"):
+        if not os.path.exists(os.path.join(root, needed)):
+            err("%s missing" % needed)
+    for needed in ("README.md", "CHANGELOG.md", "LICENSE.md", "Third Party Notices.md",
+                   "Documentation~/index.md", "Runtime/Interop/NativeMethods.cs"):
+        if not os.path.exists(os.path.join(root, needed)):
+            err("%s missing" % needed)
+
+    # .meta --------------------------------------------------------------------------------
+    guids = {}
+    assets = unity_assets(root)
+    for a in assets:
+        meta = os.path.join(root, a + ".meta")
+        if not os.path.exists(meta):
+            err("%s: no .meta" % a)
+            continue
+        text = open(meta, encoding="utf-8").read()
+        if not text.startswith("fileFormatVersion: 2\n"):
+            err("%s.meta: not fileFormatVersion 2" % a)
+        m = GUID.search(text)
+        if not m:
+            err("%s.meta: no well-formed guid" % a)
+            continue
+        g = m.group(1)
+        if g in guids:
+            err("%s.meta: guid %s also used by %s" % (a, g, guids[g]))
+        guids[g] = a
+        if (a.endswith(".so") or ".so." in a) and ("PluginImporter" not in text or "Linux64" not in text):
+            err("%s.meta: not a PluginImporter for Linux64" % a)
+    asset_set = set(assets)
+    for dirpath, _, filenames in os.walk(root):
+        for f in filenames:
+            if not f.endswith(".meta"):
+                continue
+            rel = os.path.relpath(os.path.join(dirpath, f), root).replace(os.sep, "/")[:-5]
+            if rel not in asset_set:
+                if rel in BINARIES and not need_binaries:
+                    continue  # binary not built here; its committed .meta is expected
+                err("%s.meta: orphaned (no such file or folder)" % rel)
+    if need_binaries:
+        for b in BINARIES[:1]:
+            if b not in asset_set:
+                err("%s: missing from the package" % b)
+    # Scenes reference scripts by GUID.
+    for a in assets:
+        if a.endswith(".unity") or a.endswith(".prefab"):
+            text = open(os.path.join(root, a), encoding="utf-8").read()
+            for g in re.findall(r"m_Script: \{fileID: 11500000, guid: ([0-9a-f]{32})", text):
+                if g not in guids or not guids[g].endswith(".cs"):
+                    err("%s: references script guid %s that is not in the package" % (a, g))
+
+    # The plain C# layer ---------------------------------------------------------------------
+    for sub in ("Runtime/Interop", "Runtime/Core"):
+        d = os.path.join(root, sub)
+        for f in sorted(os.listdir(d)) if os.path.isdir(d) else []:
+            if f.endswith(".cs"):
+                for n, line in enumerate(open(os.path.join(d, f), encoding="utf-8"), 1):
+                    code = line.split("//")[0]
+                    if "UnityEngine" in code or "UnityEditor" in code:
+                        err("%s/%s:%d: the plain C# layer must not use UnityEngine" % (sub, f, n))
+    return pkg
+
+
+def check_binaries(root, errors):
+    lib = os.path.join(root, BINARIES[0])
+    if not os.path.exists(lib):
+        return
+    with open(lib, "rb") as f:
+        if f.read(4) != b"\x7fELF":
+            errors.append("%s: not an ELF file" % BINARIES[0])
+            return
+    readelf = shutil.which("readelf")
+    if not readelf:
+        print("note: readelf not found; RPATH not checked")
+        return
+    out = subprocess.run([readelf, "-d", lib], capture_output=True, text=True).stdout
+    if "$ORIGIN" not in out:
+        errors.append("%s: no RPATH/RUNPATH $ORIGIN" % BINARIES[0])
+    for needed in re.findall(r"\(NEEDED\).*\[(libserialport[^\]]*)\]", out):
+        if not os.path.exists(os.path.join(os.path.dirname(lib), needed)):
+            errors.append("%s needs %s, which is not beside it" % (BINARIES[0], needed))
+
+
+def check_tarball(path, version, errors):
+    with tempfile.TemporaryDirectory() as tmp:
+        with tarfile.open(path, "r:gz") as tf:
+            for m in tf.getmembers():
+                if not (m.name == "package" or m.name.startswith("package/")):
+                    errors.append("tarball: %s is outside package/" % m.name)
+                    return
+                if m.issym() or m.islnk() or ".." in m.name.split("/"):
+                    errors.append("tarball: %s is a link or escapes" % m.name)
+                    return
+            tf.extractall(tmp)
+        root = os.path.join(tmp, "package")
+        check_tree(root, version, errors, need_binaries=True)
+        check_binaries(root, errors)
+        if os.path.exists(os.path.join(root, "Build~")):
+            errors.append("tarball: Build~ should not be shipped")
+
+
+def self_test(package, version):
+    """Each broken copy must be reported; the intact copy must pass."""
+    cases = {
+        "intact": None,
+        "missing meta": lambda r: os.remove(os.path.join(r, "Runtime/Core/Tracker.cs.meta")),
+        "duplicate guid": lambda r: shutil.copy(os.path.join(r, "Runtime/Core/Tracker.cs.meta"),
+                                                os.path.join(r, "Runtime/Core/Library.cs.meta")),
+        "bad json": lambda r: open(os.path.join(r, "package.json"), "a").write("}"),
+        "wrong version": lambda r: None,
+        "asmdef without test constraint": lambda r: open(
+            os.path.join(r, "Tests/Editor/Steadyhand.Tests.Editor.asmdef"), "w").write(
+            '{"name": "Steadyhand.Tests.Editor", "references": [], "includePlatforms": ["Editor"], "autoReferenced": false}'),
+        "orphan meta": lambda r: open(os.path.join(r, "Runtime/Gone.cs.meta"), "w").write(
+            "fileFormatVersion: 2\nguid: 0123456789abcdef0123456789abcdef\n"),
+        "UnityEngine in the plain layer": lambda r: open(
+            os.path.join(r, "Runtime/Core/Library.cs"), "a").write("\nusing UnityEngine;\n"),
+    }
+    bad = 0
+    for name, breaker in cases.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            root = os.path.join(tmp, "p")
+            shutil.copytree(package, root, ignore=shutil.ignore_patterns("*.so", "*.so.[0-9]*"))
+            if breaker:
+                breaker(root)
+            errors = []
+            check_tree(root, "9.9.9" if name == "wrong version" else version, errors, need_binaries=False)
+            caught = bool(errors)
+            ok = caught == (breaker is not None or name == "wrong version") if name != "intact" else not caught
+            print("%s self-test %-32s %s" % ("ok  " if ok else "FAIL", name,
+                                             errors[0] if errors else "no problem found"))
+            bad += 0 if ok else 1
+    return bad
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--package", required=True)
+    ap.add_argument("--version", required=True)
+    ap.add_argument("--tarball")
+    ap.add_argument("--self-test", action="store_true")
+    a = ap.parse_args()
+    if a.self_test:
+        bad = self_test(a.package, a.version)
+        print("%d passed, %d failed" % (8 - bad, bad))
+        return 1 if bad else 0
+    errors = []
+    check_tree(a.package, a.version, errors, need_binaries=False)
+    check_binaries(a.package, errors)
+    if a.tarball:
+        check_tarball(a.tarball, a.version, errors)
+    for e in errors:
+        print("error:", e)
+    n = len(unity_assets(a.package))
+    print("%s: %d assets with .meta checked, %d problem(s)%s" %
+          (a.package, n, len(errors), "; tarball checked" if a.tarball else ""))
+    return 1 if errors else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,82 @@
+// steadyhand — the tracker's inspector: the serialized settings, then each source's live status.
+// SPDX-License-Identifier: MIT
+// UnityEditor code: compiled by Unity only (not in CI; see the package README).
+using UnityEditor;
+using UnityEngine;
+
+namespace Steadyhand.Editor
+{
+    [CustomEditor(typeof(SteadyhandTracker))]
+    internal sealed class SteadyhandTrackerEditor : UnityEditor.Editor
+    {
+        private static readonly string[] StateNames =
+            { "stopped", "connecting", "connected", "disconnected", "failed", "finished" };
+
+        public override bool RequiresConstantRepaint()
+        {
+            return Application.isPlaying;
+        }
+
+        public override void OnInspectorGUI()
+        {
+            DrawDefaultInspector();
+            var component = (SteadyhandTracker)target;
+            EditorGUILayout.Space();
+            EditorGUILayout.LabelField("Native library", EditorStyles.boldLabel);
+            try
+            {
+                string message;
+                bool ok = Library.IsCompatible(out message);
+                EditorGUILayout.HelpBox(message, ok ? MessageType.None : MessageType.Error);
+            }
+            catch (System.DllNotFoundException)
+            {
+                EditorGUILayout.HelpBox("libsteadyhand is missing from Runtime/Plugins: run the CMake " +
+                                        "install step (component \"unity\") or use the release tarball.",
+                                        MessageType.Error);
+                return;
+            }
+            if (!string.IsNullOrEmpty(component.LastError))
+                EditorGUILayout.HelpBox(component.LastError, MessageType.Warning);
+
+            var tracker = component.Tracker;
+            EditorGUILayout.LabelField("Sources", EditorStyles.boldLabel);
+            if (tracker == null || tracker.IsDisposed)
+            {
+                EditorGUILayout.LabelField(Application.isPlaying ? "not running" : "starts in play mode");
+                return;
+            }
+            foreach (uint id in tracker.Sources)
+            {
+                SourceStatus s;
+                if (!tracker.TryGetSourceStatus(id, out s))
+                    continue;
+                int state = (int)s.State;
+                EditorGUILayout.LabelField(s.GetUri(), EditorStyles.miniBoldLabel);
+                EditorGUI.indentLevel++;
+                EditorGUILayout.LabelField("state", state >= 0 && state < StateNames.Length ? StateNames[state] : state.ToString());
+                EditorGUILayout.LabelField("rate", string.Format("{0:F1} Hz per channel, {1} channels", s.SampleRateHz, s.ChannelCount));
+                EditorGUILayout.LabelField("packets / errors", string.Format("{0} / {1} (checksum {2}, dropped frames {3}, reconnects {4})",
+                                                                             s.Packets, s.Errors, s.ChecksumErrors, s.DroppedFrames, s.Reconnects));
+                string device = s.GetDevice();
+                if (device.Length > 0)
+                    EditorGUILayout.LabelField("device", device + " " + s.GetFirmware());
+                string error = s.GetLastError();
+                if (error.Length > 0)
+                    EditorGUILayout.HelpBox(error, s.State == SourceState.Failed ? MessageType.Error : MessageType.Warning);
+                EditorGUI.indentLevel--;
+            }
+            HandPose hand;
+            for (int h = 0; h < 2; ++h)
+            {
+                if (!tracker.TryGetHandPose((Hand)h, out hand))
+                    continue;
+                EditorGUILayout.LabelField(((Hand)h) + " hand",
+                                           string.Format("index flexion {0:F2} rad{1}", hand.IndexFlexionRad,
+                                                         hand.IsIndexFlexed ? " (flexed)" : ""));
+            }
+            if (Application.isPlaying && GUILayout.Button("Calibrate flat hand (right)"))
+                component.CalibrateFlatHand(Hand.Right);
+        }
+    }
+}
