@@ -1,0 +1,294 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<class name="SteadyhandTracker" inherits="Node" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance">
+	<brief_description>
+		Drift-free IMU hand tracking: hand segment transforms from steadyhand sources.
+	</brief_description>
+	<description>
+		Owns one native steadyhand tracker. Set [member sources] (one source URI per line, e.g. [code]sim:[/code] for the simulated glove) and add the node to the scene: in a running game it starts when it enters the tree and stops when it leaves ([member autostart]); in the editor it never opens a device. Read [method get_segment_pose] or [method get_hand_pose] every frame. Events are polled once per frame and arrive as signals. Errors of the native library are printed to Godot's error output with the library's message.
+	</description>
+	<tutorials>
+	</tutorials>
+	<methods>
+		<method name="add_source">
+			<return type="int" />
+			<param index="0" name="uri" type="String" />
+			<description>
+				Opens a source from a URI (see the addon README; e.g. [code]"sim:"[/code], [code]"yost:/dev/ttyACM0?segment=palm"[/code], [code]"natnet://127.0.0.1"[/code]). Returns its id, or -1 after printing the library's error message. The device is opened when the tracker starts (at once if it is running).
+			</description>
+		</method>
+		<method name="calibrate">
+			<return type="bool" />
+			<param index="0" name="hand" type="int" />
+			<description>
+				Flat-hand tare of [param hand]: hold the hand flat, palm down, pointing forward, then call. Sets the mounting offsets and the heading alignment. The tracker must be running. Emits [signal calibration_done].
+			</description>
+		</method>
+		<method name="get_hand_pose" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="hand" type="int" />
+			<description>
+				All 26 segments of [param hand] from one consistent snapshot: a Dictionary from segment ([constant SEGMENT_PALM] ... [constant SEGMENT_LITTLE_TIP]) to [Transform3D]. Read it once per frame rather than calling [method get_segment_pose] 26 times.
+			</description>
+		</method>
+		<method name="get_hand_state" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="hand" type="int" />
+			<description>
+				Keys [code]active[/code] (a channel is bound to the hand), [code]index_flexed[/code], [code]index_flexion_rad[/code] and [code]timestamp_ns[/code].
+			</description>
+		</method>
+		<method name="get_segment_flags" qualifiers="const">
+			<return type="int" />
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="segment" type="int" />
+			<description>
+				The [enum PoseFlags] of the segment's pose: 0 while there is no data.
+			</description>
+		</method>
+		<method name="get_segment_pose" qualifiers="const">
+			<return type="Transform3D" />
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="segment" type="int" />
+			<description>
+				The pose of one hand segment in metres, right-handed Y up (Godot's convention, applied by the native library): the basis is the joint's orientation (-Z along the bone toward the fingertip, +Y out of the back of the hand), the origin its position. Identity while there is no data; check [method get_segment_flags].
+			</description>
+		</method>
+		<method name="get_source_count" qualifiers="const">
+			<return type="int" />
+			<description>
+				Number of open sources.
+			</description>
+		</method>
+		<method name="get_source_id" qualifiers="const">
+			<return type="int" />
+			<param index="0" name="index" type="int" />
+			<description>
+				The id of the [param index]-th open source, or -1.
+			</description>
+		</method>
+		<method name="get_source_status" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="source_id" type="int" />
+			<description>
+				The source's health: [code]id[/code], [code]uri[/code], [code]state[/code] ([enum SourceState]), [code]state_name[/code], [code]connected[/code], [code]channel_count[/code], [code]sample_rate_hz[/code], [code]packets[/code], [code]errors[/code], [code]checksum_errors[/code], [code]resyncs[/code], [code]dropped_bytes[/code], [code]dropped_frames[/code], [code]malformed_packets[/code], [code]reconnects[/code], [code]last_sample_ns[/code], [code]device[/code], [code]firmware[/code], [code]last_error[/code]. Empty after printing an error if there is no such source.
+			</description>
+		</method>
+		<method name="get_version" qualifiers="const">
+			<return type="String" />
+			<description>
+				The native library's version, e.g. [code]"0.1.0"[/code].
+			</description>
+		</method>
+		<method name="is_running" qualifiers="const">
+			<return type="bool" />
+			<description>
+				Whether the sources' threads are running.
+			</description>
+		</method>
+		<method name="poll_events">
+			<return type="int" />
+			<description>
+				Takes every pending event from the library and emits the signals. Called automatically each frame while the node is in the tree and running; call it yourself for a tracker that is not in the tree. Returns the number of events.
+			</description>
+		</method>
+		<method name="remove_source">
+			<return type="bool" />
+			<param index="0" name="source_id" type="int" />
+			<description>
+				Stops and removes a source.
+			</description>
+		</method>
+		<method name="reset_calibration">
+			<return type="bool" />
+			<param index="0" name="hand" type="int" />
+			<description>
+				Clears the hand's mounting offsets and the heading alignment.
+			</description>
+		</method>
+		<method name="start">
+			<return type="bool" />
+			<description>
+				Opens the sources (those of [member sources] and those added with [method add_source]) and starts their threads. Returns false after printing the library's error message.
+			</description>
+		</method>
+		<method name="stop">
+			<return type="bool" />
+			<description>
+				Stops every source and joins its thread; poses keep their last values.
+			</description>
+		</method>
+	</methods>
+	<members>
+		<member name="autostart" type="bool" setter="set_autostart" getter="get_autostart" default="true">
+			Start when the node enters the tree in a running game (never in the editor), and stop when it leaves.
+		</member>
+		<member name="sources" type="String" setter="set_sources" getter="get_sources" default="&quot;&quot;">
+			Source URIs, separated by whitespace (one per line in the inspector). URIs percent-encode spaces. Applied at the next [method start].
+		</member>
+	</members>
+	<signals>
+		<signal name="calibration_done">
+			<param index="0" name="hand" type="int" />
+			<description>
+				A calibration of [param hand] finished.
+			</description>
+		</signal>
+		<signal name="flex_began">
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="flexion_rad" type="float" />
+			<description>
+				The index finger of [param hand] flexed past the begin threshold (default 1.0 rad of MCP + PIP flexion).
+			</description>
+		</signal>
+		<signal name="flex_ended">
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="flexion_rad" type="float" />
+			<description>
+				The index finger came back below the end threshold (default 0.7 rad).
+			</description>
+		</signal>
+		<signal name="source_connected">
+			<param index="0" name="source_id" type="int" />
+			<description>
+				A source started delivering samples.
+			</description>
+		</signal>
+		<signal name="source_disconnected">
+			<param index="0" name="source_id" type="int" />
+			<description>
+				A source was lost (unplugged, server gone); it retries on its own.
+			</description>
+		</signal>
+		<signal name="source_finished">
+			<param index="0" name="source_id" type="int" />
+			<description>
+				A finite source (replay, simulation with a duration) reached its end.
+			</description>
+		</signal>
+	</signals>
+	<constants>
+		<constant name="HAND_LEFT" value="0" enum="Hand">
+			The left hand.
+		</constant>
+		<constant name="HAND_RIGHT" value="1" enum="Hand">
+			The right hand.
+		</constant>
+		<constant name="SEGMENT_PALM" value="0" enum="Segment">
+			OpenXR hand joint [code]palm[/code].
+		</constant>
+		<constant name="SEGMENT_WRIST" value="1" enum="Segment">
+			OpenXR hand joint [code]wrist[/code].
+		</constant>
+		<constant name="SEGMENT_THUMB_METACARPAL" value="2" enum="Segment">
+			OpenXR hand joint [code]thumb_metacarpal[/code].
+		</constant>
+		<constant name="SEGMENT_THUMB_PROXIMAL" value="3" enum="Segment">
+			OpenXR hand joint [code]thumb_proximal[/code].
+		</constant>
+		<constant name="SEGMENT_THUMB_DISTAL" value="4" enum="Segment">
+			OpenXR hand joint [code]thumb_distal[/code].
+		</constant>
+		<constant name="SEGMENT_THUMB_TIP" value="5" enum="Segment">
+			OpenXR hand joint [code]thumb_tip[/code].
+		</constant>
+		<constant name="SEGMENT_INDEX_METACARPAL" value="6" enum="Segment">
+			OpenXR hand joint [code]index_metacarpal[/code].
+		</constant>
+		<constant name="SEGMENT_INDEX_PROXIMAL" value="7" enum="Segment">
+			OpenXR hand joint [code]index_proximal[/code].
+		</constant>
+		<constant name="SEGMENT_INDEX_INTERMEDIATE" value="8" enum="Segment">
+			OpenXR hand joint [code]index_intermediate[/code].
+		</constant>
+		<constant name="SEGMENT_INDEX_DISTAL" value="9" enum="Segment">
+			OpenXR hand joint [code]index_distal[/code].
+		</constant>
+		<constant name="SEGMENT_INDEX_TIP" value="10" enum="Segment">
+			OpenXR hand joint [code]index_tip[/code].
+		</constant>
+		<constant name="SEGMENT_MIDDLE_METACARPAL" value="11" enum="Segment">
+			OpenXR hand joint [code]middle_metacarpal[/code].
+		</constant>
+		<constant name="SEGMENT_MIDDLE_PROXIMAL" value="12" enum="Segment">
+			OpenXR hand joint [code]middle_proximal[/code].
+		</constant>
+		<constant name="SEGMENT_MIDDLE_INTERMEDIATE" value="13" enum="Segment">
+			OpenXR hand joint [code]middle_intermediate[/code].
+		</constant>
+		<constant name="SEGMENT_MIDDLE_DISTAL" value="14" enum="Segment">
+			OpenXR hand joint [code]middle_distal[/code].
+		</constant>
+		<constant name="SEGMENT_MIDDLE_TIP" value="15" enum="Segment">
+			OpenXR hand joint [code]middle_tip[/code].
+		</constant>
+		<constant name="SEGMENT_RING_METACARPAL" value="16" enum="Segment">
+			OpenXR hand joint [code]ring_metacarpal[/code].
+		</constant>
+		<constant name="SEGMENT_RING_PROXIMAL" value="17" enum="Segment">
+			OpenXR hand joint [code]ring_proximal[/code].
+		</constant>
+		<constant name="SEGMENT_RING_INTERMEDIATE" value="18" enum="Segment">
+			OpenXR hand joint [code]ring_intermediate[/code].
+		</constant>
+		<constant name="SEGMENT_RING_DISTAL" value="19" enum="Segment">
+			OpenXR hand joint [code]ring_distal[/code].
+		</constant>
+		<constant name="SEGMENT_RING_TIP" value="20" enum="Segment">
+			OpenXR hand joint [code]ring_tip[/code].
+		</constant>
+		<constant name="SEGMENT_LITTLE_METACARPAL" value="21" enum="Segment">
+			OpenXR hand joint [code]little_metacarpal[/code].
+		</constant>
+		<constant name="SEGMENT_LITTLE_PROXIMAL" value="22" enum="Segment">
+			OpenXR hand joint [code]little_proximal[/code].
+		</constant>
+		<constant name="SEGMENT_LITTLE_INTERMEDIATE" value="23" enum="Segment">
+			OpenXR hand joint [code]little_intermediate[/code].
+		</constant>
+		<constant name="SEGMENT_LITTLE_DISTAL" value="24" enum="Segment">
+			OpenXR hand joint [code]little_distal[/code].
+		</constant>
+		<constant name="SEGMENT_LITTLE_TIP" value="25" enum="Segment">
+			OpenXR hand joint [code]little_tip[/code].
+		</constant>
+		<constant name="SEGMENT_COUNT" value="26">
+			Number of segments.
+		</constant>
+		<constant name="SOURCE_STOPPED" value="0" enum="SourceState">
+			Source state [code]stopped[/code].
+		</constant>
+		<constant name="SOURCE_CONNECTING" value="1" enum="SourceState">
+			Source state [code]connecting[/code].
+		</constant>
+		<constant name="SOURCE_CONNECTED" value="2" enum="SourceState">
+			Source state [code]connected[/code].
+		</constant>
+		<constant name="SOURCE_DISCONNECTED" value="3" enum="SourceState">
+			Source state [code]disconnected[/code].
+		</constant>
+		<constant name="SOURCE_FAILED" value="4" enum="SourceState">
+			Source state [code]failed[/code].
+		</constant>
+		<constant name="SOURCE_FINISHED" value="5" enum="SourceState">
+			Source state [code]finished[/code].
+		</constant>
+		<constant name="POSE_ORIENTATION_VALID" value="1" enum="PoseFlags" is_bitfield="true">
+			The orientation is valid.
+		</constant>
+		<constant name="POSE_POSITION_VALID" value="2" enum="PoseFlags" is_bitfield="true">
+			The position is valid.
+		</constant>
+		<constant name="POSE_ORIENTATION_TRACKED" value="4" enum="PoseFlags" is_bitfield="true">
+			The orientation comes from a sensor on this segment.
+		</constant>
+		<constant name="POSE_POSITION_TRACKED" value="8" enum="PoseFlags" is_bitfield="true">
+			The position comes from a live position channel.
+		</constant>
+		<constant name="POSE_INFERRED" value="16" enum="PoseFlags" is_bitfield="true">
+			The pose is inferred (coupling rule or rest pose).
+		</constant>
+		<constant name="POSE_STALE" value="32" enum="PoseFlags" is_bitfield="true">
+			An input of this pose is stale; the last value is held.
+		</constant>
+	</constants>
+</class>

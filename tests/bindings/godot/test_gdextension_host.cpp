@@ -1,0 +1,561 @@
+// Loads the installed steadyhand GDExtension the way Godot does (parse the addon's
+// .gdextension, pick the library for this platform, dlopen, call the entry symbol with a
+// get_proc_address, run the level callbacks) against a fake engine, then drives the
+// registered class through its ptrcall and call paths and compares with the C API.
+#include <dlfcn.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "common/api_helpers.hpp"
+#include "fake_godot.hpp"
+#include "steadyhand/steadyhand.h"
+
+using fakegd::engine;
+using fakegd::Var;
+
+// The boundary structs the binding passes to and from the C API have the documented layout.
+#define SH_ABI_SIZE(type, bytes) static_assert(sizeof(type) == (bytes), #type " size");
+#define SH_ABI_FIELD(type, field, off) static_assert(offsetof(type, field) == (off), #type "." #field);
+#include "api/abi_layout.h"
+#undef SH_ABI_SIZE
+#undef SH_ABI_FIELD
+
+namespace {
+
+std::string addon_dir() {
+  const char* d = std::getenv("STEADYHAND_GODOT_ADDON");
+  return d ? d : "";
+}
+
+/// [section] -> key -> raw value, from a Godot ConfigFile.
+std::map<std::string, std::map<std::string, std::string>> read_config(const std::string& path) {
+  std::map<std::string, std::map<std::string, std::string>> out;
+  std::ifstream f(path);
+  std::string line, section;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == ';') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.find(']') - 1);
+      continue;
+    }
+    auto eq = line.find('=');
+    if (eq == std::string::npos) continue;
+    auto trim = [](std::string s) {
+      s.erase(0, s.find_first_not_of(" \t"));
+      s.erase(s.find_last_not_of(" \t\r") + 1);
+      return s;
+    };
+    out[section][trim(line.substr(0, eq))] = trim(line.substr(eq + 1));
+  }
+  return out;
+}
+std::string unquote(const std::string& s) {
+  return s.size() >= 2 && s.front() == '"' ? s.substr(1, s.size() - 2) : s;
+}
+
+struct Loaded {
+  void* handle = nullptr;
+  GDExtensionInitialization init{};
+  bool ok = false;
+};
+
+/// dlopen + entry, as Godot's loader does it. `minor` picks the engine version played.
+Loaded load(uint32_t minor) {
+  engine.minor = minor;
+  engine.reset();
+  Loaded l;
+  auto cfg = read_config(addon_dir() + "/steadyhand.gdextension");
+  std::string entry = unquote(cfg["configuration"]["entry_symbol"]);
+  std::string lib = addon_dir() + "/" + unquote(cfg["libraries"]["linux.single.x86_64"]);
+  l.handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
+  EXPECT_NE(l.handle, nullptr) << dlerror();
+  if (!l.handle) return l;
+  auto fn = reinterpret_cast<GDExtensionInitializationFunction>(dlsym(l.handle, entry.c_str()));
+  EXPECT_NE(fn, nullptr) << "entry symbol " << entry << " not found";
+  if (!fn) return l;
+  static int library_token;
+  l.ok = fn(fakegd::get_proc_address,
+            static_cast<GDExtensionClassLibraryPtr>(static_cast<void*>(&library_token)), &l.init) != 0;
+  return l;
+}
+
+void init_levels(Loaded& l, int top) {
+  for (int lv = 0; lv <= top; ++lv)
+    l.init.initialize(l.init.userdata, static_cast<GDExtensionInitializationLevel>(lv));
+}
+void deinit_levels(Loaded& l, int top) {
+  for (int lv = top; lv >= 0; --lv)
+    l.init.deinitialize(l.init.userdata, static_cast<GDExtensionInitializationLevel>(lv));
+  dlclose(l.handle);
+}
+
+struct Instance {
+  fakegd::Object* obj = nullptr;
+  GDExtensionClassInstancePtr inst = nullptr;
+};
+
+Instance create() {
+  auto* o = static_cast<fakegd::Object*>(
+      static_cast<void*>(engine.creation.create_instance_func(engine.creation.class_userdata)));
+  return {o, o->instance};
+}
+void destroy(Instance& i) {
+  engine.creation.free_instance_func(engine.creation.class_userdata, i.inst);
+  delete i.obj;
+  i = {};
+}
+void notify(Instance& i, int32_t what) { engine.creation.notification_func(i.inst, what, 0); }
+
+const fakegd::Method& method(const std::string& name) {
+  auto it = engine.methods.find(name);
+  if (it == engine.methods.end()) throw std::runtime_error("method not registered: " + name);
+  return it->second;
+}
+
+// ptrcall helpers: ints travel as int64, bools as uint8, Strings as live String slots.
+int64_t ptr_int(Instance& i, const std::string& m, std::vector<int64_t> args = {}) {
+  std::vector<GDExtensionConstTypePtr> a;
+  for (auto& x : args) a.push_back(static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&x)));
+  int64_t r = -999;
+  method(m).info.ptrcall_func(method(m).info.method_userdata, i.inst, a.data(),
+                              static_cast<GDExtensionTypePtr>(static_cast<void*>(&r)));
+  return r;
+}
+bool ptr_bool(Instance& i, const std::string& m, std::vector<int64_t> args = {}) {
+  std::vector<GDExtensionConstTypePtr> a;
+  for (auto& x : args) a.push_back(static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&x)));
+  uint8_t r = 77;
+  method(m).info.ptrcall_func(method(m).info.method_userdata, i.inst, a.data(),
+                              static_cast<GDExtensionTypePtr>(static_cast<void*>(&r)));
+  EXPECT_LE(r, 1);
+  return r != 0;
+}
+void ptr_string_arg(Instance& i, const std::string& m, const std::string& s, void* ret) {
+  alignas(8) unsigned char slot[8];
+  fakegd::string_new(slot, s);
+  GDExtensionConstTypePtr a[1] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(slot))};
+  method(m).info.ptrcall_func(method(m).info.method_userdata, i.inst, a,
+                              static_cast<GDExtensionTypePtr>(ret));
+  fakegd::string_free(slot);
+}
+std::string ptr_string_ret(Instance& i, const std::string& m) {
+  alignas(8) unsigned char slot[8];
+  fakegd::string_new(slot, "");  // a live String, as the engine hands it
+  method(m).info.ptrcall_func(method(m).info.method_userdata, i.inst, nullptr,
+                              static_cast<GDExtensionTypePtr>(static_cast<void*>(slot)));
+  std::string s = fakegd::string_get(slot);
+  fakegd::string_free(slot);
+  return s;
+}
+std::array<float, 12> ptr_transform(Instance& i, int64_t hand, int64_t seg) {
+  int64_t a0 = hand, a1 = seg;
+  GDExtensionConstTypePtr a[2] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&a0)),
+                                  static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&a1))};
+  std::array<float, 12> r;
+  r.fill(-7.0f);
+  const auto& m = method("get_segment_pose");
+  m.info.ptrcall_func(m.info.method_userdata, i.inst, a,
+                      static_cast<GDExtensionTypePtr>(static_cast<void*>(r.data())));
+  return r;
+}
+
+/// call_func with Variants; returns the result Variant (caller frees) and the CallError.
+Var call(Instance& i, const std::string& m, std::vector<Var> args, GDExtensionCallError* err_out = nullptr) {
+  std::vector<GDExtensionConstVariantPtr> a;
+  for (auto& v : args) a.push_back(static_cast<GDExtensionConstVariantPtr>(static_cast<void*>(&v)));
+  Var r;
+  fakegd::var_nil(&r);
+  GDExtensionCallError err{GDEXTENSION_CALL_OK, 0, 0};
+  method(m).info.call_func(method(m).info.method_userdata, i.inst, a.data(),
+                           static_cast<GDExtensionInt>(a.size()),
+                           static_cast<GDExtensionVariantPtr>(static_cast<void*>(&r)), &err);
+  for (auto& v : args) fakegd::var_free(&v);
+  if (err_out) *err_out = err;
+  else EXPECT_EQ(err.error, GDEXTENSION_CALL_OK) << m;
+  return r;
+}
+Var vint(int64_t x) {
+  Var v;
+  fakegd::var_int(&v, x);
+  return v;
+}
+
+/// Rotates v by the unit quaternion q (v' = q v q*), written independently of the binding.
+std::array<double, 3> rotate(const sh_quat& q, std::array<double, 3> v) {
+  double qx = q.x, qy = q.y, qz = q.z, qw = q.w;
+  double tx = 2 * (qy * v[2] - qz * v[1]), ty = 2 * (qz * v[0] - qx * v[2]),
+         tz = 2 * (qx * v[1] - qy * v[0]);
+  return {v[0] + qw * tx + (qy * tz - qz * ty), v[1] + qw * ty + (qz * tx - qx * tz),
+          v[2] + qw * tz + (qx * ty - qy * tx)};
+}
+
+/// Checks a packed Transform3D against a C API pose: origin = position, basis * e_j (column
+/// j, i.e. rows[i][j]) = q e_j q*.
+void expect_matches(const float* t, const sh_pose& p, const std::string& what) {
+  for (int j = 0; j < 3; ++j) {
+    std::array<double, 3> e{0, 0, 0};
+    e[j] = 1;
+    auto r = rotate(p.orientation, e);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i * 3 + j], r[i], 1e-5) << what << " basis " << i << j;
+  }
+  EXPECT_FLOAT_EQ(t[9], p.position_m.x) << what;
+  EXPECT_FLOAT_EQ(t[10], p.position_m.y) << what;
+  EXPECT_FLOAT_EQ(t[11], p.position_m.z) << what;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& needle) {
+  for (auto& s : v)
+    if (s.find(needle) != std::string::npos) return true;
+  return false;
+}
+
+class GodotHost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(addon_dir().empty()) << "STEADYHAND_GODOT_ADDON is not set";
+    lib = load(3);
+    ASSERT_TRUE(lib.ok) << "entry returned false; errors: "
+                        << (engine.errors.empty() ? "" : engine.errors[0]);
+    init_levels(lib, 2);
+    ASSERT_EQ(engine.registered, 1);
+  }
+  void TearDown() override {
+    if (lib.handle) deinit_levels(lib, 2);
+  }
+  Loaded lib;
+};
+
+TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
+  EXPECT_EQ(engine.class_name, "SteadyhandTracker");
+  EXPECT_EQ(engine.parent_name, "Node");
+  EXPECT_EQ(engine.creation.is_exposed, 1);
+  EXPECT_NE(engine.creation.create_instance_func, nullptr);
+  EXPECT_NE(engine.creation.free_instance_func, nullptr);
+  EXPECT_EQ(engine.creation.recreate_instance_func, nullptr);  // not reloadable, as declared
+  EXPECT_EQ(lib.init.minimum_initialization_level, GDEXTENSION_INITIALIZATION_SCENE);
+  EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+
+  struct Want {
+    const char* name;
+    GDExtensionVariantType ret;
+    std::vector<GDExtensionVariantType> args;
+    bool is_const;
+  };
+  const auto I = GDEXTENSION_VARIANT_TYPE_INT, B = GDEXTENSION_VARIANT_TYPE_BOOL,
+             S = GDEXTENSION_VARIANT_TYPE_STRING, D = GDEXTENSION_VARIANT_TYPE_DICTIONARY,
+             X = GDEXTENSION_VARIANT_TYPE_TRANSFORM3D, N = GDEXTENSION_VARIANT_TYPE_NIL;
+  std::vector<Want> want = {
+      {"get_segment_pose", X, {I, I}, true}, {"get_hand_pose", D, {I}, true},
+      {"get_segment_flags", I, {I, I}, true}, {"get_hand_state", D, {I}, true},
+      {"start", B, {}, false}, {"stop", B, {}, false}, {"is_running", B, {}, true},
+      {"calibrate", B, {I}, false}, {"reset_calibration", B, {I}, false},
+      {"add_source", I, {S}, false}, {"remove_source", B, {I}, false},
+      {"get_source_status", D, {I}, true}, {"get_source_count", I, {}, true},
+      {"get_source_id", I, {I}, true}, {"poll_events", I, {}, false},
+      {"set_sources", N, {S}, false}, {"get_sources", S, {}, true},
+      {"set_autostart", N, {B}, false}, {"get_autostart", B, {}, true},
+      {"get_version", S, {}, true}};
+  for (const Want& w : want) {
+    SCOPED_TRACE(w.name);
+    ASSERT_EQ(engine.methods.count(w.name), 1u);
+    const auto& m = engine.methods[w.name];
+    EXPECT_EQ(m.return_type, w.ret);
+    EXPECT_EQ(m.info.has_return_value, w.ret != N);
+    EXPECT_EQ(m.arg_types, w.args);
+    EXPECT_EQ((m.info.method_flags & GDEXTENSION_METHOD_FLAG_CONST) != 0, w.is_const);
+  }
+  EXPECT_EQ(engine.methods["get_segment_pose"].arg_names, (std::vector<std::string>{"hand", "segment"}));
+
+  EXPECT_EQ(engine.properties["sources"].type, GDEXTENSION_VARIANT_TYPE_STRING);
+  EXPECT_EQ(engine.properties["sources"].setter, "set_sources");
+  EXPECT_EQ(engine.properties["sources"].getter, "get_sources");
+  EXPECT_EQ(engine.properties["autostart"].getter, "get_autostart");
+  for (auto& [name, p] : engine.properties) {
+    EXPECT_EQ(engine.methods.count(p.setter), 1u) << name;
+    EXPECT_EQ(engine.methods.count(p.getter), 1u) << name;
+  }
+
+  // Every segment of the C API is a class constant named after its OpenXR name.
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    std::string n = "SEGMENT_";
+    for (const char* c = sh_segment_name(static_cast<sh_segment>(s)); *c; ++c)
+      n += static_cast<char>(std::toupper(static_cast<unsigned char>(*c)));
+    ASSERT_EQ(engine.constants.count(n), 1u) << n;
+    EXPECT_EQ(engine.constants[n].value, s);
+    EXPECT_EQ(engine.constants[n].enum_name, "Segment");
+  }
+  EXPECT_EQ(engine.constants["SEGMENT_INDEX_TIP"].value, SH_SEGMENT_INDEX_TIP);
+  EXPECT_EQ(engine.constants["HAND_RIGHT"].value, SH_HAND_RIGHT);
+  EXPECT_EQ(engine.constants["HAND_LEFT"].enum_name, "Hand");
+  EXPECT_EQ(engine.constants["SOURCE_FINISHED"].value, SH_SOURCE_FINISHED);
+  EXPECT_TRUE(engine.constants["POSE_STALE"].bitfield);
+
+  using Sig = std::vector<std::pair<std::string, GDExtensionVariantType>>;
+  EXPECT_EQ(engine.signals["flex_began"], (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
+  EXPECT_EQ(engine.signals["flex_ended"], (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
+  EXPECT_EQ(engine.signals["source_connected"], (Sig{{"source_id", I}}));
+  EXPECT_EQ(engine.signals["source_disconnected"], (Sig{{"source_id", I}}));
+}
+
+TEST_F(GodotHost, ConstructionAndTheEditorOpenNothing) {
+  int before = steadyhand::testing::thread_count();
+  Instance i = create();
+  EXPECT_EQ(i.obj->class_name, "Node");
+  EXPECT_EQ(i.obj->instance_class, "SteadyhandTracker");
+  EXPECT_FALSE(ptr_bool(i, "is_running"));
+  EXPECT_TRUE(ptr_bool(i, "get_autostart"));  // the editor reads property defaults
+  EXPECT_EQ(ptr_string_ret(i, "get_sources"), "");
+  unsigned char unused[8];
+  ptr_string_arg(i, "set_sources", "sim:?motion=static", unused);
+  engine.editor_hint = true;  // the node inside the editor's edited scene
+  notify(i, 10);              // ENTER_TREE
+  EXPECT_FALSE(ptr_bool(i, "is_running"));
+  EXPECT_EQ(steadyhand::testing::thread_count(), before);
+  notify(i, 11);
+  destroy(i);
+  engine.editor_hint = false;
+}
+
+TEST_F(GodotHost, PosesMatchTheCApiThroughPtrcallAndCall) {
+  const std::string uri = "sim:?motion=demo&realtime=0&duration_s=6&seed=4";
+  Instance i = create();
+  unsigned char unused[8];
+  ptr_string_arg(i, "set_sources", uri, unused);
+  notify(i, 10);  // ENTER_TREE in a running game: starts
+  EXPECT_TRUE(ptr_bool(i, "is_running"));
+  ASSERT_EQ(i.obj->set_process_calls, std::vector<bool>{true});
+  ASSERT_EQ(ptr_int(i, "get_source_count"), 1);
+  int64_t id = ptr_int(i, "get_source_id", {0});
+
+  // The same source through the C API directly.
+  sh_tracker* t = steadyhand::testing::make_tracker();
+  sh_source_id cid = 0;
+  ASSERT_EQ(sh_tracker_add_source(t, uri.c_str(), &cid), SH_OK);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  ASSERT_TRUE(steadyhand::testing::wait_for_state(t, cid, SH_SOURCE_FINISHED));
+
+  // Wait for the extension's source through its status Dictionary (call path).
+  int64_t state = -1;
+  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
+    Var r = call(i, "get_source_status", {vint(id)});
+    ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+    auto* d = static_cast<fakegd::Dict*>(r.p);
+    const Var* s = fakegd::dict_find(d, std::string("state"));
+    ASSERT_NE(s, nullptr);
+    state = s->i;
+    const Var* u = fakegd::dict_find(d, std::string("uri"));
+    EXPECT_EQ(*static_cast<std::string*>(u->p), uri);
+    fakegd::var_free(&r);
+    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+
+  // The whole hand in one Dictionary (ptrcall: a live Dictionary slot).
+  alignas(8) unsigned char dslot[8];
+  *reinterpret_cast<fakegd::Dict**>(dslot) = new fakegd::Dict;
+  {
+    int64_t hand = SH_HAND_RIGHT;
+    GDExtensionConstTypePtr a[1] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&hand))};
+    const auto& m = method("get_hand_pose");
+    m.info.ptrcall_func(m.info.method_userdata, i.inst, a, static_cast<GDExtensionTypePtr>(static_cast<void*>(dslot)));
+  }
+  fakegd::Dict* hand_dict = fakegd::dict_of(dslot);
+  ASSERT_EQ(hand_dict->entries.size(), static_cast<size_t>(SH_SEGMENT_COUNT));
+
+  int valid = 0;
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    std::string what = sh_segment_name(static_cast<sh_segment>(s));
+    sh_pose p{};
+    ASSERT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, static_cast<sh_segment>(s), &p), SH_OK);
+    if (p.flags & SH_POSE_ORIENTATION_VALID) ++valid;
+    auto viaptr = ptr_transform(i, SH_HAND_RIGHT, s);
+    expect_matches(viaptr.data(), p, what + " (ptrcall)");
+    Var r = call(i, "get_segment_pose", {vint(SH_HAND_RIGHT), vint(s)});
+    ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
+    expect_matches(static_cast<std::array<float, 12>*>(r.p)->data(), p, what + " (call)");
+    fakegd::var_free(&r);
+    const Var* hv = fakegd::dict_find(hand_dict, static_cast<int64_t>(s));
+    ASSERT_NE(hv, nullptr);
+    ASSERT_EQ(hv->type, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
+    expect_matches(static_cast<std::array<float, 12>*>(hv->p)->data(), p, what + " (hand)");
+    EXPECT_EQ(ptr_int(i, "get_segment_flags", {SH_HAND_RIGHT, s}) & SH_POSE_ORIENTATION_VALID,
+              p.flags & SH_POSE_ORIENTATION_VALID);
+  }
+  EXPECT_EQ(valid, SH_SEGMENT_COUNT);  // the glove drives the whole hand
+  fakegd::dict_free(dslot);
+
+  // The hand moved away from the identity: the comparison was not trivially true.
+  sh_pose palm{};
+  sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_PALM, &palm);
+  EXPECT_GT(std::fabs(palm.position_m.y), 0.5f);
+  sh_tracker_destroy(t);
+
+  notify(i, 11);  // EXIT_TREE stops what entering the tree started
+  EXPECT_FALSE(ptr_bool(i, "is_running"));
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, EventsBecomeSignalsOncePerFrame) {
+  Instance i = create();
+  int64_t id = -1;
+  ptr_string_arg(i, "add_source", "sim:?motion=flex&realtime=0&duration_s=12", &id);
+  ASSERT_GE(id, 0) << (engine.errors.empty() ? "" : engine.errors.back());
+  ASSERT_TRUE(ptr_bool(i, "start"));
+  // Frames: each NOTIFICATION_PROCESS drains the queue.
+  bool finished = false;
+  for (int n = 0; n < 6000 && !finished; ++n) {
+    notify(i, 17);
+    for (auto& e : engine.emitted) finished |= e.signal == "source_finished";
+    if (!finished) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(finished);
+  int began = 0, ended = 0, connected = 0;
+  for (auto& e : engine.emitted) {
+    if (e.signal == "flex_began") {
+      ++began;
+      EXPECT_EQ(e.args[0], SH_HAND_RIGHT);
+      EXPECT_GT(e.args[1], 1.0);
+    }
+    if (e.signal == "flex_ended") {
+      ++ended;
+      EXPECT_LT(e.args[1], 0.7);
+    }
+    if (e.signal == "source_connected") {
+      ++connected;
+      EXPECT_EQ(e.args[0], static_cast<double>(id));
+    }
+  }
+  EXPECT_GE(began, 2);  // a flex every 4 s after 2 s still, 12 s long
+  EXPECT_GE(ended, 2);
+  EXPECT_EQ(connected, 1);
+  EXPECT_TRUE(ptr_bool(i, "stop"));
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, ErrorsReachGodotWithTheNativeMessage) {
+  Instance i = create();
+  // A bad URI: -1 and the library's own message in Godot's error output.
+  sh_tracker* t = steadyhand::testing::make_tracker();
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=nope", nullptr), SH_ERROR_URI);
+  std::string native = sh_get_last_error_message();
+  sh_tracker_destroy(t);
+  ASSERT_FALSE(native.empty());
+  int64_t id = 0;
+  ptr_string_arg(i, "add_source", "sim:?motion=nope", &id);
+  EXPECT_EQ(id, -1);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find(native), std::string::npos) << engine.errors[0];
+  EXPECT_NE(engine.errors[0].find("SH_ERROR_URI"), std::string::npos) << engine.errors[0];
+
+  // Out-of-range arguments: an error, an identity transform, no crash.
+  engine.errors.clear();
+  auto x = ptr_transform(i, 5, 0);
+  EXPECT_EQ(x, (std::array<float, 12>{1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}));
+  EXPECT_EQ(engine.errors.size(), 1u);
+  engine.errors.clear();
+  ptr_transform(i, SH_HAND_RIGHT, 26);
+  EXPECT_TRUE(contains(engine.errors, "SH_ERROR_INVALID_ARGUMENT"));
+
+  // Starting with no sources says why.
+  engine.errors.clear();
+  EXPECT_FALSE(ptr_bool(i, "start"));
+  EXPECT_TRUE(contains(engine.errors, "no sources"));
+  // Calibrating a stopped tracker: the library's state error.
+  engine.errors.clear();
+  EXPECT_FALSE(ptr_bool(i, "calibrate", {SH_HAND_RIGHT}));
+  EXPECT_TRUE(contains(engine.errors, "SH_ERROR_INVALID_STATE"));
+
+  // Dynamic calls with wrong types or counts fill CallError, as the engine expects.
+  GDExtensionCallError err;
+  Var s;
+  fakegd::var_string(&s, "right");
+  Var r = call(i, "get_segment_pose", {vint(1), s}, &err);
+  EXPECT_EQ(err.error, GDEXTENSION_CALL_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(err.argument, 1);
+  EXPECT_EQ(err.expected, GDEXTENSION_VARIANT_TYPE_INT);
+  fakegd::var_free(&r);
+  r = call(i, "get_segment_pose", {vint(1)}, &err);
+  EXPECT_EQ(err.error, GDEXTENSION_CALL_ERROR_TOO_FEW_ARGUMENTS);
+  EXPECT_EQ(err.expected, 2);
+  fakegd::var_free(&r);
+  r = call(i, "start", {vint(1)}, &err);
+  EXPECT_EQ(err.error, GDEXTENSION_CALL_ERROR_TOO_MANY_ARGUMENTS);
+  fakegd::var_free(&r);
+  // A String argument through call() arrives intact.
+  Var u;
+  fakegd::var_string(&u, "sim:?motion=static");
+  r = call(i, "add_source", {u});
+  EXPECT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_INT);
+  EXPECT_GE(r.i, 0);
+  fakegd::var_free(&r);
+  r = call(i, "get_version", {});
+  EXPECT_EQ(*static_cast<std::string*>(r.p), sh_get_version_string());
+  fakegd::var_free(&r);
+  destroy(i);
+}
+
+TEST(GodotVersions, Godot42GetsNothingNewerAndNoEditorHelp) {
+  Loaded l = load(2);
+  ASSERT_TRUE(l.ok);
+  init_levels(l, 3);  // an editor binary also runs the EDITOR level
+  EXPECT_EQ(engine.registered, 1);
+  EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
+  EXPECT_TRUE(engine.doc_xml.empty());
+  deinit_levels(l, 3);
+  EXPECT_EQ(engine.unregistered, 1);
+}
+
+TEST(GodotVersions, Godot41IsRefusedWithAMessage) {
+  Loaded l = load(1);
+  EXPECT_FALSE(l.ok);
+  EXPECT_TRUE(contains(engine.errors, "4.2"));
+  // It asked only for 4.1 functions before giving up.
+  EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
+  dlclose(l.handle);
+}
+
+TEST(GodotVersions, Godot43EditorLoadsAClassReferenceOfTheRegisteredSurface) {
+  Loaded l = load(3);
+  ASSERT_TRUE(l.ok);
+  init_levels(l, 3);
+  EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
+  const std::string& xml = engine.doc_xml;
+  ASSERT_NE(xml.find("<class name=\"SteadyhandTracker\" inherits=\"Node\""), std::string::npos);
+  for (auto& [name, m] : engine.methods) {
+    bool accessor = false;
+    for (auto& [p, prop] : engine.properties) accessor |= prop.setter == name || prop.getter == name;
+    std::string tag = accessor ? "=\"" + name + "\"" : "<method name=\"" + name + "\"";
+    EXPECT_NE(xml.find(tag), std::string::npos) << "undocumented method " << name;
+  }
+  for (auto& [name, p] : engine.properties)
+    EXPECT_NE(xml.find("<member name=\"" + name + "\""), std::string::npos) << name;
+  for (auto& [name, s] : engine.signals)
+    EXPECT_NE(xml.find("<signal name=\"" + name + "\""), std::string::npos) << name;
+  for (auto& [name, c] : engine.constants)
+    EXPECT_NE(xml.find("<constant name=\"" + name + "\" value=\"" + std::to_string(c.value) + "\""),
+              std::string::npos)
+        << name;
+  deinit_levels(l, 3);
+}
+
+TEST(GodotAbi, LibraryStructSizesMatchTheTable) {
+  EXPECT_EQ(sh_get_struct_size(SH_STRUCT_POSE), 48u);
+  EXPECT_EQ(sh_get_struct_size(SH_STRUCT_HAND_POSE), 1264u);
+  EXPECT_EQ(sh_get_struct_size(SH_STRUCT_EVENT), 40u);
+  EXPECT_EQ(sh_get_struct_size(SH_STRUCT_SOURCE_STATUS), 736u);
+  EXPECT_EQ(sh_get_struct_size(SH_STRUCT_TRACKER_DESC), 40u);
+}
+
+}  // namespace
