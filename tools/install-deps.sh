@@ -11,7 +11,15 @@ apt-get update -q
 apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   ca-certificates g++ cmake ninja-build pkg-config make \
   libgtest-dev googletest libbenchmark-dev \
-  libeigen3-dev nlohmann-json3-dev libserialport-dev \
+  libeigen3-dev nlohmann-json3-dev libserialport-dev zlib1g-dev \
   socat iproute2 util-linux procps \
   clang-14 libclang-rt-14-dev \
-  mono-mcs mono-runtime python3
+  mono-mcs mono-runtime python3 python3-venv \
+  libglfw3-dev libgl-dev libegl-dev libopengl-dev mesa-utils xvfb xauth libimgui-dev libstb-dev
+# The official Godot GDExtension header comes from crates.io (crate gdextension-api) through
+# cargo, like any registry package; without cargo the Godot addon is skipped at configure time.
+if command -v cargo >/dev/null 2>&1; then
+  bash "$(dirname "$0")/fetch-godot-header.sh" || echo "install-deps: the Godot header could not be fetched; the Godot addon will be skipped"
+else
+  echo "install-deps: no cargo; the Godot addon will be skipped"
+fi
