@@ -10,8 +10,8 @@ set(fuzz_targets
   "yost_decoder|steadyhand_yost_codec|50000"
   "natnet_parser|steadyhand_natnet_proto|100000"
   "uri|steadyhand_core|20000")
-if(TARGET steadyhand_record_reader_fuzz_lib)
-  list(APPEND fuzz_targets "recording_reader|steadyhand_record_reader_fuzz_lib|5000")
+if(EXISTS ${PROJECT_SOURCE_DIR}/native/src/record/reader.hpp)
+  list(APPEND fuzz_targets "recording_reader|steadyhand_core|5000")
 endif()
 
 foreach(entry ${fuzz_targets})
