@@ -91,6 +91,32 @@ int report(sh_result r, const char* what) {
   return 1;
 }
 
+bool parse_filter_mode(const std::string& name, sh_filter_mode& out) {
+  if (name.empty()) return true;
+  if (name == "off") out = SH_FILTER_MODE_OFF;
+  else if (name == "paper") out = SH_FILTER_MODE_PAPER;
+  else if (name == "improved") out = SH_FILTER_MODE_IMPROVED;
+  else {
+    std::fprintf(stderr, "steadyhand: unknown mode '%s' (off, paper or improved)\n", name.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,
+                 std::vector<sh_source_id>& ids) {
+  for (const auto& uri : uris) {
+    sh_source_id id;
+    sh_result r = sh_tracker_add_source(tracker, uri.c_str(), &id);
+    if (SH_FAILED(r)) {
+      report(r, ("adding source '" + uri + "'").c_str());
+      return false;
+    }
+    ids.push_back(id);
+  }
+  return true;
+}
+
 namespace {
 volatile int g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }

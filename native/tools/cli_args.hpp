@@ -31,6 +31,15 @@ std::string pose_flags_string(uint32_t flags);
 /// Prints the last error of a failed call and returns 1.
 int report(sh_result r, const char* what);
 
+/// "off" | "paper" | "improved" -> mode; an empty name keeps `out` (the library default).
+/// Prints a message and returns false for anything else.
+bool parse_filter_mode(const std::string& name, sh_filter_mode& out);
+
+/// Adds every URI as a source; on the first failure reports it and returns false (the caller
+/// destroys the tracker).
+bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,
+                 std::vector<sh_source_id>& ids);
+
 /// Installs SIGINT/SIGTERM handlers that set a flag; returns the flag.
 volatile int* install_interrupt_flag();
 

@@ -17,7 +17,7 @@ const char* kUsage =
     "  --duration S      stop after S seconds (default: until Ctrl-C or all sources finish)\n"
     "  --rate HZ         print at most HZ times a second (default 10)\n"
     "  --convention C    yup (default) | unity | enu\n"
-    "  --mode M          paper (default) | off | improved\n"
+    "  --mode M          improved (the library default) | paper | off\n"
     "  --measured        print only the measured segments, the wrist and the index distal\n"
     "                    (default: all 26 segments of each active hand)\n"
     "  Flags column: O orientation valid, P position valid, T orientation tracked,\n"
@@ -49,26 +49,16 @@ int cmd_stream(int argc, char** argv) {
     std::fprintf(stderr, "steadyhand: unknown convention '%s'\n", conv.c_str());
     return 2;
   }
-  std::string mode = a.get("mode", "paper");
-  if (mode == "off") desc.filter_mode = SH_FILTER_MODE_OFF;
-  else if (mode == "improved") desc.filter_mode = SH_FILTER_MODE_IMPROVED;
-  else if (mode != "paper") {
-    std::fprintf(stderr, "steadyhand: unknown mode '%s'\n", mode.c_str());
-    return 2;
-  }
+  std::string mode = a.get("mode", "");
+  if (!parse_filter_mode(mode, desc.filter_mode)) return 2;
+  if (mode.empty()) mode = "default";
   sh_tracker* t = nullptr;
   sh_result r = sh_tracker_create(&desc, &t);
   if (SH_FAILED(r)) return report(r, "sh_tracker_create");
   std::vector<sh_source_id> sources;
-  for (const auto& uri : a.positional) {
-    sh_source_id id;
-    r = sh_tracker_add_source(t, uri.c_str(), &id);
-    if (SH_FAILED(r)) {
-      int rc = report(r, ("adding source '" + uri + "'").c_str());
-      sh_tracker_destroy(t);
-      return rc;
-    }
-    sources.push_back(id);
+  if (!add_sources(t, a.positional, sources)) {
+    sh_tracker_destroy(t);
+    return 1;
   }
   r = sh_tracker_start(t);
   if (SH_FAILED(r)) {

@@ -77,15 +77,22 @@ T read_versioned(const T* in, const char* what) {
   return out;
 }
 
+/// Throws Error(SH_ERROR_STRUCT_SIZE) unless the caller's struct_size covers this layout
+/// (checked before any work, so a bad call has no effect).
+template <typename T>
+void check_struct_size(const T& s, const char* what) {
+  if (s.struct_size < sizeof(T)) {
+    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " +
+                                          std::to_string(s.struct_size) + ", expected " +
+                                          std::to_string(sizeof(T)));
+  }
+}
+
 /// Writes a versioned output struct into the caller's, honouring its struct_size.
 template <typename T>
 void write_versioned(T* out, const T& value, const char* what) {
   require(out, what);
-  uint32_t size = out->struct_size;
-  if (size < sizeof(T)) {
-    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " + std::to_string(size) +
-                                          ", expected " + std::to_string(sizeof(T)));
-  }
+  check_struct_size(*out, what);
   std::memcpy(out, &value, sizeof(T));
   out->struct_size = sizeof(T);
 }

@@ -176,10 +176,7 @@ SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_state");
-    if (out->struct_size < sizeof(sh_channel_state)) {
-      throw Error(SH_ERROR_STRUCT_SIZE, "out_state->struct_size is " + std::to_string(out->struct_size) +
-                                            ", expected " + std::to_string(sizeof(sh_channel_state)));
-    }
+    check_struct_size(*out, "out_state");
     sh_channel_state st;
     t.channel_state(channel, st);
     write_versioned(out, st, "out_state");
@@ -192,10 +189,7 @@ SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_status");
-    if (out->struct_size < sizeof(sh_source_status)) {
-      throw Error(SH_ERROR_STRUCT_SIZE, "out_status->struct_size is " + std::to_string(out->struct_size) +
-                                            ", expected " + std::to_string(sizeof(sh_source_status)));
-    }
+    check_struct_size(*out, "out_status");
     sh_source_status st{};
     st.struct_size = sizeof(st);
     t.source_status(source, st);
@@ -365,10 +359,7 @@ SH_API sh_result SH_CALL sh_tracker_get_recording_status(const sh_tracker* track
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_status");
-    if (out->struct_size < sizeof(sh_recording_status)) {
-      throw Error(SH_ERROR_STRUCT_SIZE, "out_status->struct_size is " + std::to_string(out->struct_size) +
-                                            ", expected " + std::to_string(sizeof(sh_recording_status)));
-    }
+    check_struct_size(*out, "out_status");
     sh_recording_status st{};
     st.struct_size = sizeof(st);
     t.recording_status(st);

@@ -55,13 +55,7 @@ int cmd_record(int argc, char** argv) {
   }
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
-  std::string mode = a.get("mode", "paper");
-  if (mode == "off") desc.filter_mode = SH_FILTER_MODE_OFF;
-  else if (mode == "improved") desc.filter_mode = SH_FILTER_MODE_IMPROVED;
-  else if (mode != "paper") {
-    std::fprintf(stderr, "steadyhand: unknown mode '%s'\n", mode.c_str());
-    return 2;
-  }
+  if (!parse_filter_mode(a.get("mode", ""), desc.filter_mode)) return 2;
   nlohmann::json meta = nlohmann::json::object();
   if (a.has("subject")) meta["subject"] = a.get("subject", "");
   if (a.has("notes")) meta["notes"] = a.get("notes", "");
@@ -74,15 +68,9 @@ int cmd_record(int argc, char** argv) {
   sh_result r = sh_tracker_create(&desc, &t);
   if (SH_FAILED(r)) return report(r, "sh_tracker_create");
   std::vector<sh_source_id> sources;
-  for (const auto& uri : a.positional) {
-    sh_source_id id;
-    r = sh_tracker_add_source(t, uri.c_str(), &id);
-    if (SH_FAILED(r)) {
-      int rc = report(r, ("adding source '" + uri + "'").c_str());
-      sh_tracker_destroy(t);
-      return rc;
-    }
-    sources.push_back(id);
+  if (!add_sources(t, a.positional, sources)) {
+    sh_tracker_destroy(t);
+    return 1;
   }
   // Recording starts before the sources do, so that the first sample is in the file.
   r = sh_tracker_start_recording(t, path.c_str(), meta_text.c_str());
