@@ -117,6 +117,18 @@ bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,
   return true;
 }
 
+bool all_sources_ended(sh_tracker* tracker, const std::vector<sh_source_id>& ids) {
+  for (sh_source_id id : ids) {
+    sh_source_status st;
+    st.struct_size = sizeof(st);
+    if (SH_SUCCEEDED(sh_tracker_get_source_status(tracker, id, &st)) && st.state != SH_SOURCE_FINISHED &&
+        st.state != SH_SOURCE_FAILED) {
+      return false;
+    }
+  }
+  return true;
+}
+
 namespace {
 volatile int g_interrupted = 0;
 extern "C" void on_signal(int) { g_interrupted = 1; }

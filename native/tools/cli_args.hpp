@@ -40,6 +40,9 @@ bool parse_filter_mode(const std::string& name, sh_filter_mode& out);
 bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,
                  std::vector<sh_source_id>& ids);
 
+/// True when every source has finished or failed (nothing more will come).
+bool all_sources_ended(sh_tracker* tracker, const std::vector<sh_source_id>& ids);
+
 /// Installs SIGINT/SIGTERM handlers that set a flag; returns the flag.
 volatile int* install_interrupt_flag();
 

@@ -101,16 +101,7 @@ int cmd_stream(int argc, char** argv) {
       }
     }
     std::fflush(stdout);
-    bool all_done = true;
-    for (sh_source_id id : sources) {
-      sh_source_status st;
-      st.struct_size = sizeof(st);
-      if (SH_SUCCEEDED(sh_tracker_get_source_status(t, id, &st)) && st.state != SH_SOURCE_FINISHED &&
-          st.state != SH_SOURCE_FAILED) {
-        all_done = false;
-      }
-    }
-    if (all_done) break;
+    if (all_sources_ended(t, sources)) break;
     std::this_thread::sleep_for(period);
   }
   for (sh_source_id id : sources) {
