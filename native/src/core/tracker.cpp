@@ -574,9 +574,12 @@ bool Tracker::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool 
 
 void Tracker::channel_state(sh_channel_id channel, sh_channel_state& out) const {
   int slot;
+  sh_channel_kind kind;
   {
+    // The slot's registry data (desc) may be rewritten when a slot is reused: read it here.
     std::lock_guard<std::mutex> lock(registry_mu_);
     slot = find_slot(channel);
+    kind = slot >= 0 ? slots_[slot].desc.kind : SH_CHANNEL_IMU;
   }
   if (slot < 0) throw Error(SH_ERROR_NOT_FOUND, "no channel with id " + std::to_string(channel));
   const ChannelSlot& cs = slots_[slot];
@@ -587,10 +590,10 @@ void Tracker::channel_state(sh_channel_id channel, sh_channel_state& out) const 
   sh_channel_state st{};
   st.struct_size = sizeof(st);
   st.id = channel;
-  st.kind = cs.desc.kind;
+  st.kind = kind;
   st.flags = snap.flags;
   int64_t now = source_now_ns(cs.source_index.load());
-  int64_t last = cs.desc.kind == SH_CHANNEL_IMU ? snap.timestamp_ns : snap.last_tracked_ns;
+  int64_t last = kind == SH_CHANNEL_IMU ? snap.timestamp_ns : snap.last_tracked_ns;
   if (snap.samples > 0 && now - last > g.stale_ns) st.flags |= SH_CHANNEL_STALE;
   st.timestamp_ns = snap.timestamp_ns;
   st.samples = snap.samples;
@@ -598,7 +601,7 @@ void Tracker::channel_state(sh_channel_id channel, sh_channel_state& out) const 
   st.orientation = to_sh(orientation_from_enu(align * q_from(snap.q), convention_));
   st.orientation_uncorrected = to_sh(orientation_from_enu(align * q_from(snap.q_off), convention_));
   st.orientation_truth = to_sh(orientation_from_enu(q_from(snap.q_truth), convention_));
-  if (cs.desc.kind != SH_CHANNEL_IMU) {
+  if (kind != SH_CHANNEL_IMU) {
     st.position_m = to_sh(position_from_yup(v_from(snap.position), convention_));
     st.position_truth_m = to_sh(position_from_yup(v_from(snap.position_truth), convention_));
     st.orientation = to_sh(orientation_from_yup(q_from(snap.rb_q), convention_));
