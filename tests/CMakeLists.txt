@@ -14,10 +14,18 @@ function(steadyhand_gtest name)
   set(props TIMEOUT ${T_TIMEOUT}
     ENVIRONMENT "STEADYHAND_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
     ENVIRONMENT_MODIFICATION "STEADYHAND_CLI=set:$<TARGET_FILE:steadyhand_cli>")
-  if(T_LABELS)
-    list(APPEND props LABELS "${T_LABELS}")
-  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${props})
+  if(T_LABELS)
+    # Not through PROPERTIES: gtest_discover_tests flattens a list value there (LABELS a;b
+    # became "LABELS a b": label a and a stray argument, so a second label was lost). A second
+    # test include file, run after the discovered tests are defined, sets the whole list.
+    set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${labels_file}"
+      "foreach(t IN LISTS ${name}_TESTS)\n"
+      "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${T_LABELS}\")\n"
+      "endforeach()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
+  endif()
 endfunction()
 
 if(STEADYHAND_FUZZ)
@@ -29,7 +37,7 @@ endif()
 add_subdirectory(unit)
 add_subdirectory(api)
 add_subdirectory(integration)
-foreach(part drivers/yost drivers/natnet record bindings fuzz accuracy demo experiments stress)
+foreach(part drivers/yost drivers/natnet record bindings fuzz accuracy demo experiments stress robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
