@@ -44,6 +44,7 @@ endif()
 # (the command-line tool and internal tests link that one, so they share one copy of the core).
 add_library(steadyhand_api_obj OBJECT
   src/api/api_common.cpp
+  src/api/handle_registry.cpp
   src/api/api_tracker.cpp
   src/api/api_filter.cpp
   src/api/api_misc.cpp

@@ -80,6 +80,12 @@ int main() {
   for (int i = 0; i < n; ++i) sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p);
   auto b = Clock::now();
   std::printf("get_segment_pose: %.0f ns per call\n", std::chrono::duration<double, std::nano>(b - a).count() / n);
+  // The handle check alone (registry lookup and magic word): the cheapest call on a handle.
+  volatile int running = 0;
+  a = Clock::now();
+  for (int i = 0; i < n; ++i) running = running + sh_tracker_is_running(t);
+  b = Clock::now();
+  std::printf("is_running (handle check): %.1f ns per call\n", std::chrono::duration<double, std::nano>(b - a).count() / n);
   sh_tracker_destroy(t);
   return 0;
 }

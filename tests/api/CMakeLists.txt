@@ -6,7 +6,8 @@ steadyhand_gtest(api_tests
     test_threads.cpp
     test_calibration.cpp
     test_standalone_filter.cpp
-  LIBS steadyhand::steadyhand)
+  LIBS steadyhand::steadyhand
+  LABELS robustness)
 
 # The header compiles as strict C99 and the boundary structs have the documented layout.
 add_executable(abi_check_c99 abi_check.c)

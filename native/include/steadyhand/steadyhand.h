@@ -20,6 +20,16 @@
  *   - Boundary structs that may grow start with `uint32_t struct_size`, which the caller sets to
  *     sizeof(the struct it was compiled with) (the *_init functions do it). The library reads
  *     and writes only that many bytes. Layouts are pinned by docs/abi.md and tests.
+ *   - Handles (sh_tracker*, sh_filter*) are checked by every call, where detectable. Detected:
+ *     NULL, a pointer that sh_tracker_create / sh_filter_create did not return (or a handle of
+ *     the other kind), and a destroyed handle: SH_ERROR_INVALID_HANDLE, the message saying
+ *     "NULL" or "not a live ... handle"; sh_tracker_is_running returns 0 and the destroy
+ *     functions do nothing. The library keeps a registry of live handles and looks a handle up
+ *     there before it reads the memory behind it, so a destroyed handle is never dereferenced.
+ *     Not detectable: a destroyed handle whose address the allocator has since given to a new
+ *     handle of the same kind (it then names the new object), and a call on a handle that
+ *     runs concurrently with its destroy on another thread (undefined behaviour: destroy must
+ *     be the last call). At most SH_MAX_HANDLES trackers and filters are live at once.
  *
  * Tracker states and what may be called in each:
  *
@@ -31,7 +41,10 @@
  *   stop                          |   SH_ERROR_INVALID_STATE | yes
  *   pose, state and status reads  |   yes (last values, flagged stale) | yes
  *   calibrate_flat_hand           |   SH_ERROR_INVALID_STATE | yes
+ *   align_heading_to_rigid_body   |   SH_ERROR_INVALID_STATE | yes
  *   other calibration calls       |   yes   |   yes
+ *   set_filter_params             |   yes   |   SH_ERROR_INVALID_STATE
+ *   start / stop_recording        |   yes   |   yes
  *   destroy                       |   yes   |   yes (stops first)
  */
 #ifndef STEADYHAND_H
@@ -101,7 +114,8 @@ typedef enum sh_result {
   SH_EVENT_UNAVAILABLE = 1,
   /** A pointer, enum value, number or string argument is invalid (NULL, out of range). */
   SH_ERROR_INVALID_ARGUMENT = -1,
-  /** The handle is NULL or does not look like a live handle of this library. */
+  /** The handle is NULL, was not returned by this library's create function of its kind, or
+   *  was destroyed (see "Handles" above). */
   SH_ERROR_INVALID_HANDLE = -2,
   /** A struct's struct_size is smaller than the oldest supported layout. */
   SH_ERROR_STRUCT_SIZE = -3,
@@ -131,7 +145,7 @@ typedef enum sh_result {
   SH_ERROR_TIMEOUT = -16,
   /** There are no data yet (the filter has not initialised, nothing bound, no sample). */
   SH_ERROR_NOT_READY = -17,
-  /** A fixed capacity (sources, channels) is exhausted. */
+  /** A fixed capacity (sources, channels, live handles) is exhausted. */
   SH_ERROR_LIMIT = -18,
   SH_RESULT_MAX_ENUM = 0x7FFFFFFF
 } sh_result;
@@ -312,6 +326,8 @@ typedef void(SH_CALL* sh_log_fn)(void* user, sh_log_level level, const char* mes
  * ------------------------------------------------------------------------------------------- */
 
 typedef struct sh_tracker sh_tracker;
+/** Live trackers and standalone filters together, per process (see "Handles" above). */
+#define SH_MAX_HANDLES 4096
 typedef uint32_t sh_source_id;
 typedef uint32_t sh_channel_id;
 #define SH_INVALID_ID 0xFFFFFFFFu
@@ -340,14 +356,17 @@ SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc);
  * @param desc  descriptor (read during the call only).
  * @param out_tracker  receives the handle; set to NULL on failure.
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL pointer, enum out of range), SH_ERROR_STRUCT_SIZE,
- *         SH_ERROR_VERSION_MISMATCH, SH_ERROR_OUT_OF_MEMORY.
+ *         SH_ERROR_VERSION_MISMATCH, SH_ERROR_OUT_OF_MEMORY, SH_ERROR_LIMIT (SH_MAX_HANDLES
+ *         trackers and filters are live).
  * @thread_safety any thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_tracker** out_tracker);
 
 /**
- * Stops every source, joins every thread of the tracker and frees it. NULL is a no-op. After
- * it returns no thread of the tracker is left and the log callback is never called again.
+ * Stops every source, joins every thread of the tracker, closes a running recording (as
+ * sh_tracker_stop_recording) and frees it; running sources need no sh_tracker_stop first.
+ * After it returns no thread of the tracker is left and the log callback is never called
+ * again. NULL and a handle that is not live (never created, already destroyed) are no-ops.
  * @thread_safety configuration; no other call on this tracker may be running or follow.
  * @since 0.1
  */
@@ -360,10 +379,12 @@ SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker);
  * (at sh_tracker_start, or at once if the tracker is running). The source's channels exist
  * when this returns if the source knows them up front (sim, replay), otherwise they appear
  * when the device is identified.
- * @param out_source  receives the source id; may be NULL.
- * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_UNKNOWN_SCHEME, SH_ERROR_URI (names the
- *         key or part), SH_ERROR_LIMIT (more than SH_MAX_SOURCES), SH_ERROR_UNSUPPORTED (the
- *         scheme's driver is not built in).
+ * @param out_source  receives the source id (SH_INVALID_ID on failure); may be NULL.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_UNKNOWN_SCHEME,
+ *         SH_ERROR_URI (names the key or part), SH_ERROR_LIMIT (more than SH_MAX_SOURCES, or
+ *         than SH_MAX_CHANNELS channels), SH_ERROR_UNSUPPORTED (the scheme's driver is not
+ *         built in), SH_ERROR_IO / SH_ERROR_FORMAT (replay: the file cannot be read / is not
+ *         a recording this library reads). A failed call adds nothing.
  * @thread_safety configuration. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_add_source(sh_tracker* tracker, const char* uri,
@@ -391,7 +412,8 @@ SH_API sh_result SH_CALL sh_tracker_start(sh_tracker* tracker);
  */
 SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker);
 
-/** @return 1 if the tracker is RUNNING, 0 if STOPPED or the handle is invalid.
+/** @return 1 if the tracker is RUNNING, 0 if STOPPED or the handle is not live (NULL, never
+ *  created, destroyed).
  *  @thread_safety any thread. @since 0.1 */
 SH_API int SH_CALL sh_tracker_is_running(const sh_tracker* tracker);
 
@@ -462,7 +484,10 @@ typedef struct sh_channel_info {
  * Lists channels (two-call idiom): writes min(capacity, count) entries and the total count.
  * Each out entry's struct_size must be set by the caller (or 0 to mean the current size).
  * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL count, or NULL array with
- *         capacity > 0), SH_ERROR_SIZE_INSUFFICIENT (capacity < count; count written).
+ *         capacity > 0), SH_ERROR_STRUCT_SIZE (one of the first min(capacity, count) entries
+ *         has a non-zero struct_size that is too small; nothing is written),
+ *         SH_ERROR_SIZE_INSUFFICIENT (capacity < count; count and the first capacity entries
+ *         written).
  * @thread_safety any thread (may briefly lock the registry). @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker,
@@ -472,8 +497,10 @@ SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker
 /**
  * Binds a channel to a hand segment (replacing the segment's previous channel, which becomes
  * unbound). IMU channels bind to any segment; position channels bind to SH_SEGMENT_WRIST.
- * Pass segment SH_SEGMENT_NONE to unbind.
- * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND (channel), SH_ERROR_INVALID_ARGUMENT.
+ * Pass segment SH_SEGMENT_NONE to unbind (hand is then ignored).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND (channel, e.g. of a removed source),
+ *         SH_ERROR_INVALID_ARGUMENT (hand or segment out of range, a position channel on
+ *         another segment than the wrist).
  * @thread_safety configuration. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_bind_channel(sh_tracker* tracker, sh_channel_id channel,
@@ -807,14 +834,17 @@ SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params);
 
 /**
  * Creates a filter. @param params NULL = defaults; read during the call only.
+ * @param out  receives the handle; set to NULL on failure.
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL out, a parameter out of range: the message names it),
- *         SH_ERROR_STRUCT_SIZE, SH_ERROR_OUT_OF_MEMORY.
+ *         SH_ERROR_STRUCT_SIZE, SH_ERROR_OUT_OF_MEMORY, SH_ERROR_LIMIT (SH_MAX_HANDLES trackers
+ *         and filters are live).
  * @thread_safety any thread; one filter object must not be used by two threads at once.
  * @since 0.1
  */
 SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_filter** out);
 
-/** Frees a filter; NULL is a no-op. @since 0.1 */
+/** Frees a filter; NULL and a handle that is not live (never created, already destroyed) are
+ *  no-ops. @since 0.1 */
 SH_API void SH_CALL sh_filter_destroy(sh_filter* filter);
 
 /**
@@ -837,7 +867,8 @@ SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro_ra
 SH_API sh_result SH_CALL sh_filter_get_orientation(const sh_filter* filter, sh_quat* out);
 
 /** Reads / replaces the parameters (set keeps the state: switch modes mid-stream).
- *  @errors as sh_filter_create. @since 0.1 */
+ *  @errors SH_ERROR_INVALID_HANDLE; SH_ERROR_INVALID_ARGUMENT (NULL; set: a parameter out of
+ *  range, the message names it, nothing changes), SH_ERROR_STRUCT_SIZE. @since 0.1 */
 SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter_params* out);
 SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter_params* params);
 
@@ -845,7 +876,8 @@ SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter
  *  SH_ERROR_STRUCT_SIZE. @since 0.1 */
 SH_API sh_result SH_CALL sh_filter_get_state(const sh_filter* filter, sh_filter_state* out);
 
-/** Forgets the state (orientation, bias, references); parameters stay. @since 0.1 */
+/** Forgets the state (orientation, bias, references); parameters stay.
+ *  @errors SH_ERROR_INVALID_HANDLE. @since 0.1 */
 SH_API sh_result SH_CALL sh_filter_reset(sh_filter* filter);
 
 /* ---------------------------------------------------------------------------------------------
@@ -887,8 +919,8 @@ typedef struct sh_recording_status {
  * @param path  the file, e.g. "session.shrec".
  * @param metadata_json  NULL, or a JSON object stored verbatim in the file header, e.g.
  *        {"subject":"S01","notes":"static test"}. Read during the call only.
- * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL path, metadata not a JSON
- *         object), SH_ERROR_INVALID_STATE (already recording; stop first), SH_ERROR_IO (the
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL or empty path, metadata not
+ *         a JSON object), SH_ERROR_INVALID_STATE (already recording; stop first), SH_ERROR_IO (the
  *         file cannot be created or written: the message names the path and the OS error).
  *         A write failure later stops the recording: state SH_RECORDING_FAILED, event
  *         SH_EVENT_RECORDING_ERROR with result SH_ERROR_IO; the tracker keeps running.

@@ -22,8 +22,12 @@ void clear_error() {}
 
 steadyhand::Tracker& tracker_of(sh_tracker* t) {
   if (!t) throw Error(SH_ERROR_INVALID_HANDLE, "tracker is NULL");
+  if (!HandleRegistry::contains(t, HandleKind::kTracker)) {
+    throw Error(SH_ERROR_INVALID_HANDLE,
+                "not a live tracker handle (destroyed, or not made by sh_tracker_create)");
+  }
   if (t->magic != sh_tracker::kMagic) {
-    throw Error(SH_ERROR_INVALID_HANDLE, "not a live tracker handle (destroyed or corrupt)");
+    throw Error(SH_ERROR_INVALID_HANDLE, "corrupt tracker handle (its magic word is overwritten)");
   }
   return t->impl;
 }
@@ -34,8 +38,12 @@ const steadyhand::Tracker& tracker_of(const sh_tracker* t) {
 
 steadyhand::OrientationFilter& filter_of(sh_filter* f) {
   if (!f) throw Error(SH_ERROR_INVALID_HANDLE, "filter is NULL");
+  if (!HandleRegistry::contains(f, HandleKind::kFilter)) {
+    throw Error(SH_ERROR_INVALID_HANDLE,
+                "not a live filter handle (destroyed, or not made by sh_filter_create)");
+  }
   if (f->magic != sh_filter::kMagic) {
-    throw Error(SH_ERROR_INVALID_HANDLE, "not a live filter handle (destroyed or corrupt)");
+    throw Error(SH_ERROR_INVALID_HANDLE, "corrupt filter handle (its magic word is overwritten)");
   }
   return f->impl;
 }
@@ -44,17 +52,27 @@ const steadyhand::OrientationFilter& filter_of(const sh_filter* f) {
   return filter_of(const_cast<sh_filter*>(f));
 }
 
-void check_hand(sh_hand hand) {
-  if (hand != SH_HAND_LEFT && hand != SH_HAND_RIGHT) {
+bool is_live(const sh_tracker* t) noexcept {
+  return HandleRegistry::contains(t, HandleKind::kTracker) && t->magic == sh_tracker::kMagic;
+}
+
+bool is_live(const sh_filter* f) noexcept {
+  return HandleRegistry::contains(f, HandleKind::kFilter) && f->magic == sh_filter::kMagic;
+}
+
+void check_hand(const sh_hand& hand) {
+  int32_t v = raw_enum(hand);
+  if (v != SH_HAND_LEFT && v != SH_HAND_RIGHT) {
     throw Error(SH_ERROR_INVALID_ARGUMENT,
-                "hand " + std::to_string(static_cast<int>(hand)) + " is not SH_HAND_LEFT or SH_HAND_RIGHT");
+                "hand " + std::to_string(v) + " is not SH_HAND_LEFT or SH_HAND_RIGHT");
   }
 }
 
-void check_segment(sh_segment segment) {
-  if (segment < 0 || segment >= SH_SEGMENT_COUNT) {
+void check_segment(const sh_segment& segment) {
+  int32_t v = raw_enum(segment);
+  if (v < 0 || v >= SH_SEGMENT_COUNT) {
     throw Error(SH_ERROR_INVALID_ARGUMENT,
-                "segment " + std::to_string(static_cast<int>(segment)) + " is out of range [0, 25]");
+                "segment " + std::to_string(v) + " is out of range [0, 25]");
   }
 }
 

@@ -7,7 +7,9 @@
 #include <new>
 #include <string>
 
+#include "api/handle_registry.hpp"
 #include "core/error.hpp"
+#include "core/raw_enum.hpp"
 #include "core/tracker.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
@@ -25,6 +27,9 @@ struct sh_filter {
   steadyhand::OrientationFilter impl;
   explicit sh_filter(const sh_filter_params& p) : impl(p) {}
 };
+
+// The registry keeps a handle's kind in the pointer's three low bits.
+static_assert(alignof(sh_tracker) >= 8 && alignof(sh_filter) >= 8, "handles must be 8-aligned");
 
 namespace steadyhand::api {
 
@@ -50,11 +55,16 @@ sh_result guard(F&& body) noexcept {
   }
 }
 
-/// Throws Error(SH_ERROR_INVALID_HANDLE) unless t looks like a live tracker.
+/// Throws Error(SH_ERROR_INVALID_HANDLE) unless t is a live tracker: not NULL, in the handle
+/// registry (checked without touching *t), and with the tracker magic.
 steadyhand::Tracker& tracker_of(sh_tracker* t);
 const steadyhand::Tracker& tracker_of(const sh_tracker* t);
 steadyhand::OrientationFilter& filter_of(sh_filter* f);
 const steadyhand::OrientationFilter& filter_of(const sh_filter* f);
+
+/// Whether the handle is live (registry and magic), without throwing.
+bool is_live(const sh_tracker* t) noexcept;
+bool is_live(const sh_filter* f) noexcept;
 
 /// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming `what` if p is NULL.
 template <typename T>
@@ -97,7 +107,9 @@ void write_versioned(T* out, const T& value, const char* what) {
   out->struct_size = sizeof(T);
 }
 
-void check_hand(sh_hand hand);
-void check_segment(sh_segment segment);
+/// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the caller's enum is in range. By reference
+/// and read as integers (core/raw_enum.hpp): an out-of-range value is never loaded as the enum.
+void check_hand(const sh_hand& hand);
+void check_segment(const sh_segment& segment);
 
 }  // namespace steadyhand::api

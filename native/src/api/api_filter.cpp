@@ -1,5 +1,6 @@
 // C shims: the standalone filter.
 #include <cmath>
+#include <memory>
 
 #include "api/api_common.hpp"
 #include "filter/conventions.hpp"
@@ -30,13 +31,20 @@ SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_fil
   return guard([&] {
     require(out, "out");
     sh_filter_params p = params ? read_versioned(params, "params") : OrientationFilter::default_params();
-    *out = new sh_filter(p);
+    auto f = std::make_unique<sh_filter>(p);
+    if (!HandleRegistry::insert(f.get(), HandleKind::kFilter)) {
+      throw Error(SH_ERROR_LIMIT, "too many live trackers and filters (at most " +
+                                      std::to_string(SH_MAX_HANDLES) + ")");
+    }
+    *out = f.release();
     return SH_OK;
   });
 }
 
 SH_API void SH_CALL sh_filter_destroy(sh_filter* filter) {
-  if (!filter || filter->magic != sh_filter::kMagic) return;
+  // As sh_tracker_destroy: a handle that is not live is left alone without being read.
+  if (!filter || !HandleRegistry::remove(filter, HandleKind::kFilter)) return;
+  if (filter->magic != sh_filter::kMagic) return;  // corrupt: leak rather than crash
   filter->magic = 0;
   delete filter;
 }

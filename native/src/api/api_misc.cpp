@@ -58,7 +58,7 @@ SH_API sh_result SH_CALL sh_segment_from_name(const char* name, sh_segment* out)
 }
 
 SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
-  switch (type) {
+  switch (steadyhand::raw_enum(type)) {
     case SH_STRUCT_POSE: return sizeof(sh_pose);
     case SH_STRUCT_HAND_POSE: return sizeof(sh_hand_pose);
     case SH_STRUCT_TRACKER_DESC: return sizeof(sh_tracker_desc);

@@ -1,5 +1,6 @@
 // C shims: tracker lifecycle, sources, reads, calibration.
 #include <algorithm>
+#include <memory>
 
 #include "api/api_common.hpp"
 #include "core/clock.hpp"
@@ -36,24 +37,40 @@ SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_track
                       " does not match the library's " + std::to_string(SH_VERSION_MAJOR) + "." +
                       std::to_string(SH_VERSION_MINOR));
     }
-    if (!steadyhand::convention_is_valid(d.convention)) {
-      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->convention is not a valid sh_convention");
+    auto invalid = [](const char* field, int32_t value, const char* type) {
+      return Error(SH_ERROR_INVALID_ARGUMENT, std::string("desc->") + field + " is " +
+                                                  std::to_string(value) + ", not a valid " + type);
+    };
+    // The caller's enums, read as integers until they are known to be valid.
+    const int32_t convention = steadyhand::raw_enum(d.convention);
+    const int32_t mode = steadyhand::raw_enum(d.filter_mode);
+    const int32_t level = steadyhand::raw_enum(d.log_level);
+    if (!steadyhand::convention_is_valid(convention)) {
+      throw invalid("convention", convention, "sh_convention");
     }
-    if (d.filter_mode != SH_FILTER_MODE_OFF && d.filter_mode != SH_FILTER_MODE_PAPER &&
-        d.filter_mode != SH_FILTER_MODE_IMPROVED) {
-      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->filter_mode is not a valid sh_filter_mode");
+    if (mode != SH_FILTER_MODE_OFF && mode != SH_FILTER_MODE_PAPER &&
+        mode != SH_FILTER_MODE_IMPROVED) {
+      throw invalid("filter_mode", mode, "sh_filter_mode");
     }
-    if (d.log_level < SH_LOG_DEBUG || d.log_level > SH_LOG_NONE) {
-      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->log_level is not a valid sh_log_level");
+    if (level < SH_LOG_DEBUG || level > SH_LOG_NONE) {
+      throw invalid("log_level", level, "sh_log_level");
     }
-    *out = new sh_tracker(d);
+    auto t = std::make_unique<sh_tracker>(d);
+    if (!HandleRegistry::insert(t.get(), HandleKind::kTracker)) {
+      throw Error(SH_ERROR_LIMIT, "too many live trackers and filters (at most " +
+                                      std::to_string(SH_MAX_HANDLES) + ")");
+    }
+    *out = t.release();
     return SH_OK;
   });
 }
 
 SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker) {
-  if (!tracker || tracker->magic != sh_tracker::kMagic) return;
+  // Only the caller that takes the handle out of the registry frees it: a handle that is not
+  // live (never created, already destroyed) is left alone without being read.
+  if (!tracker || !HandleRegistry::remove(tracker, HandleKind::kTracker)) return;
   try {
+    if (tracker->magic != sh_tracker::kMagic) return;  // corrupt: leak rather than crash
     tracker->magic = 0;
     delete tracker;
   } catch (...) {
@@ -94,7 +111,7 @@ SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker) {
 }
 
 SH_API int SH_CALL sh_tracker_is_running(const sh_tracker* tracker) {
-  if (!tracker || tracker->magic != sh_tracker::kMagic) return 0;
+  if (!is_live(tracker)) return 0;
   return tracker->impl.running() ? 1 : 0;
 }
 
@@ -145,14 +162,24 @@ SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker
     require(out_count, "out_count");
     if (capacity > 0) require(out, "out_channels");
     auto list = t.channels();
+    size_t n = std::min<size_t>(capacity, list.size());
+    // Every entry's struct_size is checked before anything is written.
+    for (size_t i = 0; i < n; ++i) {
+      if (out[i].struct_size != 0 && out[i].struct_size < sizeof(sh_channel_info)) {
+        throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[" + std::to_string(i) +
+                                              "]->struct_size is " +
+                                              std::to_string(out[i].struct_size) + ", expected " +
+                                              std::to_string(sizeof(sh_channel_info)) + " (or 0)");
+      }
+    }
     *out_count = static_cast<uint32_t>(list.size());
+    for (size_t i = 0; i < n; ++i) {
+      if (out[i].struct_size == 0) out[i].struct_size = sizeof(sh_channel_info);
+      write_versioned(&out[i], list[i], "out_channels[i]");
+    }
     if (capacity < list.size()) {
       throw Error(SH_ERROR_SIZE_INSUFFICIENT, "capacity " + std::to_string(capacity) + " < " +
                                                   std::to_string(list.size()) + " channels");
-    }
-    for (size_t i = 0; i < list.size(); ++i) {
-      if (out[i].struct_size == 0) out[i].struct_size = sizeof(sh_channel_info);
-      write_versioned(&out[i], list[i], "out_channels[i]");
     }
     return SH_OK;
   });
@@ -162,10 +189,12 @@ SH_API sh_result SH_CALL sh_tracker_bind_channel(sh_tracker* tracker, sh_channel
                                                  sh_hand hand, sh_segment segment) {
   return guard([&] {
     auto& t = tracker_of(tracker);
-    if (segment != SH_SEGMENT_NONE) {
-      check_hand(hand);
-      check_segment(segment);
+    if (segment == SH_SEGMENT_NONE) {
+      t.bind_channel(channel, SH_HAND_COUNT, segment);  // unbind: the hand is ignored
+      return SH_OK;
     }
+    check_hand(hand);
+    check_segment(segment);
     t.bind_channel(channel, hand, segment);
     return SH_OK;
   });

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/raw_enum.hpp"
 #include "filter/conventions.hpp"
 
 namespace steadyhand {
@@ -65,11 +66,13 @@ sh_filter_params OrientationFilter::default_params() {
 }
 
 void OrientationFilter::validate(const sh_filter_params& p) {
-  check(p.mode == SH_FILTER_MODE_OFF || p.mode == SH_FILTER_MODE_PAPER ||
-            p.mode == SH_FILTER_MODE_IMPROVED,
+  // The enums may hold any 32-bit value a caller put there: compared as integers.
+  const int32_t mode = raw_enum(p.mode), bias_average = raw_enum(p.bias_average);
+  check(mode == SH_FILTER_MODE_OFF || mode == SH_FILTER_MODE_PAPER ||
+            mode == SH_FILTER_MODE_IMPROVED,
         "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
-  check(convention_is_valid(p.earth_frame), "earth_frame", "a valid sh_convention");
-  check(p.bias_average == SH_BIAS_AVERAGE_RUN || p.bias_average == SH_BIAS_AVERAGE_WINDOW,
+  check(convention_is_valid(raw_enum(p.earth_frame)), "earth_frame", "a valid sh_convention");
+  check(bias_average == SH_BIAS_AVERAGE_RUN || bias_average == SH_BIAS_AVERAGE_WINDOW,
         "bias_average", "SH_BIAS_AVERAGE_RUN or _WINDOW");
   check(finite_pos(p.bias_window_s) && p.bias_window_s <= 10.0f, "bias_window_s", "in (0, 10] s");
   check(finite_pos(p.still_gyro_threshold_rad_s), "still_gyro_threshold_rad_s", "> 0");
