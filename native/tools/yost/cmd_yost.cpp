@@ -104,8 +104,8 @@ int cmd_emulate_yost(int argc, char** argv) {
                       {"sensors", "rate", "motion", "seed", "link-dir", "serial", "firmware",
                        "hardware", "clock-start", "fault-every", "garbage-max", "fault-limit",
                        "stall-every-ms", "stall-ms", "reply-delay-ms", "unplug-at", "replug-at",
-                       "duration", "accel-sign"},
-                      {"help", "stream-at-open", "garbage", "checksum", "drop", "v3"});
+                       "unmute-at", "duration", "accel-sign"},
+                      {"help", "stream-at-open", "garbage", "checksum", "drop", "v3", "mute"});
   if (!a.ok || a.has("help") || !a.positional.empty()) {
     if (!a.ok) std::fprintf(stderr, "steadyhand emulate yost: %s\n", a.error.c_str());
     std::fprintf(a.has("help") ? stdout : stderr,
@@ -129,6 +129,8 @@ int cmd_emulate_yost(int argc, char** argv) {
         "  --reply-delay-ms D   command replies come D ms late (<= 500)\n"
         "  --unplug-at S [--replug-at S2]    unplug every sensor at S s (and replug at S2)\n"
         "  --v3                 answer as a 3-Space 3.0 device (the driver must refuse it)\n"
+        "  --mute [--unmute-at S]  a sensor that never answers: input is read and thrown away,\n"
+        "                       no reply, no stream (until S s, then every sensor answers again)\n"
         "  --duration S         exit after S seconds (default: until Ctrl-C)\n");
     return a.has("help") ? 0 : 2;
   }
@@ -166,9 +168,11 @@ int cmd_emulate_yost(int argc, char** argv) {
   f.stall_ms = static_cast<uint32_t>(a.get_double("stall-ms", 0));
   f.reply_delay_ms = static_cast<uint32_t>(a.get_double("reply-delay-ms", 0));
   f.v3_firmware = a.has("v3");
+  f.mute = a.has("mute");
   double rate = a.get_double("rate", 100);
   double unplug_at = a.get_double("unplug-at", -1);
   double replug_at = a.get_double("replug-at", -1);
+  double unmute_at = a.get_double("unmute-at", -1);
   double duration = a.get_double("duration", -1);
   if (!a.ok) {
     std::fprintf(stderr, "steadyhand emulate yost: %s\n", a.error.c_str());
@@ -189,7 +193,7 @@ int cmd_emulate_yost(int argc, char** argv) {
     }
     std::fflush(stdout);
     const auto t0 = std::chrono::steady_clock::now();
-    bool unplugged = false, replugged = false;
+    bool unplugged = false, replugged = false, unmuted = false;
     while (!*stop) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -207,14 +211,27 @@ int cmd_emulate_yost(int argc, char** argv) {
         replugged = true;
         std::fflush(stdout);
       }
+      if (f.mute && unmute_at >= 0 && !unmuted && t >= unmute_at) {
+        yost_emu::Faults answering = f;
+        answering.mute = false;
+        for (int i = 0; i < emu.sensor_count(); ++i) emu.set_faults(i, answering);
+        unmuted = true;
+        std::printf("answering again at %.2f s\n", t);
+        std::fflush(stdout);
+      }
       if (duration >= 0 && t >= duration) break;
     }
     for (int i = 0; i < emu.sensor_count(); ++i) {
       yost_emu::Stats s = emu.stats(i);
-      std::printf("sensor %d: %llu commands, %llu packets, %llu faults\n", i,
+      std::printf("sensor %d: %llu commands, %llu packets, %llu faults", i,
                   static_cast<unsigned long long>(s.commands),
                   static_cast<unsigned long long>(s.packets),
                   static_cast<unsigned long long>(s.garbage_bursts + s.checksum_faults + s.drop_faults));
+      if (f.mute) {
+        std::printf(", %llu bytes ignored while mute",
+                    static_cast<unsigned long long>(s.ignored_bytes));
+      }
+      std::printf("\n");
     }
     emu.stop();
   } catch (const std::exception& e) {

@@ -164,7 +164,7 @@ void Emulator::start() {
       s->period_ns = 10000000;
       s->next_packet = epoch_ns_;
       // A pre-filled backlog: half a second of stale packets already queued.
-      for (int k = 0; k < 50; ++k) {
+      for (int k = 0; k < 50 && !s->faults.mute; ++k) {
         bool ok = true;
         auto d = command_data(*s, 0x25, epoch_ns_, &ok);
         s->tx.insert(s->tx.end(), d.begin(), d.end());
@@ -461,6 +461,7 @@ void Emulator::flush_tx(Sensor& s) {
 
 void Emulator::emit_due(Sensor& s, int64_t now) {
   if (!s.plugged) return;
+  if (s.faults.mute) s.pending.clear();  // a mute sensor never answers
   // Replies that are due go out between packets (packets are atomic).
   while (!s.pending.empty() && s.pending.front().due <= now) {
     s.tx.insert(s.tx.end(), s.pending.front().bytes.begin(), s.pending.front().bytes.end());
@@ -479,7 +480,8 @@ void Emulator::emit_due(Sensor& s, int64_t now) {
       s.st.streaming = false;
       break;
     }
-    if (at < s.stall_until || s.paused) continue;  // the sensor hangs: no samples in a stall
+    // The sensor hangs: no samples in a stall, while paused or while mute.
+    if (at < s.stall_until || s.paused || s.faults.mute) continue;
     Out data;
     for (uint8_t slot : s.set.slots) {
       if (slot == 0xFF) continue;
@@ -566,6 +568,11 @@ void Emulator::on_input(Sensor& s, int64_t now) {
   for (;;) {
     ssize_t n = ::read(s.master, buf, sizeof buf);
     if (n <= 0) break;
+    if (s.faults.mute) {
+      s.st.ignored_bytes += static_cast<uint64_t>(n);  // read and thrown away
+      s.rx.clear();
+      continue;
+    }
     if (now < s.silent_until) continue;  // resetting: input is lost
     s.rx.insert(s.rx.end(), buf, buf + n);
   }

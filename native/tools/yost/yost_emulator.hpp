@@ -31,6 +31,11 @@ struct Faults {
   uint32_t stall_ms = 0;
   uint32_t reply_delay_ms = 0;   ///< every command reply comes this late (<= 500 ms)
   bool v3_firmware = false;      ///< answers as a 3-Space 3.0 device instead
+  /// A sensor that never answers: the pty is there and takes bytes, but every byte is read
+  /// and thrown away (counted in Stats::ignored_bytes), no command is executed, no reply and
+  /// no stream packet goes out (a stream already running is held, like a stall; replies not
+  /// yet sent are lost). Turned off with set_faults, the sensor answers again.
+  bool mute = false;
 };
 
 struct Config {
@@ -58,6 +63,7 @@ struct Stats {
   uint64_t stalls = 0;
   uint64_t overflow_drops = 0;    ///< packets not written because nobody read the pty
   uint64_t starts = 0;            ///< start-streaming commands
+  uint64_t ignored_bytes = 0;     ///< host bytes read and thrown away while mute
   bool streaming = false;
   bool plugged = true;
 };

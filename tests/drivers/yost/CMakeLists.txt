@@ -16,7 +16,7 @@ if(STEADYHAND_WITH_SERIAL AND TARGET steadyhand_yost_emulator)
   steadyhand_gtest(yost_fault_tests
     SOURCES test_yost_faults.cpp pty_shim.c
     LIBS steadyhand_static steadyhand_yost_emulator ${CMAKE_DL_LIBS}
-    LABELS yost
+    LABELS yost robustness
     TIMEOUT 90)
   add_test(NAME yost_cli_probe_emulated
     COMMAND sh -c "d=$(mktemp -d) && ( \"$0\" emulate yost --sensors 1 --link-dir \"$d\" --duration 3 >/dev/null & ) && sleep 0.5 && \"$0\" probe \"$d/imu0\"; r=$?; sleep 3; rmdir \"$d\" 2>/dev/null; exit $r"

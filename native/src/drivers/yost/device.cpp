@@ -109,6 +109,7 @@ std::vector<uint8_t> Device::query_plain(uint8_t command, size_t reply_len) {
     size_t want = reply_len - out.size();
     ReadResult r = t_.read(buf, want < sizeof buf ? want : sizeof buf, remaining_ms(deadline));
     if (r.status == ReadStatus::HangUp) throw ProtocolError(ProtocolError::Kind::HangUp, "hang-up");
+    received_ += r.bytes;
     out.insert(out.end(), buf, buf + r.bytes);
   }
   return out;
@@ -125,6 +126,7 @@ bool Device::answers_v3_text() {
     check_stop();
     ReadResult r = t_.read(buf, sizeof buf, remaining_ms(deadline));
     if (r.status == ReadStatus::HangUp) throw ProtocolError(ProtocolError::Kind::HangUp, "hang-up");
+    received_ += r.bytes;
     for (size_t i = 0; i < r.bytes; ++i) line.push_back(static_cast<char>(buf[i]));
     if (line.find('\n') != std::string::npos) break;
   }
@@ -149,6 +151,7 @@ Identity Device::identify() {
     throw ProtocolError(ProtocolError::Kind::Unsupported, m);
   }
   std::string problem;
+  const uint64_t heard_before = received_ + drained_;
   for (int attempt = 0; attempt < 2; ++attempt) {
     try {
       Identity id;
@@ -183,6 +186,17 @@ Identity Device::identify() {
                           "queries): only 2.x firmware is supported");
     }
     stop_and_flush();
+  }
+  if (received_ + drained_ == heard_before) {
+    // Not one byte in either attempt: a sensor that is still booting, resetting, hung or
+    // unpowered behind its USB-serial chip says nothing at all. That is no proof that it is
+    // not a 3-Space sensor, so the caller retries rather than giving up.
+    char m[160];
+    std::snprintf(m, sizeof m,
+                  "no reply from the sensor (not one byte to command 0x%02X within %d ms, twice, "
+                  "nor to the 3.0 text query)",
+                  cmd::kSerialNumber, timeout_ms_);
+    throw ProtocolError(ProtocolError::Kind::Timeout, m);
   }
   throw ProtocolError(ProtocolError::Kind::Unsupported, "not a 3-Space 2.x sensor: " + problem);
 }

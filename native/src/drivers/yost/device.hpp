@@ -58,7 +58,8 @@ class Device {
   /// Stops any running stream (F7 56 56), waits until the line is quiet, flushes.
   void stop_and_flush();
   /// Reads serial, firmware and hardware version with plain commands and checks that this is
-  /// a 2.x sensor (throws ProtocolError Unsupported for a 3.0 device or old firmware).
+  /// a 2.x sensor (throws ProtocolError Unsupported for a 3.0 device, old firmware or a wrong
+  /// answer; Timeout "no reply from the sensor ..." when not one byte came back: retry).
   Identity identify();
   /// Header 0x4F, filter mode, slots, timing, start (F9 55). Verifies each setting by
   /// reading it back. After it returns, stream packets follow.
@@ -82,6 +83,7 @@ class Device {
   int timeout_ms_;
   std::function<bool()> should_stop_;
   uint64_t drained_ = 0;
+  uint64_t received_ = 0;  ///< reply bytes read by query_plain and answers_v3_text
 };
 
 /// Opens a port the way the driver does (kind Auto: termios for /dev/pts, else libserialport).
