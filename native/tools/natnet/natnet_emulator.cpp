@@ -85,7 +85,8 @@ struct Emulator::Sockets {
 };
 
 Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
-  if (config_.app_version == Ver{0, 0, 0, 0}) config_.app_version = default_app_version(config_.natnet_version);
+  app_version_configured_ = config_.app_version != Ver{0, 0, 0, 0};
+  if (!app_version_configured_) config_.app_version = default_app_version(config_.natnet_version);
   if (!(config_.rate_hz > 0 && config_.rate_hz <= 10000)) throw std::invalid_argument("rate_hz out of range");
   if (config_.markers < 0 || config_.markers > 1000) throw std::invalid_argument("markers out of range");
   if (!natnet::parse_ipv4(config_.bind_address, bind_be_)) {
@@ -96,6 +97,8 @@ Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
   }
   rigid_body_name_ = config_.rigid_body_name;
   announced_version_ = config_.natnet_version;
+  natnet_version_ = config_.natnet_version;
+  app_version_ = config_.app_version;
   start_ns_ = mono_ns();
 }
 
@@ -206,7 +209,7 @@ SceneDefs Emulator::scene_defs_locked() const {
 ServerInfoOut Emulator::server_info_locked() const {
   ServerInfoOut s;
   s.app_name = config_.app_name;
-  s.app_version = config_.app_version;
+  s.app_version = app_version_;
   s.natnet_version = announced_version_;
   s.clock_hz = config_.clock_hz;
   s.data_port = data_port_.load();
@@ -270,6 +273,32 @@ void Emulator::restart(double down_s) {
   cv_.notify_all();
 }
 
+void Emulator::restart_with_version(double down_s, const Ver& natnet_version) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    restart_down_s_ = std::max(0.0, down_s);
+    restart_new_version_ = true;
+    restart_version_ = natnet_version;
+  }
+  cv_.notify_all();
+}
+
+void Emulator::set_natnet_version(const Ver& natnet_version) {
+  std::lock_guard<std::mutex> lock(mu_);
+  apply_version_locked(natnet_version);
+}
+
+void Emulator::apply_version_locked(const Ver& v) {
+  natnet_version_ = v;
+  announced_version_ = v;
+  if (!app_version_configured_) app_version_ = default_app_version(v);
+}
+
+Ver Emulator::natnet_version() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return natnet_version_;
+}
+
 void Emulator::change_models(const std::string& new_name) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!new_name.empty()) rigid_body_name_ = new_name;
@@ -326,12 +355,12 @@ void Emulator::handle_command(const uint8_t* data, size_t size, uint32_t addr, u
     }
     case kIdRequestModelDef: {
       ++stats_.model_def_requests;
-      send_reply(addr, port, encode_model_defs(scene_defs_locked(), config_.natnet_version));
+      send_reply(addr, port, encode_model_defs(scene_defs_locked(), natnet_version_));
       break;
     }
     case kIdRequestFrame: {
       FrameLayout layout;
-      layout.version = config_.natnet_version;
+      layout.version = natnet_version_;
       layout.end_of_data = config_.end_of_data;
       layout.precision_in_4_0 = config_.precision_in_4_0;
       send_reply(addr, port, encode_frame(make_frame_locked(frame_number_, now), layout));
@@ -365,7 +394,7 @@ void Emulator::handle_command(const uint8_t* data, size_t size, uint32_t addr, u
       } else if (cmd == "UpAxis") {
         send_reply(addr, port, encode_response_int(1));
       } else if (cmd == "Bitstream") {
-        const Ver& v = config_.natnet_version;
+        const Ver& v = natnet_version_;
         send_reply(addr, port, encode_response_string("Bitstream," + std::to_string(v[0]) + "." +
                                                       std::to_string(v[1]) + "." +
                                                       std::to_string(v[2]) + "." +
@@ -398,7 +427,7 @@ void Emulator::send_frame(int64_t now_ns) {
   FrameOut f = make_frame_locked(frame_number_, now_ns);
   models_changed_flag_ = false;
   FrameLayout layout;
-  layout.version = config_.natnet_version;
+  layout.version = natnet_version_;
   layout.end_of_data = config_.end_of_data;
   layout.precision_in_4_0 = config_.precision_in_4_0;
   Bytes b;
@@ -479,6 +508,10 @@ void Emulator::run() {
       clients_.clear();
       frame_number_ = 0;
       ++stats_.restarts;
+      if (restart_new_version_) {
+        restart_new_version_ = false;
+        apply_version_locked(restart_version_);  // comes back as another server version
+      }
       cv_.wait_for(lock, std::chrono::duration<double>(down), [this] { return stop_; });
       if (stop_) break;
       try {

@@ -99,7 +99,12 @@ class Emulator {
 
   uint16_t command_port() const { return command_port_.load(); }
   uint16_t data_port() const { return data_port_.load(); }
+  /// The configuration as created (natnet_version / app_version as configured; see
+  /// natnet_version() after a restart_with_version()).
   const EmulatorConfig& config() const { return config_; }
+  /// The NatNet version the server speaks now: its frames and model definitions are encoded
+  /// in it (the announced version may differ: set_announced_version).
+  Ver natnet_version() const;
 
   /// Host CLOCK_MONOTONIC (ns) at scene time 0. Frame timestamps are scene seconds and the
   /// hi-res ticks count clock_hz from this instant, so a frame with mid-exposure tick k shows
@@ -117,6 +122,17 @@ class Emulator {
   /// Closes both sockets, forgets every client and the frame numbering, stays silent for
   /// `down_s`, then comes back on the same ports.
   void restart(double down_s);
+  /// A restart after which the server speaks another NatNet version (an upgrade or downgrade
+  /// of Motive, e.g. 4.1 -> 3.1): its server info announces `natnet_version` (with the
+  /// matching Motive version unless EmulatorConfig::app_version was given) and its frames,
+  /// model definitions and Bitstream answer are encoded in it. The old session's sockets close
+  /// first, so no frame of the new layout reaches a client of the old one.
+  void restart_with_version(double down_s, const Ver& natnet_version);
+  /// Speaks another NatNet version from the next frame on, without a restart: frames, model
+  /// definitions and server info (announced and Motive version as in restart_with_version).
+  /// What a client sees when it misses the restart (multicast, restart shorter than its
+  /// timeout), or what a server would do that changed its bitstream under a running session.
+  void set_natnet_version(const Ver& natnet_version);
   /// Sets the "models changed" frame flag once; the new model definitions rename the rigid
   /// body to `new_name` (if not empty).
   void change_models(const std::string& new_name);
@@ -142,6 +158,7 @@ class Emulator {
   ServerInfoOut server_info_locked() const;
   FrameOut make_frame_locked(int32_t number, int64_t transmit_ns) const;
   uint64_t ticks_at(int64_t host_ns) const;
+  void apply_version_locked(const Ver& v);
 
   EmulatorConfig config_;
   int64_t start_ns_ = 0;
@@ -160,6 +177,11 @@ class Emulator {
   bool streaming_ = true;
   std::vector<Fault> pending_faults_;
   double restart_down_s_ = -1;
+  bool restart_new_version_ = false;
+  Ver restart_version_{0, 0, 0, 0};
+  Ver natnet_version_{0, 0, 0, 0};  ///< spoken now (frames, model definitions)
+  Ver app_version_{0, 0, 0, 0};     ///< announced Motive version
+  bool app_version_configured_ = false;
   bool models_changed_flag_ = false;
   std::string rigid_body_name_;
   Ver announced_version_{0, 0, 0, 0};

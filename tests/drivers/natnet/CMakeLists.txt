@@ -5,7 +5,11 @@
 steadyhand_gtest(natnet_proto_test
   SOURCES natnet_proto_test.cpp natnet_golden.cpp
   LIBS steadyhand_natnet_proto
-  LABELS natnet TIMEOUT 120)
+  LABELS natnet robustness TIMEOUT 120)
+# The robustness ledger header (tests/common/robustness_log.hpp) includes the public header;
+# only its include path is needed (nothing of the library is linked).
+target_include_directories(natnet_proto_test PRIVATE
+  $<TARGET_PROPERTY:steadyhand,INTERFACE_INCLUDE_DIRECTORIES>)
 
 # The emulator's own encoder and its loopback behaviour through raw sockets.
 steadyhand_gtest(natnet_emulator_test
@@ -18,13 +22,13 @@ steadyhand_gtest(natnet_emulator_test
 steadyhand_gtest(natnet_driver_test
   SOURCES natnet_driver_test.cpp natnet_golden.cpp natnet_test_util.cpp
   LIBS steadyhand_core steadyhand_natnet_emulator
-  LABELS natnet TIMEOUT 120)
+  LABELS natnet robustness TIMEOUT 120)
 
 # The public C API: sh_tracker_add_source("natnet://...") against the simulator-driven emulator.
 steadyhand_gtest(natnet_api_test
   SOURCES natnet_api_test.cpp
   LIBS steadyhand_static steadyhand_natnet_glove_scene
-  LABELS natnet TIMEOUT 120)
+  LABELS natnet robustness TIMEOUT 120)
 
 # The command-line tool: decode natnet on the golden files, emulate natnet as a process.
 steadyhand_gtest(natnet_cli_test

@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <string>
 #include <thread>
 
+#include "common/robustness_log.hpp"
 #include "natnet/natnet_emulator.hpp"
 #include "natnet/natnet_glove_scene.hpp"
 #include "steadyhand/steadyhand.h"
@@ -19,6 +21,30 @@ using natnet_emu::EmulatorConfig;
 using natnet_emu::Ver;
 
 namespace {
+
+/// One ledger line, written when the test leaves its scope: also after a failed ASSERT, with
+/// what had been observed by then (survived stays 0 until the test has seen it).
+struct LedgerLine {
+  std::string fault, expected, observed = "not reached";
+  uint64_t injected = 0, survived = 0;
+  ~LedgerLine() {
+    steadyhand::testing::log_fault("natnet", fault, injected, survived, expected, observed);
+  }
+};
+
+std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) {
+  char b[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(b, sizeof b, f, ap);
+  va_end(ap);
+  return b;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
 
 struct Tracker {
   sh_tracker* t = nullptr;
@@ -147,30 +173,92 @@ TEST(NatNetApi, OcclusionFaultsAndServerStop) {
   ASSERT_EQ(sh_tracker_start(tr.t), SH_OK);
   ASSERT_TRUE(wait_for([&] { return channel_state(tr.t, ch).samples >= 30; }, 10));
 
-  emu.set_occluded(true);
-  ASSERT_TRUE(wait_for([&] { return (channel_state(tr.t, ch).flags & SH_CHANNEL_OCCLUDED) != 0; }, 3));
-  sh_channel_state held = channel_state(tr.t, ch);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  sh_channel_state held2 = channel_state(tr.t, ch);
-  EXPECT_EQ(held.position_m.x, held2.position_m.x) << "position must be held while occluded";
-  EXPECT_TRUE(held2.flags & SH_CHANNEL_VALID);
-  EXPECT_GT(std::fabs(held2.position_m.y), 0.5f) << "never jumps to the origin";
-  emu.set_occluded(false);
-  ASSERT_TRUE(wait_for([&] { return (channel_state(tr.t, ch).flags & SH_CHANNEL_OCCLUDED) == 0; }, 3));
-
-  for (int i = 0; i < 4; ++i) emu.inject(natnet_emu::Fault::LyingCount);
-  emu.inject(natnet_emu::Fault::Truncate);
-  ASSERT_TRUE(wait_for([&] { return status_of(tr.t, src).malformed_packets >= 5; }, 3));
-  EXPECT_GE(status_of(tr.t, src).errors, 5u);
-
-  emu.set_streaming(false);
-  ASSERT_TRUE(wait_for([&] { return status_of(tr.t, src).state == SH_SOURCE_DISCONNECTED; }, 5));
-  std::printf("server stopped: %s\n", status_of(tr.t, src).last_error);
-  uint64_t before = channel_state(tr.t, ch).samples;
-  emu.set_streaming(true);
-  ASSERT_TRUE(wait_for([&] { return status_of(tr.t, src).state == SH_SOURCE_CONNECTED; }, 10));
-  ASSERT_TRUE(wait_for([&] { return channel_state(tr.t, ch).samples > before + 30; }, 5));
-  EXPECT_GE(status_of(tr.t, src).reconnects, 1u);
+  {
+    LedgerLine led;
+    led.fault = "occluded rigid body, through the C API";
+    led.expected =
+        "SH_CHANNEL_OCCLUDED, position held (not the origin), cleared when tracked again";
+    emu.set_occluded(true);
+    led.injected = 1;
+    auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(
+        wait_for([&] { return (channel_state(tr.t, ch).flags & SH_CHANNEL_OCCLUDED) != 0; }, 3));
+    const double flag_s = seconds_since(t0);
+    sh_channel_state held = channel_state(tr.t, ch);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    sh_channel_state held2 = channel_state(tr.t, ch);
+    EXPECT_EQ(held.position_m.x, held2.position_m.x) << "position must be held while occluded";
+    EXPECT_TRUE(held2.flags & SH_CHANNEL_VALID);
+    EXPECT_GT(std::fabs(held2.position_m.y), 0.5f) << "never jumps to the origin";
+    const bool was_held = held.position_m.x == held2.position_m.x &&
+                          (held2.flags & SH_CHANNEL_VALID) && std::fabs(held2.position_m.y) > 0.5f;
+    led.observed = fmt("flag after %.3f s, position %s; flag not cleared", flag_s,
+                       was_held ? "held" : "NOT held");
+    emu.set_occluded(false);
+    t0 = std::chrono::steady_clock::now();
+    const bool cleared =
+        wait_for([&] { return (channel_state(tr.t, ch).flags & SH_CHANNEL_OCCLUDED) == 0; }, 3);
+    if (was_held && cleared) led.survived = 1;
+    led.observed =
+        fmt("flag after %.3f s, position held at y = %.3f m, cleared %.3f s after the "
+            "markers came back",
+            flag_s, static_cast<double>(held2.position_m.y), seconds_since(t0));
+    ASSERT_TRUE(cleared);
+  }
+  {
+    LedgerLine led;
+    led.fault = "hostile frames through the C API (4 lying counts, 1 truncation)";
+    led.expected = "each counted in malformed_packets and errors, samples continue, CONNECTED";
+    const sh_source_status st0 = status_of(tr.t, src);
+    const uint64_t sent0 = emu.stats().faults_sent;
+    for (int i = 0; i < 4; ++i) emu.inject(natnet_emu::Fault::LyingCount);
+    emu.inject(natnet_emu::Fault::Truncate);
+    const bool counted = wait_for(
+        [&] { return status_of(tr.t, src).malformed_packets >= st0.malformed_packets + 5; }, 3);
+    const uint64_t samples = channel_state(tr.t, ch).samples;
+    const bool resumed =
+        counted && wait_for([&] { return channel_state(tr.t, ch).samples > samples + 5; }, 3);
+    const sh_source_status st = status_of(tr.t, src);
+    led.injected = emu.stats().faults_sent - sent0;
+    const uint64_t got = st.malformed_packets - st0.malformed_packets;
+    if (resumed && st.state == SH_SOURCE_CONNECTED && st.errors - st0.errors >= got) {
+      led.survived = std::min(got, led.injected);
+    }
+    led.observed = fmt("%llu malformed, errors +%llu, samples %s; last error '%s'",
+                       static_cast<unsigned long long>(got),
+                       static_cast<unsigned long long>(st.errors - st0.errors),
+                       resumed ? "continued" : "stopped", st.last_error);
+    ASSERT_TRUE(counted);
+    EXPECT_GE(st.errors, 5u);
+    EXPECT_TRUE(resumed);
+  }
+  {
+    LedgerLine led;
+    led.fault = "stopped stream, through the C API";
+    led.expected =
+        "SH_SOURCE_DISCONNECTED after timeout_s (0.5 s), CONNECTED again with a reconnect";
+    emu.set_streaming(false);
+    led.injected = 1;
+    auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(wait_for([&] { return status_of(tr.t, src).state == SH_SOURCE_DISCONNECTED; }, 5));
+    const double detect_s = seconds_since(t0);
+    const std::string reason = status_of(tr.t, src).last_error;
+    std::printf("server stopped: %s\n", reason.c_str());
+    led.observed = fmt("DISCONNECTED after %.2f s ('%s'); not back", detect_s, reason.c_str());
+    uint64_t before = channel_state(tr.t, ch).samples;
+    emu.set_streaming(true);
+    t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(wait_for([&] { return status_of(tr.t, src).state == SH_SOURCE_CONNECTED; }, 10));
+    ASSERT_TRUE(wait_for([&] { return channel_state(tr.t, ch).samples > before + 30; }, 5));
+    const double back_s = seconds_since(t0);
+    const uint64_t reconnects = status_of(tr.t, src).reconnects;
+    if (reconnects >= 1) led.survived = 1;
+    led.observed =
+        fmt("DISCONNECTED after %.2f s ('%s'), 30 samples again %.2f s after the "
+            "stream resumed, %llu reconnect(s)",
+            detect_s, reason.c_str(), back_s, static_cast<unsigned long long>(reconnects));
+    EXPECT_GE(reconnects, 1u);
+  }
   sh_tracker_stop(tr.t);
 }
 

@@ -1,6 +1,7 @@
 // The NatNet driver end to end on loopback: emulator (its own encoder) -> UDP -> driver
 // (parser, clock alignment) -> a recording SourceContext. Also URI validation, faults,
-// occlusion, server stop / restart and a multicast run inside a private network namespace.
+// occlusion, server stop / restart (also as another NatNet version) and a multicast run inside
+// a private network namespace. Every fault test writes its line to the robustness ledger.
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -16,16 +17,19 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <thread>
 
+#include "common/robustness_log.hpp"
 #include "core/clock.hpp"
 #include "core/error.hpp"
 #include "drivers/natnet/natnet_driver.hpp"
-#include "drivers/natnet/natnet_udp.hpp"
 #include "drivers/natnet/natnet_test_util.hpp"
+#include "drivers/natnet/natnet_udp.hpp"
 #include "natnet/natnet_emulator.hpp"
 
 using namespace steadyhand;
@@ -37,6 +41,30 @@ using natnet_emu::ScenePose;
 using natnet_emu::Ver;
 
 namespace {
+
+/// One ledger line, written when the test leaves its scope: also after a failed ASSERT, with
+/// what had been observed by then (survived stays 0 until the test has seen it).
+struct LedgerLine {
+  std::string fault, expected, observed = "not reached";
+  uint64_t injected = 0, survived = 0;
+  ~LedgerLine() {
+    steadyhand::testing::log_fault("natnet", fault, injected, survived, expected, observed);
+  }
+};
+
+std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt(const char* f, ...) {
+  char b[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(b, sizeof b, f, ap);
+  va_end(ap);
+  return b;
+}
+
+double since_s(int64_t t_ns) {
+  return static_cast<double>(monotonic_ns() - t_ns) * 1e-9;
+}
 
 // A moving wrist: a 0.2 m circle at 0.5 Hz (0.63 m/s) plus a slow yaw.
 ScenePose circle(double t) {
@@ -289,7 +317,33 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
                           Fault::OversizeConsistent, Fault::WrongVersion, Fault::LyingCount,
                           Fault::NegativeCount, Fault::BadSectionSize, Fault::UnknownMessage,
                           Fault::Garbage, Fault::Empty};
-  for (Fault f : faults) emu.inject(f, 3);
+  // One kind at a time, three datagrams each: counted, and good frames decode right after.
+  for (Fault f : faults) {
+    LedgerLine led;
+    led.fault = std::string("hostile frame datagram: ") + natnet_emu::fault_name(f);
+    led.expected =
+        "each counted in malformed_packets and errors, the next good frame decodes, "
+        "CONNECTED";
+    const uint64_t sent0 = emu.stats().faults_sent;
+    const uint64_t m0 = run.ctx.counters().malformed_packets.load();
+    const int64_t t0 = monotonic_ns();
+    emu.inject(f, 3);
+    const bool counted = run.ctx.wait_until(
+        [&] { return run.ctx.counters().malformed_packets.load() >= m0 + 3; }, 3);
+    const double counted_s = since_s(t0);
+    const size_t n = run.ctx.sample_count();
+    const bool resumed = counted && run.wait_samples(n + 2, 3);
+    const uint64_t sent = emu.stats().faults_sent - sent0;
+    const uint64_t got = run.ctx.counters().malformed_packets.load() - m0;
+    led.injected = sent;
+    if (resumed && run.ctx.state() == SH_SOURCE_CONNECTED) led.survived = std::min(got, sent);
+    led.observed = fmt("%llu of %llu counted within %.3f s, %s; last error '%s'",
+                       static_cast<unsigned long long>(got), static_cast<unsigned long long>(sent),
+                       counted_s, resumed ? "good frames decoded again" : "no sample after",
+                       run.ctx.last_error().c_str());
+    EXPECT_TRUE(counted) << natnet_emu::fault_name(f) << ": " << got << " counted";
+    EXPECT_TRUE(resumed) << natnet_emu::fault_name(f);
+  }
   const uint64_t expected = 3 * (sizeof faults / sizeof faults[0]);
   ASSERT_TRUE(run.ctx.wait_until(
       [&] { return run.ctx.counters().malformed_packets.load() >= expected; }, 10))
@@ -317,32 +371,54 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
 TEST(NatNetRobustness, OcclusionReportsUntrackedAndResumes) {
   for (const char* target : {"", "&marker=0x00010001"}) {
     SCOPED_TRACE(target);
+    LedgerLine led;
+    led.fault = *target ? "occluded labeled marker (occluded flag)"
+                        : "occluded rigid body (tracking-valid bit clear)";
+    led.expected =
+        "samples tracked = false holding the last tracked position (not the origin), "
+        "no orientation, tracked again after, CONNECTED";
     Emulator emu(emu_config(Ver{4, 1, 0, 0}));
     emu.start();
     DriverRun run(uri_for(emu, target));
     ASSERT_TRUE(run.wait_samples(20, 10));
     emu.set_occluded(true);
+    led.injected = 1;
+    const int64_t t_occ = monotonic_ns();
     ASSERT_TRUE(run.ctx.wait_until(
         [&] {
           auto s = run.ctx.samples();
           return std::count_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; }) >= 20;
         },
         5));
+    const double occ_s = since_s(t_occ);
     auto s = run.ctx.samples();
     auto first_untracked = std::find_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; });
     ASSERT_NE(first_untracked, s.begin());
     // The held position is the last tracked one, never the origin.
+    const bool held = first_untracked->s.position_m == (first_untracked - 1)->s.position_m &&
+                      first_untracked->s.position_m.norm() > 0.5f &&
+                      !first_untracked->s.has_orientation;
     EXPECT_EQ(first_untracked->s.position_m, (first_untracked - 1)->s.position_m);
     EXPECT_GT(first_untracked->s.position_m.norm(), 0.5f);
     EXPECT_FALSE(first_untracked->s.has_orientation);
+    led.observed = fmt("20 untracked samples within %.3f s, position %s; not tracked again", occ_s,
+                       held ? "held" : "NOT held");
     emu.set_occluded(false);
+    const int64_t t_clear = monotonic_ns();
     size_t n = run.ctx.sample_count();
-    ASSERT_TRUE(run.ctx.wait_until(
+    const bool resumed = run.ctx.wait_until(
         [&] {
           auto t = run.ctx.samples();
           return t.size() > n + 10 && t.back().s.tracked;
         },
-        5));
+        5);
+    const double resume_s = since_s(t_clear);
+    if (held && resumed && run.ctx.state() == SH_SOURCE_CONNECTED) led.survived = 1;
+    led.observed =
+        fmt("20 untracked samples within %.3f s, last position held (|p| = %.3f m), "
+            "tracked again %.3f s after the markers came back",
+            occ_s, static_cast<double>(first_untracked->s.position_m.norm()), resume_s);
+    ASSERT_TRUE(resumed);
     EXPECT_EQ(run.ctx.state(), SH_SOURCE_CONNECTED);
     run.stop();
   }
@@ -353,21 +429,41 @@ TEST(NatNetRobustness, StoppedStreamDisconnectsAndResumes) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(20, 10));
+  LedgerLine led;
+  led.fault = "stopped stream (server answers commands, sends no frames)";
+  led.expected =
+      "DISCONNECTED 'no frames' after timeout_s (1 s), CONNECTED again with a "
+      "reconnect when frames resume";
   const int64_t t_stop = monotonic_ns();
   emu.set_streaming(false);
-  ASSERT_TRUE(run.wait_state(SH_SOURCE_DISCONNECTED, 5));
+  led.injected = 1;
+  const bool detected = run.wait_state(SH_SOURCE_DISCONNECTED, 5);
   const double detect_s = static_cast<double>(monotonic_ns() - t_stop) * 1e-9;
-  EXPECT_NE(run.ctx.last_error().find("no frames"), std::string::npos) << run.ctx.last_error();
+  const std::string reason = run.ctx.last_error();
+  led.observed = fmt("not DISCONNECTED within 5 s: '%s'", reason.c_str());
+  ASSERT_TRUE(detected);
+  EXPECT_NE(reason.find("no frames"), std::string::npos) << reason;
   emu.set_streaming(true);
   const int64_t t_resume = monotonic_ns();
   size_t n = run.ctx.sample_count();
-  ASSERT_TRUE(run.wait_samples(n + 20, 10));
+  const bool resumed = run.wait_samples(n + 20, 10);
+  const double resume_s = static_cast<double>(monotonic_ns() - t_resume) * 1e-9;
+  const uint64_t reconnects = run.ctx.counters().reconnects.load();
+  if (reason.find("no frames") != std::string::npos && resumed &&
+      run.ctx.state() == SH_SOURCE_CONNECTED && reconnects >= 1) {
+    led.survived = 1;
+  }
+  led.observed =
+      fmt("DISCONNECTED after %.2f s ('%s'), 20 samples again %.2f s after the stream "
+          "resumed, %llu reconnect(s)",
+          detect_s, reason.c_str(), resume_s, static_cast<unsigned long long>(reconnects));
+  ASSERT_TRUE(resumed);
   EXPECT_EQ(run.ctx.state(), SH_SOURCE_CONNECTED);
-  std::printf("stopped stream: DISCONNECTED after %.2f s (timeout_s=1); samples again after "
-              "%.2f s; reconnects %llu\n",
-              detect_s, static_cast<double>(monotonic_ns() - t_resume) * 1e-9,
-              static_cast<unsigned long long>(run.ctx.counters().reconnects.load()));
-  EXPECT_GE(run.ctx.counters().reconnects.load(), 1u);
+  std::printf(
+      "stopped stream: DISCONNECTED after %.2f s (timeout_s=1); samples again after "
+      "%.2f s; reconnects %llu\n",
+      detect_s, resume_s, static_cast<unsigned long long>(reconnects));
+  EXPECT_GE(reconnects, 1u);
   run.stop();
 }
 
@@ -376,17 +472,169 @@ TEST(NatNetRobustness, ServerRestartReconnects) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(20, 10));
+  LedgerLine led;
+  led.fault = "server restart (down 1.5 s, clients and frame numbers forgotten)";
+  led.expected =
+      "DISCONNECTED, then a new handshake: samples within 1 mm, reconnects >= 1, no "
+      "frame counted as dropped";
+  const int64_t t_restart = monotonic_ns();
   emu.restart(1.5);
-  ASSERT_TRUE(run.wait_state(SH_SOURCE_DISCONNECTED, 5));
+  const bool detected = run.wait_state(SH_SOURCE_DISCONNECTED, 5);
+  const double detect_s = since_s(t_restart);
+  led.injected = emu.stats().restarts;
+  led.observed = "not DISCONNECTED within 5 s";
+  ASSERT_TRUE(detected);
   size_t n = run.ctx.sample_count();
-  ASSERT_TRUE(run.wait_samples(n + 60, 15)) << run.ctx.last_error();
+  const bool resumed = run.wait_samples(n + 60, 15);
+  const double back_s = since_s(t_restart);
+  led.observed = fmt("DISCONNECTED after %.2f s, no samples within 15 s: '%s'", detect_s,
+                     run.ctx.last_error().c_str());
+  ASSERT_TRUE(resumed) << run.ctx.last_error();
   run.stop();
+  Accuracy a = measure(run.ctx.samples(), emu);
+  const uint64_t reconnects = run.ctx.counters().reconnects.load();
+  const uint64_t dropped = run.ctx.counters().dropped_frames.load();
+  if (reconnects >= 1 && dropped == 0 && a.max_err_m < 0.001) led.survived = led.injected;
+  led.observed =
+      fmt("DISCONNECTED after %.2f s, 60 samples again %.2f s after the restart, "
+          "%llu reconnect(s), %llu dropped, max error %.4f mm",
+          detect_s, back_s, static_cast<unsigned long long>(reconnects),
+          static_cast<unsigned long long>(dropped), a.max_err_m * 1e3);
   EXPECT_EQ(emu.stats().restarts, 1u);
   EXPECT_GE(emu.stats().connects, 2u);
-  EXPECT_GE(run.ctx.counters().reconnects.load(), 1u);
-  EXPECT_EQ(run.ctx.counters().dropped_frames.load(), 0u) << "frame numbers restarted, not dropped";
-  Accuracy a = measure(run.ctx.samples(), emu);
+  EXPECT_GE(reconnects, 1u);
+  EXPECT_EQ(dropped, 0u) << "frame numbers restarted, not dropped";
   EXPECT_LT(a.max_err_m, 0.001);
+}
+
+TEST(NatNetRobustness, ServerRestartWithAnotherVersion) {
+  // Motive downgraded (or upgraded) between two sessions: the server comes back as NatNet 3.1
+  // (Motive 2.3) and streams frames in the 3.1 layout. The driver must take the version from
+  // the new server info, not keep parsing with 4.1.
+  Emulator emu(emu_config(Ver{4, 1, 0, 0}));
+  emu.start();
+  DriverRun run(uri_for(emu));
+  ASSERT_TRUE(run.wait_samples(60, 10));
+  EXPECT_EQ(run.ctx.firmware(), "NatNet 4.1.0.0");
+  EXPECT_EQ(run.ctx.device(), "Motive 3.1.0.0");
+  LedgerLine led;
+  led.fault = "server restart as another NatNet version (4.1 -> 3.1)";
+  led.expected =
+      "DISCONNECTED, new handshake, 3.1 frames decoded (within 1 mm, none malformed), "
+      "1 reconnect, identity 'Motive 2.3.0.0' / 'NatNet 3.1.0.0'";
+  const uint64_t malformed0 = run.ctx.counters().malformed_packets.load();
+  const int64_t t_restart = monotonic_ns();
+  emu.restart_with_version(0.5, Ver{3, 1, 0, 0});
+  const bool detected = run.wait_state(SH_SOURCE_DISCONNECTED, 5);
+  const double detect_s = since_s(t_restart);
+  led.injected = emu.stats().restarts;
+  led.observed = "not DISCONNECTED within 5 s";
+  ASSERT_TRUE(detected);
+  const size_t n = run.ctx.sample_count();
+  const bool resumed = run.wait_samples(n + 240, 10);  // two seconds of 3.1 frames
+  const double back_s = since_s(t_restart);
+  led.observed = fmt("DISCONNECTED after %.2f s, no 240 samples within 10 s: '%s'", detect_s,
+                     run.ctx.last_error().c_str());
+  ASSERT_TRUE(resumed) << run.ctx.last_error();
+  run.stop();
+  EXPECT_TRUE(run.failure.empty()) << run.failure;
+  auto all = run.ctx.samples();
+  const std::vector<RecordingContext::Sample> after(all.begin() + static_cast<long>(n), all.end());
+  Accuracy a = measure(after, emu);
+  print("after the restart as NatNet 3.1", a);
+  const uint64_t reconnects = run.ctx.counters().reconnects.load();
+  const uint64_t malformed = run.ctx.counters().malformed_packets.load() - malformed0;
+  const std::string device = run.ctx.device(), firmware = run.ctx.firmware();
+  std::printf(
+      "restart 4.1 -> 3.1: DISCONNECTED after %.2f s, 240 samples %.2f s after the restart; "
+      "reconnects %llu, malformed %llu, dropped %llu; identity '%s' / '%s' (emulator "
+      "speaks %s)\n",
+      detect_s, back_s, static_cast<unsigned long long>(reconnects),
+      static_cast<unsigned long long>(malformed),
+      static_cast<unsigned long long>(run.ctx.counters().dropped_frames.load()), device.c_str(),
+      firmware.c_str(),
+      ("NatNet " + std::to_string(emu.natnet_version()[0]) + "." +
+       std::to_string(emu.natnet_version()[1]))
+          .c_str());
+  if (a.n >= 180 && a.max_err_m < 0.001 && malformed == 0 && reconnects == 1 &&
+      firmware == "NatNet 3.1.0.0") {
+    led.survived = led.injected;
+  }
+  led.observed =
+      fmt("DISCONNECTED after %.2f s, 240 samples by %.2f s after the restart, max "
+          "error %.4f mm over %zu, %llu malformed, %llu reconnect(s), identity '%s' / '%s'",
+          detect_s, back_s, a.max_err_m * 1e3, a.n, static_cast<unsigned long long>(malformed),
+          static_cast<unsigned long long>(reconnects), device.c_str(), firmware.c_str());
+  EXPECT_EQ(emu.natnet_version(), (Ver{3, 1, 0, 0}));
+  EXPECT_GE(a.n, 180u);
+  EXPECT_LT(a.max_err_m, 0.001);
+  EXPECT_EQ(malformed, 0u) << "frames of the new version mis-parsed: " << run.ctx.last_error();
+  EXPECT_EQ(reconnects, 1u);
+  EXPECT_EQ(run.ctx.counters().dropped_frames.load(), 0u) << "frame numbers restarted, not dropped";
+  EXPECT_EQ(firmware, "NatNet 3.1.0.0");
+  EXPECT_EQ(device, "Motive 2.3.0.0");
+  // CONNECTING, CONNECTED, DISCONNECTED, (CONNECTING, DISCONNECTED if the server was not back
+  // yet)*, CONNECTING, CONNECTED; never FAILED.
+  auto states = run.ctx.states();
+  ASSERT_GE(states.size(), 5u);
+  EXPECT_EQ(states[2], SH_SOURCE_DISCONNECTED);
+  EXPECT_EQ(states.back(), SH_SOURCE_CONNECTED);
+  EXPECT_EQ(std::count(states.begin(), states.end(), SH_SOURCE_FAILED), 0);
+}
+
+TEST(NatNetRobustness, VersionChangeUnderARunningSessionIsFollowed) {
+  // The server speaks NatNet 3.1 from one frame to the next, without a restart the client
+  // could see: what a multicast client meets when Motive restarts as another version faster
+  // than timeout_s. The first frame that does not decode makes the driver ask for the server
+  // info again; it then decodes 3.1, without a disconnect.
+  Emulator emu(emu_config(Ver{4, 1, 0, 0}));
+  emu.start();
+  DriverRun run(uri_for(emu));
+  ASSERT_TRUE(run.wait_samples(60, 10));
+  LedgerLine led;
+  led.fault = "NatNet version change under a running session (4.1 -> 3.1, no restart seen)";
+  led.expected =
+      "server info re-read after the first undecodable frame, 3.1 frames decoded within "
+      "1 mm, CONNECTED throughout, identity 'NatNet 3.1.0.0'";
+  const uint64_t malformed0 = run.ctx.counters().malformed_packets.load();
+  const uint64_t connects0 = emu.stats().connects;
+  const int64_t t0 = monotonic_ns();
+  emu.set_natnet_version(Ver{3, 1, 0, 0});
+  led.injected = 1;
+  const bool switched =
+      run.ctx.wait_until([&] { return run.ctx.firmware() == "NatNet 3.1.0.0"; }, 3);
+  const double switch_s = since_s(t0);
+  const size_t n = run.ctx.sample_count();
+  const bool resumed = switched && run.wait_samples(n + 150, 5);
+  run.stop();
+  auto all = run.ctx.samples();
+  const std::vector<RecordingContext::Sample> after(all.begin() + static_cast<long>(n), all.end());
+  Accuracy a = measure(after, emu);
+  const uint64_t malformed = run.ctx.counters().malformed_packets.load() - malformed0;
+  const uint64_t connects = emu.stats().connects - connects0;
+  const auto states = run.ctx.states();
+  const bool never_lost = std::count(states.begin(), states.end(), SH_SOURCE_DISCONNECTED) == 0;
+  std::printf(
+      "version change 4.1 -> 3.1 in a session: followed after %.3f s, %llu frame(s) "
+      "malformed, %llu connect(s) sent; %zu samples after, max error %.4f mm; states %zu\n",
+      switch_s, static_cast<unsigned long long>(malformed),
+      static_cast<unsigned long long>(connects), a.n, a.max_err_m * 1e3, states.size());
+  if (switched && resumed && never_lost && a.max_err_m < 0.001) led.survived = 1;
+  led.observed =
+      fmt("followed %.3f s after the change (%llu frame(s) malformed, %llu server-info "
+          "request(s)), %zu samples after within %.4f mm, %s",
+          switch_s, static_cast<unsigned long long>(malformed),
+          static_cast<unsigned long long>(connects), a.n, a.max_err_m * 1e3,
+          never_lost ? "never DISCONNECTED" : "DISCONNECTED meanwhile");
+  ASSERT_TRUE(switched) << run.ctx.firmware() << ", last error " << run.ctx.last_error();
+  ASSERT_TRUE(resumed);
+  EXPECT_TRUE(never_lost);
+  EXPECT_EQ(run.ctx.counters().reconnects.load(), 0u);
+  EXPECT_GE(connects, 1u);
+  EXPECT_LE(malformed, 3u) << "more than the frames in flight before the new server info";
+  EXPECT_GE(a.n, 100u);  // 150 less the first 0.25 s measure() leaves out
+  EXPECT_LT(a.max_err_m, 0.001);
+  EXPECT_EQ(run.ctx.device(), "Motive 2.3.0.0");
 }
 
 TEST(NatNetRobustness, NoServerReportsDisconnected) {
@@ -396,22 +644,44 @@ TEST(NatNetRobustness, NoServerReportsDisconnected) {
   hold.bind(natnet::ipv4_be(127, 0, 0, 1), 0);
   uint16_t port = hold.local_endpoint().port;
   hold.close();
+  LedgerLine led;
+  led.fault = "no server (nobody on the command port)";
+  led.expected = "DISCONNECTED 'no reply' after timeout_s (0.3 s), no samples, retrying";
+  led.injected = 1;
+  const int64_t t0 = monotonic_ns();
   DriverRun run("natnet://127.0.0.1:" + std::to_string(port) + "?timeout_s=0.3");
-  ASSERT_TRUE(run.wait_state(SH_SOURCE_DISCONNECTED, 5));
-  EXPECT_NE(run.ctx.last_error().find("no reply"), std::string::npos) << run.ctx.last_error();
+  const bool reported = run.wait_state(SH_SOURCE_DISCONNECTED, 5);
+  const double report_s = since_s(t0);
+  const std::string reason = run.ctx.last_error();
+  ASSERT_TRUE(reported);
+  EXPECT_NE(reason.find("no reply"), std::string::npos) << reason;
   run.stop();
   EXPECT_EQ(run.ctx.sample_count(), 0u);
+  if (reason.find("no reply") != std::string::npos && run.ctx.sample_count() == 0 &&
+      run.failure.empty()) {
+    led.survived = 1;
+  }
+  led.observed = fmt("DISCONNECTED after %.2f s: '%s'", report_s, reason.c_str());
 }
 
 TEST(NatNetRobustness, UnsupportedServerVersionFails) {
   EmulatorConfig c = emu_config(Ver{4, 1, 0, 0});
   Emulator emu(c);
   emu.set_announced_version(Ver{2, 9, 0, 0});
+  LedgerLine led;
+  led.fault = "server announcing NatNet 2.9 (unsupported)";
+  led.expected = "run() ends with an error naming 'NatNet 2.9.0.0' (the core reports FAILED)";
+  led.injected = 1;
   emu.start();
+  const int64_t t0 = monotonic_ns();
   DriverRun run(uri_for(emu));
   // run() ends by throwing (the core reports SH_SOURCE_FAILED).
-  ASSERT_TRUE(run.ctx.wait_until([&] { return run.finished.load(); }, 5));
+  const bool ended = run.ctx.wait_until([&] { return run.finished.load(); }, 5);
+  const double end_s = since_s(t0);
   run.stop();
+  if (ended && run.failure.find("NatNet 2.9.0.0") != std::string::npos) led.survived = 1;
+  led.observed = fmt("run() ended after %.3f s: '%s'", end_s, run.failure.c_str());
+  ASSERT_TRUE(ended);
   EXPECT_NE(run.failure.find("NatNet 2.9.0.0"), std::string::npos) << run.failure;
 }
 
@@ -422,11 +692,25 @@ TEST(NatNetRobustness, ModelChangeRefreshesNames) {
   ASSERT_TRUE(run.wait_state(SH_SOURCE_CONNECTED, 5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(run.ctx.sample_count(), 0u) << "no rigid body named Wrist yet";
-  EXPECT_NE(run.ctx.last_error().find("Wrist"), std::string::npos) << run.ctx.last_error();
+  const std::string missing = run.ctx.last_error();
+  EXPECT_NE(missing.find("Wrist"), std::string::npos) << missing;
+  LedgerLine led;
+  led.fault = "model change (rigid body renamed to the wanted name, models-changed flag)";
+  led.expected =
+      "'no rigid body named' reported while missing, descriptions re-requested, "
+      "samples once it appears";
   uint64_t requests = emu.stats().model_def_requests;
+  const int64_t t0 = monotonic_ns();
   emu.change_models("Wrist");
-  ASSERT_TRUE(run.wait_samples(20, 5)) << run.ctx.last_error();
-  EXPECT_GT(emu.stats().model_def_requests, requests);
+  led.injected = 1;
+  const bool got = run.wait_samples(20, 5);
+  const double got_s = since_s(t0);
+  const uint64_t new_requests = emu.stats().model_def_requests - requests;
+  if (got && new_requests > 0 && missing.find("Wrist") != std::string::npos) led.survived = 1;
+  led.observed = fmt("20 samples %.3f s after the change, %llu new description request(s)", got_s,
+                     static_cast<unsigned long long>(new_requests));
+  ASSERT_TRUE(got) << run.ctx.last_error();
+  EXPECT_GT(new_requests, 0u);
   run.stop();
 }
 

@@ -2,17 +2,20 @@
 // (tests/data/natnet/README.md), hostile input, and the optical clock alignment.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <new>
 #include <random>
+#include <string>
 
+#include "common/robustness_log.hpp"
 #include "drivers/natnet/natnet_client_encoder.hpp"
 #include "drivers/natnet/natnet_clock.hpp"
-#include "drivers/natnet/natnet_parser.hpp"
 #include "drivers/natnet/natnet_golden.hpp"
+#include "drivers/natnet/natnet_parser.hpp"
 
 // ---- allocation tracking: the largest single allocation while armed ----
 // The replacement operator new/delete below pair malloc with free; GCC's optimiser (-O2)
@@ -296,6 +299,7 @@ const Case kCases[] = {
 
 TEST(NatNetHostile, EveryTruncationIsRejected) {
   size_t rejected = 0, total = 0;
+  size_t raw_tried = 0, raw_rejected = 0, as_expected = 0;
   for (const Case& c : kCases) {
     auto full = golden(c.file);
     for (size_t len = 0; len < full.size(); ++len) {
@@ -303,6 +307,8 @@ TEST(NatNetHostile, EveryTruncationIsRejected) {
       Message m;
       // As received (header says more than the datagram holds) ...
       ParseResult r = parse_message(b.data(), b.size(), c.v, m);
+      ++raw_tried;
+      if (!r.ok) ++raw_rejected;
       EXPECT_FALSE(r.ok) << c.file << " cut at " << len;
       // ... and with a consistent header: the body itself is short.
       if (len >= 4) {
@@ -319,13 +325,30 @@ TEST(NatNetHostile, EveryTruncationIsRejected) {
         if (!legal_cut && !legal_si) {
           EXPECT_FALSE(r2.ok) << c.file << " consistent cut at " << len;
         }
+        if (!r2.ok || legal_cut || legal_si) ++as_expected;
       }
     }
   }
   std::printf("consistent truncations rejected: %zu of %zu\n", rejected, total);
+  using steadyhand::testing::log_fault;
+  log_fault("natnet",
+            "truncated datagrams, header declaring the full size (every cut of 8 golden "
+            "packets)",
+            raw_tried, raw_rejected, "every one rejected (no crash, no out-of-bounds read)",
+            std::to_string(raw_rejected) + " of " + std::to_string(raw_tried) + " rejected");
+  log_fault("natnet",
+            "truncated datagrams with a consistent header (every cut of 8 golden packets)", total,
+            as_expected,
+            "rejected, except the legal cuts (a frame without its end-of-data tag, a server info "
+            "with the legacy length)",
+            std::to_string(rejected) + " of " + std::to_string(total) + " rejected, " +
+                std::to_string(total - rejected) + " parsed; " + std::to_string(as_expected) +
+                " as expected");
 }
 
 TEST(NatNetHostile, LyingAndNegativeCounts) {
+  size_t tried = 0, refused = 0;
+  size_t worst_alloc = 0;
   auto b = golden("frame_v41_1rb_1lm.bin");
   const size_t rb_count_at = 0x18;
   for (int32_t lie : {0x7fffffff, -1, 2, 1000000, -2147483647 - 1}) {
@@ -336,6 +359,9 @@ TEST(NatNetHostile, LyingAndNegativeCounts) {
     g_track = true;
     ParseResult r = parse_message(x.data(), x.size(), Version(4, 1), m);
     g_track = false;
+    ++tried;
+    if (!r.ok && g_max_alloc.load() < 4096u) ++refused;
+    worst_alloc = std::max(worst_alloc, g_max_alloc.load());
     EXPECT_FALSE(r.ok) << lie;
     EXPECT_LT(g_max_alloc.load(), 4096u) << "count " << lie << " sized an allocation";
     std::printf("count %d -> %s (largest allocation %zu bytes)\n", lie, r.error.c_str(),
@@ -346,27 +372,42 @@ TEST(NatNetHostile, LyingAndNegativeCounts) {
     auto x = b;
     std::memcpy(x.data() + rb_count_at + 4, &lie, 4);
     Message m;
-    EXPECT_FALSE(parse_message(x.data(), x.size(), Version(4, 1), m).ok) << lie;
+    const bool ok = parse_message(x.data(), x.size(), Version(4, 1), m).ok;
+    ++tried;
+    if (!ok) ++refused;
+    EXPECT_FALSE(ok) << lie;
   }
   // 3.1 layout: a huge labeled-marker count.
   auto c = golden("frame_v31_1rb_1lm.bin");
   int32_t huge = 50000;
   std::memcpy(c.data() + 0x3e, &huge, 4);
   Message m;
-  EXPECT_FALSE(parse_message(c.data(), c.size(), Version(3, 1), m).ok);
   // Model definitions: huge marker count and dataset count.
   auto d = golden("modeldef_v41_hand.bin");
   std::memcpy(d.data() + 0x29, &huge, 4);
-  EXPECT_FALSE(parse_message(d.data(), d.size(), Version(4, 1), m).ok);
   auto e = golden("modeldef_v31_hand.bin");
   std::memcpy(e.data() + 4, &huge, 4);
-  EXPECT_FALSE(parse_message(e.data(), e.size(), Version(3, 1), m).ok);
+  const bool ok_c = parse_message(c.data(), c.size(), Version(3, 1), m).ok;
+  const bool ok_d = parse_message(d.data(), d.size(), Version(4, 1), m).ok;
+  const bool ok_e = parse_message(e.data(), e.size(), Version(3, 1), m).ok;
+  tried += 3;
+  refused += !ok_c + !ok_d + !ok_e;
+  EXPECT_FALSE(ok_c);
+  EXPECT_FALSE(ok_d);
+  EXPECT_FALSE(ok_e);
+  steadyhand::testing::log_fault(
+      "natnet", "lying and negative counts and section sizes (frames 3.1/4.1, model definitions)",
+      tried, refused, "every one rejected without sizing an allocation from the count",
+      std::to_string(refused) + " of " + std::to_string(tried) +
+          " rejected; largest allocation while parsing a lying count " +
+          std::to_string(worst_alloc) + " bytes");
 }
 
 TEST(NatNetHostile, RandomMutationsNeverCrashOrAllocateUnboundedly) {
   std::mt19937 rng(42);
   size_t ok = 0, bad = 0;
   size_t worst = 0;
+  size_t bounded = 0;  // parsed or rejected, with every allocation under 64 KiB
   for (const Case& c : kCases) {
     auto base = golden(c.file);
     for (int iter = 0; iter < 4000; ++iter) {
@@ -392,11 +433,19 @@ TEST(NatNetHostile, RandomMutationsNeverCrashOrAllocateUnboundedly) {
       ParseResult r = parse_message(b.data(), b.size(), c.v, m);
       g_track = false;
       worst = std::max(worst, g_max_alloc.load());
+      if (g_max_alloc.load() < 64u * 1024u) ++bounded;
       (r.ok ? ok : bad)++;
     }
   }
   std::printf("mutations: %zu accepted, %zu rejected; largest single allocation %zu bytes\n",
               ok, bad, worst);
+  steadyhand::testing::log_fault(
+      "natnet", "random mutations of 8 golden packets (bytes, bit flips, extreme ints, cuts)",
+      ok + bad, bounded,
+      "each rejected or parsed without a crash, every allocation < 64 KiB, more rejected than "
+      "parsed",
+      std::to_string(bad) + " rejected, " + std::to_string(ok) + " parsed; largest allocation " +
+          std::to_string(worst) + " bytes");
   EXPECT_LT(worst, 64u * 1024u);
   EXPECT_GT(bad, ok);
 }
@@ -409,12 +458,23 @@ TEST(NatNetHostile, OversizedAndUnknown) {
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("oversized"), std::string::npos) << r.error;
   patch_size(b);
-  EXPECT_FALSE(parse_message(b.data(), b.size(), Version(4, 1), m).ok);
+  const bool ok_patched = parse_message(b.data(), b.size(), Version(4, 1), m).ok;
   std::vector<uint8_t> unk{77, 0, 0, 0};
-  EXPECT_FALSE(parse_message(unk.data(), unk.size(), Version(4, 1), m).ok);
-  EXPECT_FALSE(parse_message(nullptr, 0, Version(4, 1), m).ok);
+  const bool ok_unknown = parse_message(unk.data(), unk.size(), Version(4, 1), m).ok;
+  const bool ok_empty = parse_message(nullptr, 0, Version(4, 1), m).ok;
   std::vector<uint8_t> nonul{1, 0, 3, 0, 'a', 'b', 'c'};
-  EXPECT_FALSE(parse_message(nonul.data(), nonul.size(), Version(4, 1), m).ok);
+  const bool ok_nonul = parse_message(nonul.data(), nonul.size(), Version(4, 1), m).ok;
+  EXPECT_FALSE(ok_patched);
+  EXPECT_FALSE(ok_unknown);
+  EXPECT_FALSE(ok_empty);
+  EXPECT_FALSE(ok_nonul);
+  const int refused = !r.ok + !ok_patched + !ok_unknown + !ok_empty + !ok_nonul;
+  steadyhand::testing::log_fault(
+      "natnet",
+      "oversized frame (junk after, with and without a matching header), unknown "
+      "message id, empty datagram, string without NUL",
+      5, static_cast<uint64_t>(refused), "every one rejected",
+      std::to_string(refused) + " of 5 rejected; oversized: '" + r.error + "'");
 }
 
 TEST(NatNetParser, NoAllocationPerFrameOnceWarm) {

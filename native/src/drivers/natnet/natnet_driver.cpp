@@ -74,6 +74,8 @@ class NatNetDriver final : public Driver {
   void malformed(SourceContext& ctx, const std::string& what, int64_t now);
   void send(SourceContext& ctx, const std::vector<uint8_t>& b);
   void resolve_target(SourceContext& ctx);
+  /// Throws Error(SH_ERROR_UNSUPPORTED) for a server older than NatNet 3.0.
+  void require_supported_version() const;
 
   NatNetOptions opt_;
   int channel_ = 0;
@@ -98,11 +100,21 @@ class NatNetDriver final : public Driver {
   int64_t last_sample_ns_ = 0;
   Eigen::Vector3f last_position_ = Eigen::Vector3f::Zero();
   OpticalClock clock_;
+  int64_t last_info_request_ns_ = 0;
   int64_t last_malformed_log_ns_ = 0;
   uint64_t malformed_since_log_ = 0;
   Message msg_;  // reused: no per-frame allocation once warmed up
   std::vector<uint8_t> buf_ = std::vector<uint8_t>(kMaxDatagram);
 };
+
+void NatNetDriver::require_supported_version() const {
+  if (!version_supported(info_.natnet_version)) {
+    throw Error(SH_ERROR_UNSUPPORTED, "natnet: server " + info_.app_name + " " +
+                                          info_.app_version.to_string() + " speaks NatNet " +
+                                          info_.natnet_version.to_string() +
+                                          "; steadyhand needs NatNet 3.0 or newer (Motive 2.0+)");
+  }
+}
 
 void NatNetDriver::send(SourceContext& ctx, const std::vector<uint8_t>& b) {
   int err = 0;
@@ -239,17 +251,37 @@ void NatNetDriver::handle(SourceContext& ctx, const uint8_t* data, size_t size, 
   ParseResult r = parse_message(data, size, version_, msg_);
   if (!r) {
     malformed(ctx, r.error, now);
+    uint16_t id = 0xffff;
+    if (size >= 2) std::memcpy(&id, data, 2);
+    if (id == kFrameOfData && have_info_ && now - last_info_request_ns_ >= kConnectRetryNs) {
+      // Frames are not self-describing: one that does not decode may mean the server now
+      // speaks another NatNet version (restarted as another Motive, which a multicast client
+      // does not notice when the restart is shorter than timeout_s). Ask for the server info
+      // again (at most every 0.5 s); a new version there switches the parser.
+      send(ctx, encode_connect(default_connect_request()));
+      last_info_request_ns_ = now;
+    }
     return;
   }
   switch (msg_.id) {
     case kServerInfo: {
       const ServerInfo& si = msg_.server_info;
-      if (have_info_ && si.natnet_version != version_) {
-        ctx.log(SH_LOG_WARNING, "natnet: server now speaks NatNet " + si.natnet_version.to_string());
-      }
+      const bool changed = have_info_ && si.natnet_version != version_;
       info_ = si;
       have_info_ = true;
       version_ = si.natnet_version;
+      if (changed) {
+        require_supported_version();
+        ctx.log(SH_LOG_WARNING,
+                "natnet: server now speaks NatNet " + si.natnet_version.to_string() +
+                    "; decoding its frames as such, model definitions requested again");
+        ctx.set_identity(si.app_name + " " + si.app_version.to_string(),
+                         "NatNet " + si.natnet_version.to_string());
+        // Descriptions are encoded per version too; IDs may have changed with the server.
+        have_defs_ = false;
+        send(ctx, encode_request_model_def());
+        last_defs_request_ns_ = now;
+      }
       break;
     }
     case kModelDef:
@@ -310,12 +342,7 @@ Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
       if (have_info_) break;
     }
   }
-  if (!version_supported(info_.natnet_version)) {
-    throw Error(SH_ERROR_UNSUPPORTED, "natnet: server " + info_.app_name + " " +
-                                          info_.app_version.to_string() + " speaks NatNet " +
-                                          info_.natnet_version.to_string() +
-                                          "; steadyhand needs NatNet 3.0 or newer (Motive 2.0+)");
-  }
+  require_supported_version();
   ctx.set_identity(info_.app_name + " " + info_.app_version.to_string(),
                    "NatNet " + info_.natnet_version.to_string());
   if (ever_established_) ctx.counters().reconnects.fetch_add(1, std::memory_order_relaxed);
