@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "record/reader.hpp"
+#include "common/robustness_log.hpp"
 #include "record/record_test_util.hpp"
 
 extern char** environ;
@@ -159,10 +160,21 @@ TEST(RecordCli, KillMinus9LeavesEveryCompleteRecordReadable) {
     times[s.channel].push_back(s.sample.time_ns);
   }
   ASSERT_EQ(times.size(), 3u);
+  int64_t missing = 0;  // samples absent between each channel's first and last recorded one
+  for (const auto& [ch, t] : times) {
+    missing += (t.back() - t.front()) / 5'000'000 + 1 - static_cast<int64_t>(t.size());
+  }
   for (const auto& [ch, t] : times) {
     ASSERT_GT(t.size(), 50u);
     for (size_t i = 1; i < t.size(); ++i) ASSERT_EQ(t[i] - t[i - 1], 5'000'000) << "channel " << ch << " sample " << i;
   }
+  steadyhand::testing::log_fault(
+      "recording", "kill -9 of a recording process", 1, missing == 0 ? 1 : 0,
+      "every complete record readable, no gap in any channel's samples, only a torn tail reported",
+      std::to_string(all.records.size()) + " intact records, " +
+          std::to_string(all.issues.empty() ? size_t{0} : static_cast<size_t>(all.issues[0].length)) +
+          " bytes of torn tail",
+      missing);
   std::printf("killed after %lld bytes: %zu intact records, %zu bytes of torn tail\n",
               static_cast<long long>(sb.st_size), all.records.size(),
               all.issues.empty() ? size_t{0} : static_cast<size_t>(all.issues[0].length));

@@ -8,6 +8,7 @@
 #include "record/crc32c.hpp"
 #include "record/format.hpp"
 #include "record/reader.hpp"
+#include "common/robustness_log.hpp"
 #include "record/record_test_util.hpp"
 
 using namespace steadyhand;
@@ -90,7 +91,7 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
   auto recs = layout(file);
   ASSERT_GT(recs.size(), 20u);
   ASSERT_EQ(recs.back().first + recs.back().second, file.size()) << "the intact file must parse fully";
-  size_t checked = 0;
+  size_t checked = 0, exact = 0;
   for (size_t cut = 0; cut <= file.size(); ++cut) {
     std::vector<uint8_t> part(file.begin(), file.begin() + static_cast<long>(cut));
     if (cut < kPreambleSize) {
@@ -100,7 +101,9 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
       } catch (const Error& e) {
         EXPECT_EQ(e.code(), SH_ERROR_FORMAT);
         EXPECT_NE(std::string(e.what()).find("recording"), std::string::npos) << e.what();
+        exact += e.code() == SH_ERROR_FORMAT;
       }
+      ++checked;
       continue;
     }
     ReadAll all = read_all(part);
@@ -126,20 +129,28 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
                 std::string::npos);
     }
     ++checked;
+    ++exact;  // every ASSERT above held: exactly the complete records, the tail reported
   }
   std::printf("cut a %zu-byte recording (%zu records) at every offset: %zu cuts checked\n", file.size(),
               recs.size(), checked);
+  steadyhand::testing::log_fault(
+      "recording", "truncated file (cut at every byte offset)", checked, exact,
+      "exactly the complete records before the cut; the torn tail reported at its offset",
+      std::to_string(file.size()) + "-byte recording of " + std::to_string(recs.size()) + " records",
+      0);
 }
 
 TEST(RecordFormat, EveryFlippedByteIsReportedAtItsRecordAndSkipped) {
   TempDir dir;
   std::vector<uint8_t> file = small_recording(dir);
   auto recs = layout(file);
+  size_t survived = 0;
   for (size_t pos = 0; pos < file.size(); ++pos) {
     std::vector<uint8_t> bad = file;
     bad[pos] ^= 0x5A;
     if (pos < kPreambleSize) {
       EXPECT_THROW(read_all(bad), Error) << "damaged preamble byte " << pos << " accepted";
+      ++survived;
       continue;
     }
     size_t hit = 0;
@@ -153,7 +164,14 @@ TEST(RecordFormat, EveryFlippedByteIsReportedAtItsRecordAndSkipped) {
       if (i == hit) continue;
       ASSERT_EQ(all.records[j++].offset, recs[i].first) << "flipped byte " << pos;
     }
+    ++survived;
   }
+  // Only the damaged record is lost; every other record is returned intact.
+  steadyhand::testing::log_fault("recording", "corrupted byte (every byte flipped in turn)", file.size(), survived,
+                                 "the damaged record reported at its offset and skipped, all others read",
+                                 std::to_string(file.size()) + "-byte recording of " +
+                                     std::to_string(recs.size()) + " records",
+                                 0);
 }
 
 TEST(RecordFormat, GarbageBetweenRecordsIsSkippedAndReported) {

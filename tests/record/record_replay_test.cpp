@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "record/reader.hpp"
+#include "common/robustness_log.hpp"
 #include "record/record_test_util.hpp"
 
 using namespace steadyhand;
@@ -251,6 +252,12 @@ TEST(RecordReplay, WriteFailureStopsTheRecordingAndKeepsWhatWasWritten) {
   EXPECT_GT(all.records.size(), 100u);
   size_t size = steadyhand::testing::read_bytes(file).size();
   EXPECT_LE(size, kLimit);
+  steadyhand::testing::log_fault("recording", "file-size limit reached mid-recording (RLIMIT_FSIZE)", 1,
+                                 all.issues.empty() ? 1 : 0,
+                                 "SH_RECORDING_FAILED with 'File too large', event, tracker running",
+                                 std::to_string(all.records.size()) + " intact records kept in " +
+                                     std::to_string(size) + " bytes",
+                                 -1);
   std::printf("file-size limit %llu bytes: %zu intact records kept in %zu bytes\n",
               static_cast<unsigned long long>(kLimit), all.records.size(), size);
 }
