@@ -4,6 +4,7 @@ if(TARGET steadyhand_yost_emulator)
   steadyhand_gtest(stress_tests
     SOURCES test_stress.cpp
     LIBS steadyhand_static steadyhand_yost_emulator
+    LABELS robustness
     TIMEOUT 180)
   target_include_directories(stress_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/drivers/yost)
 endif()

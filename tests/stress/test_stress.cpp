@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/api_helpers.hpp"
+#include "common/robustness_log.hpp"
 #include "yost_rig.hpp"
 
 using namespace steadyhand::testing;
@@ -74,8 +75,9 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
 
   auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
-  int rounds = 0;
+  int rounds = 0, clean_rounds = 0;
   for (; rounds < 6; ++rounds) {
+    const uint64_t failures_before = failures.load() + bad_quats.load();
     rig.add_all(Via::Termios);
     sh_source_id sim = SH_INVALID_ID;
     ASSERT_EQ(sh_tracker_add_source(t, "sim:?hand=left&rate_hz=500", &sim), SH_OK);
@@ -90,6 +92,7 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
     rig.sources.clear();
     ASSERT_EQ(sh_tracker_remove_source(t, sim), SH_OK);
     EXPECT_EQ(thread_count(), threads_before);  // every removed source's thread is gone
+    if (thread_count() == threads_before && failures.load() + bad_quats.load() == failures_before) ++clean_rounds;
   }
   rig.add_all(Via::Termios);  // destroyed while running, below
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -103,6 +106,14 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
   std::printf("stress: %d rounds in %.1f s, %llu reads on 4 threads, %llu failed, %llu bad values\n", rounds, secs,
               static_cast<unsigned long long>(reads.load()), static_cast<unsigned long long>(failures.load()),
               static_cast<unsigned long long>(bad_quats.load()));
+  char observed[200];
+  std::snprintf(observed, sizeof observed, "%llu reads on 4 threads in %.1f s, %llu failed, %llu bad values",
+                static_cast<unsigned long long>(reads.load()), secs, static_cast<unsigned long long>(failures.load()),
+                static_cast<unsigned long long>(bad_quats.load()));
+  log_fault("threads", "source churn under 4 reader threads (add, unplug, stop, replug, start, remove)",
+            static_cast<uint64_t>(rounds), static_cast<uint64_t>(clean_rounds),
+            "every read succeeds with a unit quaternion, no thread left behind, destroy while running",
+            observed);
   EXPECT_EQ(failures.load(), 0u);
   EXPECT_EQ(bad_quats.load(), 0u);
   EXPECT_GT(reads.load(), 1000u);
