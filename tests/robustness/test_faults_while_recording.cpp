@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -242,16 +243,18 @@ TEST(FaultsWhileRecording, NoRecordedSampleIsLostToADriverFault) {
   // The file: every channel's samples, in time order.
   record::ReadAll all = record::read_all(file);
   EXPECT_TRUE(all.issues.empty()) << record::Reader::describe(all.issues[0]);
-  std::map<uint32_t, std::vector<int64_t>> times;
+  std::map<uint32_t, std::vector<int64_t>> times, device_times;
   for (const auto& r : all.records) {
     if (r.type == record::kImu) {
       record::ImuRecord s;
       ASSERT_TRUE(record::decode_imu(r.payload.data(), r.payload.size(), s));
       times[s.channel].push_back(s.sample.time_ns);
+      device_times[s.channel].push_back(s.sample.device_time_ns);
     } else if (r.type == record::kPosition) {
       record::PositionRecord s;
       ASSERT_TRUE(record::decode_position(r.payload.data(), r.payload.size(), s));
       times[s.channel].push_back(s.sample.time_ns);
+      device_times[s.channel].push_back(s.sample.device_time_ns);
     }
   }
   int64_t lost_total = 0;
@@ -265,6 +268,25 @@ TEST(FaultsWhileRecording, NoRecordedSampleIsLostToADriverFault) {
         std::max<int64_t>(0, static_cast<int64_t>(total[c.id]) - static_cast<int64_t>(v.size()));
     std::printf("%-28s received %6llu, in the file %6zu\n", c.name.c_str(),
                 (unsigned long long)total[c.id], v.size());
+  }
+  // The devices' own clocks are recorded too: on them, a channel's samples are one device
+  // period apart (200 Hz Yost sensors, a 120 Hz NatNet server) — the median step, since faults
+  // drop packets and a replug or a server restart starts the clock again — and go forward.
+  for (const Channel& c : channels) {
+    const auto& d = device_times[c.id];
+    ASSERT_GT(d.size(), 100u) << c.name;
+    const double period_ns = c.source == nsrc ? 1e9 / 120.0 : 1e9 / 200.0;
+    std::vector<int64_t> steps;
+    size_t forward = 0;
+    for (size_t i = 1; i < d.size(); ++i) {
+      steps.push_back(d[i] - d[i - 1]);
+      forward += d[i] > d[i - 1];
+    }
+    std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2),
+                     steps.end());
+    const double median_ns = static_cast<double>(steps[steps.size() / 2]);
+    EXPECT_NEAR(median_ns, period_ns, 0.1 * period_ns) << c.name << ": device time steps";
+    EXPECT_GE(forward, steps.size() * 95 / 100) << c.name << ": device time going backwards";
   }
   for (const Injection& in : injections) {
     int64_t lost = 0;  // samples received before this fault that are not in the file

@@ -204,6 +204,10 @@ void NatNetDriver::handle_frame(SourceContext& ctx, const Frame& f, int64_t now)
 
   PositionSample s;
   s.time_ns = clock_.align(f.mid_exposure_ticks, f.transmit_ticks, info_.clock_hz, now);
+  // The server's own time of the frame: mid-exposure ticks, or its frame time stamp.
+  s.device_time_ns = info_.clock_hz > 0 && f.mid_exposure_ticks > 0
+                         ? OpticalClock::ticks_to_ns(f.mid_exposure_ticks, info_.clock_hz)
+                         : static_cast<int64_t>(f.timestamp_s * 1e9);
   if (s.time_ns < last_sample_ns_) s.time_ns = last_sample_ns_;
   last_sample_ns_ = s.time_ns;
   s.tracked = false;
