@@ -9,10 +9,12 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cstdarg>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -68,6 +70,29 @@ inline void log_fault(const std::string& area, const std::string& fault, uint64_
       ",\"injected\":" + std::to_string(injected) + ",\"survived\":" + std::to_string(survived) +
       ",\"expected\":" + json_string(expected) + ",\"observed\":" + json_string(observed) +
       ",\"lost_samples\":" + std::to_string(lost_samples));
+}
+
+/// One fault's ledger line, written when it goes out of scope: also after a failed ASSERT,
+/// with what had been observed by then (`survived` stays 0 until the test has seen it).
+struct LedgerLine {
+  explicit LedgerLine(std::string area_name) : area(std::move(area_name)) {}
+  LedgerLine(const LedgerLine&) = delete;
+  LedgerLine& operator=(const LedgerLine&) = delete;
+  ~LedgerLine() { log_fault(area, fault, injected, survived, expected, observed, lost_samples); }
+  std::string area, fault, expected, observed = "not reached";
+  uint64_t injected = 0, survived = 0;
+  int64_t lost_samples = -1;
+};
+
+/// printf into a std::string (at most 511 characters), for `observed`.
+inline std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
+inline std::string fmt(const char* f, ...) {
+  char b[512];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(b, sizeof b, f, ap);
+  va_end(ap);
+  return b;
 }
 
 /// One misuse of the API: the call as written, the documented result, the result and the

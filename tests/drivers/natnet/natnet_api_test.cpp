@@ -20,27 +20,10 @@ using natnet_emu::Emulator;
 using natnet_emu::EmulatorConfig;
 using natnet_emu::Ver;
 
+using steadyhand::testing::fmt;
+using steadyhand::testing::LedgerLine;
+
 namespace {
-
-/// One ledger line, written when the test leaves its scope: also after a failed ASSERT, with
-/// what had been observed by then (survived stays 0 until the test has seen it).
-struct LedgerLine {
-  std::string fault, expected, observed = "not reached";
-  uint64_t injected = 0, survived = 0;
-  ~LedgerLine() {
-    steadyhand::testing::log_fault("natnet", fault, injected, survived, expected, observed);
-  }
-};
-
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* f, ...) {
-  char b[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(b, sizeof b, f, ap);
-  va_end(ap);
-  return b;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
@@ -174,7 +157,7 @@ TEST(NatNetApi, OcclusionFaultsAndServerStop) {
   ASSERT_TRUE(wait_for([&] { return channel_state(tr.t, ch).samples >= 30; }, 10));
 
   {
-    LedgerLine led;
+    LedgerLine led("natnet");
     led.fault = "occluded rigid body, through the C API";
     led.expected =
         "SH_CHANNEL_OCCLUDED, position held (not the origin), cleared when tracked again";
@@ -206,7 +189,7 @@ TEST(NatNetApi, OcclusionFaultsAndServerStop) {
     ASSERT_TRUE(cleared);
   }
   {
-    LedgerLine led;
+    LedgerLine led("natnet");
     led.fault = "hostile frames through the C API (4 lying counts, 1 truncation)";
     led.expected = "each counted in malformed_packets and errors, samples continue, CONNECTED";
     const sh_source_status st0 = status_of(tr.t, src);
@@ -233,7 +216,7 @@ TEST(NatNetApi, OcclusionFaultsAndServerStop) {
     EXPECT_TRUE(resumed);
   }
   {
-    LedgerLine led;
+    LedgerLine led("natnet");
     led.fault = "stopped stream, through the C API";
     led.expected =
         "SH_SOURCE_DISCONNECTED after timeout_s (0.5 s), CONNECTED again with a reconnect";

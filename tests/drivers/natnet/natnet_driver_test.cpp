@@ -40,27 +40,10 @@ using natnet_emu::Fault;
 using natnet_emu::ScenePose;
 using natnet_emu::Ver;
 
+using steadyhand::testing::fmt;
+using steadyhand::testing::LedgerLine;
+
 namespace {
-
-/// One ledger line, written when the test leaves its scope: also after a failed ASSERT, with
-/// what had been observed by then (survived stays 0 until the test has seen it).
-struct LedgerLine {
-  std::string fault, expected, observed = "not reached";
-  uint64_t injected = 0, survived = 0;
-  ~LedgerLine() {
-    steadyhand::testing::log_fault("natnet", fault, injected, survived, expected, observed);
-  }
-};
-
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* f, ...) {
-  char b[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(b, sizeof b, f, ap);
-  va_end(ap);
-  return b;
-}
 
 double since_s(int64_t t_ns) {
   return static_cast<double>(monotonic_ns() - t_ns) * 1e-9;
@@ -319,7 +302,7 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
                           Fault::Garbage, Fault::Empty};
   // One kind at a time, three datagrams each: counted, and good frames decode right after.
   for (Fault f : faults) {
-    LedgerLine led;
+    LedgerLine led("natnet");
     led.fault = std::string("hostile frame datagram: ") + natnet_emu::fault_name(f);
     led.expected =
         "each counted in malformed_packets and errors, the next good frame decodes, "
@@ -371,7 +354,7 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
 TEST(NatNetRobustness, OcclusionReportsUntrackedAndResumes) {
   for (const char* target : {"", "&marker=0x00010001"}) {
     SCOPED_TRACE(target);
-    LedgerLine led;
+    LedgerLine led("natnet");
     led.fault = *target ? "occluded labeled marker (occluded flag)"
                         : "occluded rigid body (tracking-valid bit clear)";
     led.expected =
@@ -429,7 +412,7 @@ TEST(NatNetRobustness, StoppedStreamDisconnectsAndResumes) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(20, 10));
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "stopped stream (server answers commands, sends no frames)";
   led.expected =
       "DISCONNECTED 'no frames' after timeout_s (1 s), CONNECTED again with a "
@@ -472,7 +455,7 @@ TEST(NatNetRobustness, ServerRestartReconnects) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(20, 10));
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "server restart (down 1.5 s, clients and frame numbers forgotten)";
   led.expected =
       "DISCONNECTED, then a new handshake: samples within 1 mm, reconnects >= 1, no "
@@ -517,7 +500,7 @@ TEST(NatNetRobustness, ServerRestartWithAnotherVersion) {
   ASSERT_TRUE(run.wait_samples(60, 10));
   EXPECT_EQ(run.ctx.firmware(), "NatNet 4.1.0.0");
   EXPECT_EQ(run.ctx.device(), "Motive 3.1.0.0");
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "server restart as another NatNet version (4.1 -> 3.1)";
   led.expected =
       "DISCONNECTED, new handshake, 3.1 frames decoded (within 1 mm, none malformed), "
@@ -591,7 +574,7 @@ TEST(NatNetRobustness, VersionChangeUnderARunningSessionIsFollowed) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(60, 10));
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "NatNet version change under a running session (4.1 -> 3.1, no restart seen)";
   led.expected =
       "server info re-read after the first undecodable frame, 3.1 frames decoded within "
@@ -644,7 +627,7 @@ TEST(NatNetRobustness, NoServerReportsDisconnected) {
   hold.bind(natnet::ipv4_be(127, 0, 0, 1), 0);
   uint16_t port = hold.local_endpoint().port;
   hold.close();
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "no server (nobody on the command port)";
   led.expected = "DISCONNECTED 'no reply' after timeout_s (0.3 s), no samples, retrying";
   led.injected = 1;
@@ -668,7 +651,7 @@ TEST(NatNetRobustness, UnsupportedServerVersionFails) {
   EmulatorConfig c = emu_config(Ver{4, 1, 0, 0});
   Emulator emu(c);
   emu.set_announced_version(Ver{2, 9, 0, 0});
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "server announcing NatNet 2.9 (unsupported)";
   led.expected = "run() ends with an error naming 'NatNet 2.9.0.0' (the core reports FAILED)";
   led.injected = 1;
@@ -694,7 +677,7 @@ TEST(NatNetRobustness, ModelChangeRefreshesNames) {
   EXPECT_EQ(run.ctx.sample_count(), 0u) << "no rigid body named Wrist yet";
   const std::string missing = run.ctx.last_error();
   EXPECT_NE(missing.find("Wrist"), std::string::npos) << missing;
-  LedgerLine led;
+  LedgerLine led("natnet");
   led.fault = "model change (rigid body renamed to the wanted name, models-changed flag)";
   led.expected =
       "'no rigid body named' reported while missing, descriptions re-requested, "

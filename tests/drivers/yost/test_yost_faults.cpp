@@ -19,36 +19,17 @@ using steadyhand::yost_emu::Config;
 using steadyhand::yost_emu::Faults;
 using steadyhand::yost_emu::Stats;
 
+using steadyhand::testing::fmt;
+using steadyhand::testing::LedgerLine;
+
 namespace {
-
-/// One ledger line, written when the test leaves its scope: also after a failed ASSERT, with
-/// what had been observed by then (survived stays 0 until the test has seen it).
-struct LedgerLine {
-  std::string fault, expected, observed = "not reached";
-  uint64_t injected = 0, survived = 0;
-  int64_t lost_samples = -1;
-  ~LedgerLine() {
-    steadyhand::testing::log_fault("yost", fault, injected, survived, expected, observed,
-                                   lost_samples);
-  }
-};
-
-std::string fmt(const char* f, ...) __attribute__((format(printf, 1, 2)));
-std::string fmt(const char* f, ...) {
-  char b[512];
-  va_list ap;
-  va_start(ap, f);
-  std::vsnprintf(b, sizeof b, f, ap);
-  va_end(ap);
-  return b;
-}
 
 bool contains(const char* text, const std::string& needle) {
   return std::string(text).find(needle) != std::string::npos;
 }
 
 void unplug_replug(Via via) {
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = via == Via::Termios ? "unplug and replug (termios transport)"
                                   : "unplug and replug (libserialport transport)";
   led.expected =
@@ -187,7 +168,7 @@ TEST(YostFaults, GarbageDroppedBytesBadChecksumsCountedExactly) {
     static const char* const kMix[] = {"garbage bursts in the stream",
                                        "bad checksums and dropped bytes in stream packets",
                                        "garbage, bad checksums and dropped bytes mixed"};
-    LedgerLine led;
+    LedgerLine led("yost");
     led.fault = kMix[i];
     led.expected =
         "each fault counted exactly (resyncs, checksum errors, dropped bytes, errors), "
@@ -217,7 +198,7 @@ TEST(YostFaults, SlowRepliesStillConnect) {
   Config cfg;
   cfg.sensors = 1;
   cfg.faults.reply_delay_ms = 250;
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = "every command reply 250 ms late";
   led.expected = "CONNECTED (default 1000 ms reply timeout) and streaming";
   Rig r(cfg);
@@ -246,7 +227,7 @@ TEST(YostFaults, StalledStreamIsRearmed) {
   r.add_all(Via::Termios);
   ASSERT_EQ(sh_tracker_start(r.tracker), SH_OK);
   ASSERT_GE(wait_until([&] { return r.status(0).state == SH_SOURCE_CONNECTED; }, 10), 0);
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = "stream stalled 1.2 s (sensor silent, port open)";
   led.expected = "stall counted in errors, stream re-armed (a new start command), CONNECTED";
   Faults f;
@@ -284,7 +265,7 @@ TEST(YostFaults, ThreeZeroDeviceRefusedClearly) {
   Config cfg;
   cfg.sensors = 1;
   cfg.faults.v3_firmware = true;
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = "a 3-Space 3.0 device on the port";
   led.expected = "FAILED with a last_error naming 3.0, one SOURCE_ERROR event";
   Rig r(cfg);
@@ -315,7 +296,7 @@ TEST(YostFaults, SensorThatNeverAnswersIsReportedAndRetried) {
   cfg.sensors = 1;
   cfg.glove.motion = steadyhand::sim::Motion::Static;
   cfg.faults.mute = true;
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = "a sensor that never answers (mute)";
   led.expected =
       "CONNECTING with last_error 'no reply' naming the port, errors counted once, no "
@@ -449,7 +430,7 @@ TEST(YostUri, KeysValidated) {
 }
 
 TEST(YostUri, NoSuchPortRetriesWithoutSpinning) {
-  LedgerLine led;
+  LedgerLine led("yost");
   led.fault = "no such port (absent device node)";
   led.expected = "CONNECTING with 'no such port', CPU < 10 % while retrying, stop < 0.5 s";
   sh_tracker* t = nullptr;
