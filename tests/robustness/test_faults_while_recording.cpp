@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/api_helpers.hpp"
 #include "common/robustness_log.hpp"
 #include "common/run_process.hpp"
 #include "natnet/natnet_emulator.hpp"
@@ -27,6 +28,7 @@
 
 using namespace steadyhand;
 using steadyhand::testing::log_fault;
+using steadyhand::testing::status_of;
 using yost_test::Rig;
 using yost_test::Via;
 using yost_test::wait_until;
@@ -44,13 +46,6 @@ uint64_t received(sh_tracker* t, sh_channel_id id) {
   s.struct_size = sizeof s;
   sh_tracker_get_channel_state(t, id, &s);
   return s.samples;
-}
-
-sh_source_status source_status(sh_tracker* t, sh_source_id id) {
-  sh_source_status s{};
-  s.struct_size = sizeof s;
-  sh_tracker_get_source_status(t, id, &s);
-  return s;
 }
 
 }  // namespace
@@ -99,12 +94,12 @@ TEST(FaultsWhileRecording, NoRecordedSampleIsLostToADriverFault) {
   ASSERT_GE(wait_until(
                 [&] {
                   return rig.all_in_state(SH_SOURCE_CONNECTED) &&
-                         source_status(t, nsrc).state == SH_SOURCE_CONNECTED &&
+                         status_of(t, nsrc).state == SH_SOURCE_CONNECTED &&
                          received(t, channels[3].id) > 30;
                 },
                 10),
             0)
-      << rig.status(0).last_error << " / " << source_status(t, nsrc).last_error;
+      << rig.status(0).last_error << " / " << status_of(t, nsrc).last_error;
 
   // Before each fault: what every channel had received. The file must hold at least that.
   struct Injection {
@@ -193,11 +188,11 @@ TEST(FaultsWhileRecording, NoRecordedSampleIsLostToADriverFault) {
         natnet_emu::Fault::NegativeCount,  natnet_emu::Fault::BadSectionSize,
         natnet_emu::Fault::UnknownMessage, natnet_emu::Fault::Garbage,
         natnet_emu::Fault::Empty};
-    const uint64_t m0 = source_status(t, nsrc).malformed_packets;
+    const uint64_t m0 = status_of(t, nsrc).malformed_packets;
     for (auto f : kinds) nat.inject(f, 1);
     bool counted =
-        wait_until([&] { return source_status(t, nsrc).malformed_packets >= m0 + 11; }, 5) >= 0;
-    sh_source_status s = source_status(t, nsrc);
+        wait_until([&] { return status_of(t, nsrc).malformed_packets >= m0 + 11; }, 5) >= 0;
+    sh_source_status s = status_of(t, nsrc);
     injections[k].behaved = counted && s.state == SH_SOURCE_CONNECTED;
     std::snprintf(buf, sizeof buf, "%llu malformed counted, state %d",
                   (unsigned long long)(s.malformed_packets - m0), s.state);
@@ -207,18 +202,17 @@ TEST(FaultsWhileRecording, NoRecordedSampleIsLostToADriverFault) {
   {
     size_t k =
         begin("NatNet server restart (1 s down)", "DISCONNECTED, then CONNECTED with a reconnect");
-    const uint64_t r0 = source_status(t, nsrc).reconnects;
+    const uint64_t r0 = status_of(t, nsrc).reconnects;
     nat.restart(1.0);
-    double gone =
-        wait_until([&] { return source_status(t, nsrc).state == SH_SOURCE_DISCONNECTED; }, 5);
+    double gone = wait_until([&] { return status_of(t, nsrc).state == SH_SOURCE_DISCONNECTED; }, 5);
     const uint64_t n0 = received(t, channels[3].id);
     double back = wait_until(
         [&] {
-          return source_status(t, nsrc).state == SH_SOURCE_CONNECTED &&
+          return status_of(t, nsrc).state == SH_SOURCE_CONNECTED &&
                  received(t, channels[3].id) > n0 + 30;
         },
         10);
-    injections[k].behaved = gone >= 0 && back >= 0 && source_status(t, nsrc).reconnects > r0;
+    injections[k].behaved = gone >= 0 && back >= 0 && status_of(t, nsrc).reconnects > r0;
     std::snprintf(buf, sizeof buf, "disconnect seen after %.2f s, frames again after %.2f s", gone,
                   back);
     injections[k].observed = buf;
