@@ -32,7 +32,8 @@ using namespace demo;
 
 namespace {
 
-const char* kUsage =
+// The usage text, in two parts around the --mode line (print_usage names the default there).
+const char* kUsageHead =
     "usage: steadyhand_demo [options] [URI...]\n"
     "  Sources: URIs (docs/uris.md); default sim:?motion=cube_task (the simulated glove with a\n"
     "  simulated participant doing the cube task).\n"
@@ -42,14 +43,41 @@ const char* kUsage =
     "  --out DIR             where screenshots and CSVs go (default demo_out; created)\n"
     "  --shot-every K        headless: a screenshot every K frames as well (default 0: last only)\n"
     "  --size WxH            frame size (default 1280x720)\n"
-    "  --hand left|right     the hand shown and used by the task (default right)\n"
-    "  --mode paper|improved correction mode of the corrected view (default paper)\n"
+    "  --hand left|right     the hand shown and used by the task (default right)\n";
+const char* kUsageTail =
     "  --view split|on|off   both views, or only the corrected / uncorrected one (default split)\n"
     "  --no-panels --no-hand --no-ghost --no-grid   hide parts of the frame (tests)\n"
     "  --camera YAW,PITCH,DIST,TX,TY,TZ   the orbit camera (degrees, metres)\n"
     "  --cube-task           start the cube task at once   --subject ID   --trials N (default 3)\n"
     "  --static-test         start the static test at once --static-minutes M (default 5)\n"
     "  --static-speed K      simulated static test: K times real time (default 30)\n";
+
+/// What --mode accepts: the user's explicit choice of a mode, by name.
+const struct {
+  const char* name;
+  sh_filter_mode mode;
+} kModes[] = {{"improved", SH_FILTER_MODE_IMPROVED}, {"paper", SH_FILTER_MODE_PAPER}};
+
+/// The library's own default correction mode (sh_tracker_desc_init), used unless --mode says.
+sh_filter_mode library_default_mode() {
+  sh_tracker_desc desc;
+  sh_tracker_desc_init(&desc);
+  return desc.filter_mode;
+}
+
+/// The usage text, naming the library's default mode as it is.
+void print_usage(FILE* f) {
+  const char* name = ex::mode_name(library_default_mode());
+  for (const auto& m : kModes) {
+    if (m.mode == library_default_mode()) name = m.name;
+  }
+  std::fputs(kUsageHead, f);
+  std::fprintf(f,
+               "  --mode improved|paper correction mode of the corrected view (default: the "
+               "library's,\n                        %s)\n",
+               name);
+  std::fputs(kUsageTail, f);
+}
 
 struct Options {
   std::vector<std::string> uris;
@@ -61,7 +89,7 @@ struct Options {
   long shot_every = 0;
   int width = 1280, height = 720;
   sh_hand hand = SH_HAND_RIGHT;
-  sh_filter_mode mode = SH_FILTER_MODE_PAPER;
+  sh_filter_mode mode = library_default_mode();  // --mode overrides it
   std::string view = "split";
   bool panels = true, draw_hand = true, ghost = true, grid = true;
   OrbitCamera camera;
@@ -103,7 +131,7 @@ int parse(int argc, char** argv, Options* o) {
     const char* v = nullptr;
     double d = 0;
     if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
+      print_usage(stdout);
       return 0;
     } else if (a == "--headless") {
       o->headless = true;
@@ -147,12 +175,14 @@ int parse(int argc, char** argv, Options* o) {
         return std::fprintf(stderr, "steadyhand_demo: --hand left|right\n"), 2;
     } else if (a == "--mode") {
       if (!value(&v)) return 2;
-      if (std::strcmp(v, "paper") == 0)
-        o->mode = SH_FILTER_MODE_PAPER;
-      else if (std::strcmp(v, "improved") == 0)
-        o->mode = SH_FILTER_MODE_IMPROVED;
-      else
-        return std::fprintf(stderr, "steadyhand_demo: --mode paper|improved\n"), 2;
+      bool known = false;
+      for (const auto& m : kModes) {
+        if (std::strcmp(v, m.name) == 0) {
+          o->mode = m.mode;
+          known = true;
+        }
+      }
+      if (!known) return std::fprintf(stderr, "steadyhand_demo: --mode improved|paper\n"), 2;
     } else if (a == "--view") {
       if (!value(&v)) return 2;
       o->view = v;
@@ -198,7 +228,8 @@ int parse(int argc, char** argv, Options* o) {
       if (!number(0, 1e6, &d)) return 2;
       o->static_speed = d;
     } else if (a.rfind("--", 0) == 0) {
-      std::fprintf(stderr, "steadyhand_demo: unknown option %s\n%s", a.c_str(), kUsage);
+      std::fprintf(stderr, "steadyhand_demo: unknown option %s\n", a.c_str());
+      print_usage(stderr);
       return 2;
     } else {
       o->uris.push_back(a);
@@ -412,7 +443,7 @@ int main(int argc, char** argv) {
         }
         static_test = static_session->test();
       } else {
-        // Live devices: keep them still; the main tracker gives PAPER and OFF.
+        // Live devices: keep them still; the main tracker gives its mode (--mode) and OFF.
         static_on_main =
             std::make_unique<ex::StaticTest>(tracker, opt.mode, nullptr, SH_FILTER_MODE_OFF, so);
         static_test = static_on_main.get();

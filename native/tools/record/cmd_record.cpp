@@ -22,7 +22,8 @@ const char* kUsage =
     "  --duration S       stop after S seconds (default: Ctrl-C, or when every source ends)\n"
     "  --subject ID       subject id stored in the header\n"
     "  --notes TEXT       free-form notes stored in the header\n"
-    "  --mode M           filter mode recorded with the session: paper (default) | off | improved\n"
+    "  --mode M           filter mode recorded with the session: improved (the library\n"
+    "                     default) | paper | off\n"
     "  --quiet            no progress line\n";
 
 std::string human_bytes(uint64_t b) {

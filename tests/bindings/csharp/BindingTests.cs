@@ -288,6 +288,30 @@ public static class BindingTests
         Console.WriteLine("  {0} sizes and {1} offsets checked", sizes, fields);
     }
 
+    public static void TestDefaultSettingsUseTheLibrarysDefaultMode()
+    {
+        // The binding chooses no mode: its options say Default, and a tracker created with
+        // default settings runs in sh_tracker_desc_init's mode, the library's default: IMPROVED.
+        Check.Equal(CorrectionMode.Default, new TrackerOptions().CorrectionMode,
+                    "TrackerOptions.CorrectionMode by default");
+        TrackerDesc desc;
+        Check.Equal(Result.Ok, NativeMethods.sh_tracker_desc_init(out desc), "sh_tracker_desc_init");
+        Check.Equal(CorrectionMode.Improved, desc.FilterMode, "sh_tracker_desc_init's mode");
+        Check.Equal(CorrectionMode.Improved, Tracker.DefaultFilterParams().Mode,
+                    "sh_filter_params_init's mode");
+        using (var t = new Tracker())
+            Check.Equal(CorrectionMode.Improved, t.GetFilterParams().Mode, "mode of new Tracker()");
+        using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+            Check.Equal(CorrectionMode.Improved, t.GetFilterParams().Mode,
+                        "mode of a tracker with only a convention given (as the component does)");
+        // An explicit choice stays the caller's.
+        foreach (var m in new[] { CorrectionMode.Off, CorrectionMode.Paper, CorrectionMode.Improved })
+        {
+            using (var t = new Tracker(new TrackerOptions { CorrectionMode = m }))
+                Check.Equal(m, t.GetFilterParams().Mode, "mode of a tracker asked for " + m);
+        }
+    }
+
     public static void TestSimGloveEverySegmentForHundredsOfFrames()
     {
         using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))

@@ -36,8 +36,8 @@ namespace Steadyhand
         [Tooltip("Source URIs (see Documentation~): \"sim:\", \"yost:/dev/ttyACM0?segment=palm\", \"natnet://127.0.0.1?rigid_body=Hand\".")]
         [SerializeField] private List<string> sources = new List<string> { "sim:" };
 
-        [Tooltip("Orientation correction: Off (gyro only), Paper (the seed paper), Improved.")]
-        [SerializeField] private CorrectionMode correctionMode = CorrectionMode.Paper;
+        [Tooltip("Orientation correction: Default (the library's, Improved today), or explicitly Off (gyro only), Paper (the seed paper), Improved.")]
+        [SerializeField] private CorrectionMode correctionMode = CorrectionMode.Default;
 
         [Tooltip("Least severe native message written to the Console.")]
         [SerializeField] private LogLevel logLevel = LogLevel.Warning;

@@ -18,7 +18,12 @@ namespace Steadyhand
     public sealed class TrackerOptions
     {
         public Convention Convention = Convention.Unity;
-        public CorrectionMode CorrectionMode = CorrectionMode.Paper;
+        /// <summary>
+        /// <see cref="CorrectionMode.Default"/>: the library's default (sh_tracker_desc_init);
+        /// anything else is the caller's explicit choice. The tracker's mode reads back through
+        /// <see cref="Tracker.GetFilterParams"/>.
+        /// </summary>
+        public CorrectionMode CorrectionMode = CorrectionMode.Default;
         /// <summary>Least severe native log level queued for <see cref="Tracker.TryDequeueLog"/>.</summary>
         public LogLevel LogLevel = LogLevel.Warning;
         /// <summary>Log messages kept until dequeued; beyond it the oldest are dropped and counted.</summary>
@@ -124,7 +129,8 @@ namespace Steadyhand
             // The binding's own API version: the library refuses a binding it cannot serve.
             desc.ApiVersion = Library.BindingApiVersion;
             desc.Convention = options.Convention;
-            desc.FilterMode = options.CorrectionMode;
+            if (options.CorrectionMode != CorrectionMode.Default)
+                desc.FilterMode = options.CorrectionMode;
             desc.LogLevel = options.LogLevel;
             _log = new LogQueue(options.LogCapacity);
             GCHandle user = GCHandle.Alloc(_log);

@@ -84,8 +84,15 @@ namespace Steadyhand
         Enu = 2,
     }
 
+    /// <summary>sh_filter_mode, plus <see cref="Default"/> for the binding's options.</summary>
     public enum CorrectionMode : int
     {
+        /// <summary>
+        /// Not a native value, only for <see cref="TrackerOptions"/> and the tracker component:
+        /// they leave the mode sh_tracker_desc_init gives (the library's default, Improved
+        /// today). A tracker reports the mode it runs in (<see cref="Tracker.GetFilterParams"/>).
+        /// </summary>
+        Default = -1,
         Off = 0,
         Paper = 1,
         Improved = 2,

@@ -17,6 +17,14 @@ namespace Steadyhand.Tests
         }
 
         [Test]
+        public void DefaultOptionsRunInTheLibrarysDefaultMode()
+        {
+            Assert.AreEqual(CorrectionMode.Default, new TrackerOptions().CorrectionMode);
+            using (var t = new Tracker())
+                Assert.AreEqual(Tracker.DefaultFilterParams().Mode, t.GetFilterParams().Mode);
+        }
+
+        [Test]
         public void SimulatedGloveGivesEverySegmentInUnityConvention()
         {
             using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
