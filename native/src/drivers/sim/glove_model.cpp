@@ -67,7 +67,18 @@ double flex_pulse(double t, double t0, double len) {
 Vector3d tracking_from_enu(const Vector3d& enu) { return Vector3d(enu.x(), enu.z(), -enu.y()); }
 Vector3d enu_from_tracking(const Vector3d& t) { return Vector3d(t.x(), -t.z(), t.y()); }
 
+GloveModel::GloveModel(GloveModel&&) noexcept = default;
+GloveModel& GloveModel::operator=(GloveModel&&) noexcept = default;
+GloveModel::~GloveModel() = default;
+
+double GloveModel::stress_end_s() const { return stress_ ? stress_->end_s() : 0.0; }
+
 GloveModel::GloveModel(const GloveConfig& config) : config_(config), rng_(config.seed) {
+  if (static_cast<int>(config_.motion) >= static_cast<int>(Motion::Shake)) {
+    stress_ = std::make_unique<StressScript>(
+        static_cast<StressMotion>(static_cast<int>(config_.motion) - static_cast<int>(Motion::Shake)),
+        config_.seed);
+  }
   if (config_.motion != Motion::CubeTask) return;
   // The simulated participant of docs/cube-task.md: at home (the task's origin) until 3 s,
   // then trial after trial: flex at home (the blue start cube), then reach each red cube in
@@ -220,6 +231,12 @@ GloveModel::Kinematics GloveModel::kinematics_at(double t) const {
       k.pip_rad = 1.4 * f;
       break;
     }
+    case Motion::Shake:
+    case Motion::Impacts:
+    case Motion::Spin:
+    case Motion::FastTranslation:
+      stress_->at(t, &motion, &disp);
+      break;
   }
   if (!config_.index_flexes) {
     k.mcp_rad = 0.0;
@@ -253,8 +270,30 @@ Vector3d GloveModel::field_enu_at(double t, const Vector3d& where_enu) const {
       double env = std::sin(M_PI * x);
       env *= env;
       Vector3d dir = Vector3d(0.6, -0.3, 0.74).normalized();
-      (void)where_enu;
-      b += env * config_.disturbance_uT * dir;
+        b += env * config_.disturbance_uT * dir;
+    }
+  }
+  if (config_.desk_offset_uT.squaredNorm() > 0) {
+    double u = t - config_.desk_t0_s;
+    double env = std::min(smoothstep(u / 1.0), smoothstep((config_.desk_duration_s - u) / 1.0));
+    b += env * config_.desk_offset_uT;
+  }
+  if (config_.magnet_distance_m > 0) {
+    // The magnet comes along a fixed line towards the palm IMU's rest position: from 0.5 m to
+    // magnet_distance_m in 3 s, held 5 s, away in 3 s. A dipole along its path's direction.
+    double u = t - config_.magnet_t0_s;
+    double x = u < 3.0 ? smoothstep(u / 3.0) : u < 8.0 ? 1.0 : smoothstep((11.0 - u) / 3.0);
+    if (u > 0.0 && u < 11.0) {
+      const Vector3d dir = Vector3d(0.3, -0.5, 0.81).normalized();
+      Vector3d palm_rest = enu_from_tracking(config_.wrist_rest_m) +
+                           rest_palm_to_enu() * Vector3d(0.0, 0.015, -0.05);
+      double dist = 0.5 + x * (config_.magnet_distance_m - 0.5);
+      Vector3d r = where_enu - (palm_rest + dist * dir);
+      double rn = std::max(r.norm(), 0.005);
+      Vector3d rh = r / rn;
+      const double k_uT_m3 = 2.4e-3;  // 600 uT at 2 cm on the axis: 2 k / r^3
+      Vector3d m_hat = -dir;          // the magnet's moment points at the hand
+      b += k_uT_m3 * (3.0 * m_hat.dot(rh) * rh - m_hat) / (rn * rn * rn);
     }
   }
   return b;
@@ -314,12 +353,28 @@ std::array<GloveReading, kImuCount> GloveModel::measure_all(const GloveTruth& tr
     return Vector3d(sigma * normal_(rng_), sigma * normal_(rng_), sigma * normal_(rng_));
   };
   for (int i = 0; i < kImuCount; ++i) {
-    out[i].gyro_rad_s = truth.rate_body_rad_s[i] + config_.gyro_bias_rad_s[i] +
-                        noise(config_.gyro_noise_rad_s);
+    out[i].gyro_rad_s = (1.0 + config_.gyro_scale_error) * truth.rate_body_rad_s[i] +
+                        gyro_bias_at(i, truth.t_s) + noise(config_.gyro_noise_rad_s);
     out[i].accel_m_s2 = truth.specific_force_body_m_s2[i] + noise(config_.accel_noise_m_s2);
+    if (config_.accel_clip_m_s2 > 0) {
+      out[i].accel_m_s2 = out[i].accel_m_s2.cwiseMax(-config_.accel_clip_m_s2)
+                              .cwiseMin(config_.accel_clip_m_s2);
+    }
     out[i].mag_uT = truth.field_body_uT[i] + noise(config_.mag_noise_uT);
   }
   return out;
+}
+
+Vector3d GloveModel::gyro_bias_at(int imu, double t) const {
+  Vector3d b = config_.gyro_bias_rad_s[static_cast<size_t>(imu)];
+  if (config_.gyro_bias_drift_rad_s > 0) {
+    static const Vector3d axes[kImuCount] = {Vector3d(0.3, 0.9, -0.3).normalized(),
+                                             Vector3d(-0.7, 0.2, 0.7).normalized(),
+                                             Vector3d(0.5, -0.5, 0.7).normalized()};
+    double w = 2.0 * M_PI / config_.gyro_bias_drift_period_s;
+    b += config_.gyro_bias_drift_rad_s * std::sin(w * t + 0.9 * imu) * axes[imu];
+  }
+  return b;
 }
 
 GloveReading GloveModel::measure(int imu, double t_s) {

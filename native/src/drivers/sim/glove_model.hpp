@@ -12,12 +12,14 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "drivers/sim/stress_motions.hpp"
 #include "steadyhand/steadyhand.h"
 
 namespace steadyhand::sim {
@@ -32,10 +34,16 @@ enum class Motion {
   Reach = 5,          ///< reaching to the paper's five cube positions, flexing at each
   Demo = 6,           ///< a calm mix for the demo: gentle waving and flexing
   CubeTask = 7,       ///< a simulated participant doing the cube task of docs/cube-task.md
+  // The stress motions (stress_motions.hpp): the filter's worst cases.
+  Shake = 8,             ///< violent shaking, 5-10 g at 2-8 Hz
+  Impacts = 9,           ///< slapping a table, 20-40 g spikes
+  Spin = 10,             ///< spins to 15 rad/s about changing axes
+  FastTranslation = 11,  ///< jerky fast translations with breaks
 };
-inline constexpr const char* kMotionNames[] = {"static", "slow_rotation", "fast_rotation",
-                                                "fast_motion", "flex", "reach", "demo",
-                                                "cube_task"};
+inline constexpr const char* kMotionNames[] = {
+    "static", "slow_rotation", "fast_rotation", "fast_motion", "flex",            "reach",
+    "demo",   "cube_task",     "shake",         "impacts",     "spin", "fast_translation"};
+inline constexpr int kMotionCount = 12;
 
 /// One phase of the simulated cube-task participant: the hand's displacement from home
 /// (tracking frame, metres) blends from `from_m` to `to_m` over [t0, t1] (min-jerk), and a
@@ -78,6 +86,25 @@ struct GloveConfig {
   Eigen::Vector3d wrist_rest_m = Eigen::Vector3d(0.0, 1.0, -0.3);
   /// false: the index finger never flexes, whatever the motion (URI key flex=0).
   bool index_flexes = true;
+
+  // Sensor and field disturbances (any motion; docs/simulator.md "Disturbances").
+  /// Each gyro's bias wanders by up to this much (rad/s, sinusoid of the period below, on a
+  /// per-IMU axis) on top of gyro_bias_rad_s. 0 = constant bias.
+  double gyro_bias_drift_rad_s = 0.0;
+  double gyro_bias_drift_period_s = 300.0;
+  /// Gyro scale factor error (fraction): the gyro reads (1 + e) times the true rate.
+  double gyro_scale_error = 0.0;
+  /// Accelerometer range per axis (m/s^2); readings clip there. 0 = unlimited.
+  double accel_clip_m_s2 = 0.0;
+  /// A small magnet (a dipole, 600 uT at 2 cm on its axis) brought to `magnet_distance_m`
+  /// from the palm IMU's rest position at magnet_t0_s (3 s in, 5 s held, 3 s out). 0 = none.
+  double magnet_distance_m = 0.0;
+  double magnet_t0_s = 10.0;
+  /// An iron-rich desk: a steady field offset (ENU, uT) from desk_t0_s for desk_duration_s,
+  /// with 1 s ramps. Zero = none.
+  Eigen::Vector3d desk_offset_uT = Eigen::Vector3d::Zero();
+  double desk_t0_s = 10.0;
+  double desk_duration_s = 30.0;
 };
 
 /// The true state of the glove at one instant.
@@ -100,6 +127,12 @@ struct GloveReading {
 class GloveModel {
  public:
   explicit GloveModel(const GloveConfig& config);
+  GloveModel(GloveModel&&) noexcept;
+  GloveModel& operator=(GloveModel&&) noexcept;
+  ~GloveModel();
+
+  /// The stress motions: when their disturbing part ends (s); 0 for the other motions.
+  double stress_end_s() const;
 
   const GloveConfig& config() const { return config_; }
 
@@ -112,6 +145,9 @@ class GloveModel {
 
   /// Both at once (one truth evaluation for the three IMUs).
   std::array<GloveReading, kImuCount> measure_all(const GloveTruth& truth);
+
+  /// IMU i's gyro bias at time t (constant, or wandering with gyro_bias_drift_rad_s).
+  Eigen::Vector3d gyro_bias_at(int imu, double t_s) const;
 
   /// Earth magnetic field in ENU (without disturbance), uT.
   Eigen::Vector3d earth_field_enu() const;
@@ -136,6 +172,7 @@ class GloveModel {
 
   GloveConfig config_;
   std::vector<ParticipantPhase> participant_;  ///< motion=cube_task only
+  std::unique_ptr<StressScript> stress_;       ///< the stress motions only
   double participant_period_s_ = 0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

@@ -47,11 +47,14 @@ class SimDriver final : public Driver {
     const int64_t period_ns = seconds_to_ns(period_s);
     const int64_t start_ns = opt_.realtime ? monotonic_ns() : 1'000'000'000;  // sim time from 1 s
     const int64_t wall_start_ns = monotonic_ns();  // pacing of speed=K
+    SampleClock clock(opt_.timing);
+    const bool regular = opt_.timing.jitter == 0.0 && !opt_.timing.gaps;
     for (uint64_t k = 0;; ++k) {
       if (ctx.stop_requested()) return;
-      double t = static_cast<double>(k) * period_s;
+      double t = regular ? static_cast<double>(k) * period_s : clock.next();
       if (opt_.duration_s > 0 && t > opt_.duration_s) break;
-      int64_t stamp = start_ns + static_cast<int64_t>(k) * period_ns;
+      int64_t stamp = regular ? start_ns + static_cast<int64_t>(k) * period_ns
+                              : start_ns + seconds_to_ns(t);
       if (opt_.realtime) {
         int64_t wait = stamp - monotonic_ns();
         if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
@@ -71,7 +74,7 @@ class SimDriver final : public Driver {
         s.has_truth = true;
         s.truth = truth.sensor_to_enu[i].cast<float>();
         s.truth_segment = truth.segment_to_enu[i].cast<float>();
-        s.bias_truth_rad_s = opt_.glove.gyro_bias_rad_s[i].cast<float>();
+        s.bias_truth_rad_s = model_.gyro_bias_at(i, t).cast<float>();
         ctx.push_imu(imu_[i], s);
       }
       if (opt_.marker) {
@@ -108,9 +111,11 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.motion = static_cast<Motion>(o.get_choice(
       "motion", static_cast<int>(Motion::Demo),
       {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach", "demo",
-       "cube_task"}));
+       "cube_task", "shake", "impacts", "spin", "fast_translation"}));
   s.rate_hz = o.get_double("rate_hz", 100.0, 1.0, 2000.0);
   s.glove.seed = static_cast<uint64_t>(o.get_int("seed", 1, 0, INT64_MAX));
+  s.timing.rate_hz = s.rate_hz;
+  s.timing.seed = s.glove.seed;
   s.realtime = o.get_bool("realtime", true);
   s.duration_s = o.get_double("duration_s", 0.0, 0.0, 7 * 24 * 3600.0);
   s.marker = o.get_bool("marker", true);
@@ -131,6 +136,16 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.disturbance_t0_s = o.get_double("disturbance_t0_s", s.glove.disturbance_t0_s, 0.0, 1e6);
   s.glove.disturbance_uT = o.get_double("disturbance_uT", s.glove.disturbance_uT, 0.0, 1000.0);
   s.glove.index_flexes = o.get_bool("flex", true);
+  s.glove.gyro_bias_drift_rad_s = o.get_double("bias_drift_dps", 0.0, 0.0, 100.0) * kDegToRad;
+  s.glove.gyro_scale_error = o.get_double("gyro_scale_error", 0.0, -0.5, 0.5);
+  s.glove.accel_clip_m_s2 = o.get_double("accel_clip_g", 0.0, 0.0, 1000.0) * 9.81;
+  s.glove.magnet_distance_m = o.get_double("magnet_cm", 0.0, 0.0, 100.0) / 100.0;
+  if (o.has("desk_uT")) {
+    std::vector<double> d = o.get_doubles("desk_uT", {}, 3);
+    s.glove.desk_offset_uT = Eigen::Vector3d(d[0], d[1], d[2]);
+  }
+  s.timing.jitter = o.get_double("jitter", 0.0, 0.0, 0.9);
+  s.timing.gaps = o.get_bool("gaps", false);
   bool has_speed = o.has("speed");
   s.speed = o.get_double("speed", 0.0, 0.0, 1e6);
   o.finish();

@@ -6,6 +6,7 @@
 
 #include "core/driver.hpp"
 #include "drivers/sim/glove_model.hpp"
+#include "drivers/sim/sample_clock.hpp"
 
 namespace steadyhand::sim {
 
@@ -17,6 +18,8 @@ struct SimOptions {
   bool marker = true;
   /// realtime=0 only: simulated seconds per host second (0 = as fast as possible).
   double speed = 0.0;
+  /// Jitter and gaps (rate_hz and seed are copied here by the parser).
+  SampleTiming timing;
 };
 
 /// Parses and validates the URI's options (throws Error(SH_ERROR_URI) naming the key).
