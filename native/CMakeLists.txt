@@ -15,10 +15,13 @@ add_library(steadyhand_core STATIC
   src/core/log.cpp
   src/core/calibration_file.cpp
   src/filter/orientation_filter.cpp
+  src/filter/paper_equations.cpp
+  src/filter/bias_estimator.cpp
   src/filter/conventions.cpp
   src/skeleton/hand_model.cpp
   src/skeleton/flexion.cpp
   src/drivers/sim/glove_model.cpp
+  src/drivers/sim/stress_motions.cpp
   src/drivers/sim/sim_driver.cpp
 )
 target_include_directories(steadyhand_core PUBLIC
@@ -80,3 +83,10 @@ install(FILES include/steadyhand/steadyhand.h
 if(STEADYHAND_BUILD_TOOLS)
   add_subdirectory(tools)
 endif()
+
+# The simulator and the filter are optimised in every build: the filter stress suite and the
+# scenario tests spend their time there (a debug build is ~30x slower; CI's budget).
+set_source_files_properties(src/drivers/sim/glove_model.cpp src/drivers/sim/stress_motions.cpp
+                            src/filter/orientation_filter.cpp src/filter/bias_estimator.cpp
+                            src/filter/paper_equations.cpp
+                            PROPERTIES COMPILE_OPTIONS "-O2")

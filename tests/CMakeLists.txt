@@ -34,9 +34,17 @@ if(STEADYHAND_FUZZ)
   return()
 endif()
 
+# The filter with fault injection (the broken variants): a test-only build of its sources.
+add_library(steadyhand_test_faulty_filter STATIC common/faulty_filter.cpp)
+target_link_libraries(steadyhand_test_faulty_filter PUBLIC steadyhand_core)
+target_include_directories(steadyhand_test_faulty_filter PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+steadyhand_warnings(steadyhand_test_faulty_filter)
+set_source_files_properties(common/faulty_filter.cpp PROPERTIES COMPILE_OPTIONS "-O2")
+
 add_subdirectory(unit)
 add_subdirectory(api)
 add_subdirectory(integration)
+add_subdirectory(filter)
 foreach(part drivers/yost drivers/natnet record bindings fuzz accuracy demo experiments stress robustness)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -3,7 +3,7 @@
 include(${PROJECT_SOURCE_DIR}/bench/accuracy/broad_lib.cmake)
 steadyhand_gtest(test_accuracy_regression
   SOURCES test_accuracy_regression.cpp
-  LIBS steadyhand_broad
+  LIBS steadyhand_broad steadyhand_test_faulty_filter
   LABELS accuracy
   TIMEOUT 120)
 target_compile_definitions(test_accuracy_regression PRIVATE

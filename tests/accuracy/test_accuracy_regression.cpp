@@ -15,6 +15,7 @@
 
 #include "accuracy_eval.hpp"
 #include "broad_trial.hpp"
+#include "common/faulty_filter.hpp"
 #include "common/sim_harness.hpp"
 
 using namespace steadyhand;
@@ -36,7 +37,7 @@ bool in_ci() {
 
 /// The trial through the internal filter with a fault injected (the C API has no faults).
 Rmse run_with_fault(const BroadTrial& t, sh_filter_mode mode, FilterFault fault) {
-  OrientationFilter f(bench_params(mode));
+  FaultyOrientationFilter f(bench_params(mode));
   f.set_fault(fault);
   std::vector<std::array<double, 4>> q(t.size());
   for (size_t k = 0; k < t.size(); ++k) {
@@ -105,8 +106,9 @@ TEST(AccuracyRegression, SimulatorBothModes) {
       auto r = steadyhand::testing::run_scenario(g, bench_params(mode), 60.0, 100.0, 3.0);
       // In the simulator the still start gives an exact bias, so gyro integration alone stays
       // good for a minute: the fault that must be caught here is a correction of wrong sign.
-      auto broken = steadyhand::testing::run_scenario(g, bench_params(mode), 60.0, 100.0, 3.0,
-                                                      FilterFault::InvertedCorrection);
+      auto broken = steadyhand::testing::run_scenario<FaultyOrientationFilter>(
+          g, bench_params(mode), 60.0, 100.0, 3.0,
+          [](FaultyOrientationFilter& f) { f.set_fault(FilterFault::InvertedCorrection); });
       const char* mn = mode == SH_FILTER_MODE_PAPER ? "PAPER" : "IMPROVED";
       std::printf("sim %s %s: worst segment %.2f deg (bound %.1f), correction inverted %.2f deg\n",
                   c.name, mn, worst(r), bound, worst(broken));

@@ -18,14 +18,17 @@ struct ScenarioResult {
   double init_time_s = -1;
 };
 
-/// Simulates `duration_s` at `rate_hz`; errors are collected from `warmup_s` on.
-inline ScenarioResult run_scenario(const sim::GloveConfig& glove, const sh_filter_params& params,
-                                   double duration_s, double rate_hz, double warmup_s,
-                                   FilterFault fault = FilterFault::None) {
+/// Simulates `duration_s` at `rate_hz`; errors are collected from `warmup_s` on. `setup` may
+/// prepare each filter (the fault-injection build sets its fault there).
+template <typename Filter = OrientationFilter>
+ScenarioResult run_scenario(const sim::GloveConfig& glove, const sh_filter_params& params,
+                            double duration_s, double rate_hz, double warmup_s,
+                            const std::function<void(Filter&)>& setup = {}) {
   sim::GloveModel model(glove);
-  std::array<OrientationFilter, sim::kImuCount> filters = {
-      OrientationFilter(params), OrientationFilter(params), OrientationFilter(params)};
-  for (auto& f : filters) f.set_fault(fault);
+  std::array<Filter, sim::kImuCount> filters = {Filter(params), Filter(params), Filter(params)};
+  if (setup) {
+    for (auto& f : filters) setup(f);
+  }
   ScenarioResult r;
   std::array<Eigen::Quaterniond, sim::kImuCount> last_err;
   std::array<bool, sim::kImuCount> have_last{};

@@ -5,7 +5,7 @@ steadyhand_gtest(integration_tests
     test_static_paper.cpp
     test_moving_scenarios.cpp
     test_tracker_sim.cpp
-  LIBS steadyhand_static
+  LIBS steadyhand_static steadyhand_test_faulty_filter
   TIMEOUT 600)
 add_test(NAME cli_stream_sim
   COMMAND $<TARGET_FILE:steadyhand_cli> stream --duration 1.5 --rate 5 sim:?motion=flex)

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/faulty_filter.hpp"
 #include "common/sim_harness.hpp"
 
 using namespace steadyhand;
@@ -42,7 +43,9 @@ ScenarioResult run(const Scenario& s, sh_filter_mode mode, FilterFault fault) {
   g.motion = s.motion;
   g.seed = 11;
   g.mag_disturbance = s.disturbance;
-  return run_scenario(g, params_for(mode), s.duration_s, kRate_hz, kWarmup_s, fault);
+  return run_scenario<FaultyOrientationFilter>(
+      g, params_for(mode), s.duration_s, kRate_hz, kWarmup_s,
+      [fault](FaultyOrientationFilter& f) { f.set_fault(fault); });
 }
 
 double worst_rms(const ScenarioResult& r) {

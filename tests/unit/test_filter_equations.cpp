@@ -205,3 +205,31 @@ TEST(Params, InvalidParameterIsNamed) {
     EXPECT_NE(std::string(e.what()).find("alpha_still"), std::string::npos);
   }
 }
+
+// The window is a running estimate, not a fixed sample buffer: 10 s at 500 Hz (5000 samples,
+// more than the 4096 the old buffer held) is averaged over the last 10 s.
+TEST(Eq2Bias, WindowOfTenSecondsAt500HzAveragesTheWholeWindow) {
+  BiasEstimatorParams p;
+  p.window_average = true;
+  p.window_s = 10.0;
+  BiasEstimator b(p);
+  const double dt = 1.0 / 500.0;
+  // 30 s still, the bias ramping: the last 10 s average is the ramp's value at t = 25 s.
+  auto bias_at = [](double t) { return Vector3d(0.001 * t, -0.0005 * t, 0.0002 * t); };
+  Vector3d g(0, 0, 9.81);
+  for (int k = 1; k <= 15000; ++k) b.update(bias_at(k * dt), g, nullptr, dt, true);
+  ASSERT_TRUE(b.valid());
+  Vector3d expected = bias_at(25.0);
+  // Within one block (10 s / 32) of the window's length: 0.16 s of the ramp.
+  EXPECT_LT((b.bias() - expected).norm(), 0.16 * Vector3d(0.001, -0.0005, 0.0002).norm() + 1e-9)
+      << b.bias().transpose() << " vs " << expected.transpose();
+  // The run mean would be the value at 15 s: clearly different.
+  EXPECT_GT((b.bias() - bias_at(15.0)).norm(), 0.005);
+}
+
+TEST(Params, TenSecondWindowIsAccepted) {
+  sh_filter_params p = OrientationFilter::default_params();
+  p.bias_window_s = 10.0f;
+  p.bias_average = SH_BIAS_AVERAGE_WINDOW;
+  EXPECT_NO_THROW(OrientationFilter::validate(p));
+}

@@ -373,8 +373,6 @@ void Tracker::publish_imu(int slot, const ImuSample& x, SourceCounters& counters
     counters.errors.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  FilterFault fault = static_cast<FilterFault>(fault_.load(std::memory_order_relaxed));
-  s.filter->set_fault(fault);
   ChannelSnapshot& snap = s.snap;
   if (s.has_last) {
     double dt = ns_to_seconds(x.time_ns - s.last_time_ns);

@@ -122,8 +122,6 @@ class Tracker {
   void emit(sh_event event) { events_.push(event); }
   int64_t source_now_ns(int source_index) const;
 
-  /// Test hook: make every IMU filter of this tracker one of the broken variants.
-  void set_filter_fault(FilterFault fault) { fault_.store(static_cast<int>(fault)); }
   /// Test hook: called on the driver thread after every published IMU or position sample,
   /// with the channel id and the snapshot just published. Set it while stopped.
   using SampleObserver = std::function<void(sh_channel_id, const ChannelSnapshot&)>;
@@ -181,7 +179,6 @@ class Tracker {
   Logger logger_;
   EventQueue events_;
   std::atomic<bool> running_{false};
-  std::atomic<int> fault_{0};
 
   mutable std::mutex registry_mu_;  // sources_, slot registry data, bindings writes
   std::vector<std::unique_ptr<SourceHost>> sources_;

@@ -1,13 +1,20 @@
 // The seed paper's orientation-correction filter (DESIGN.md §1, paper Eqs. 2-16), plus mode
-// OFF (integration only) and IMPROVED. One instance per IMU; not thread safe.
+// OFF (integration only) and IMPROVED (docs/filter.md). One instance per IMU; not thread safe.
 // Internally in double precision, ENU earth frame; conversions at the edges.
+//
+// Pieces: the paper's equations are pure functions (paper_equations.hpp), the bias estimator
+// its own unit (bias_estimator.hpp). Fault injection for the deliberately broken variants
+// exists only in BasicOrientationFilter<true>, which only a test library instantiates; the
+// production filter (OrientationFilter) compiles every fault check out.
 #pragma once
 
-#include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include <Eigen/Geometry>
 
+#include "filter/bias_estimator.hpp"
+#include "filter/paper_equations.hpp"
 #include "steadyhand/steadyhand.h"
 
 namespace steadyhand {
@@ -17,23 +24,28 @@ enum class FilterFault {
   None,
   NoCorrections,       ///< dq_A = dq_M = identity (bias estimation still on)
   InvertedCorrection,  ///< dq_A and dq_M conjugated
-  AlphaZero,           ///< alpha stuck at 0
-  AlphaOne,            ///< alpha stuck at 1
+  AlphaZero,           ///< alpha stuck at 0 (IMPROVED: correction gains 0)
+  AlphaOne,            ///< alpha stuck at 1 (IMPROVED: snapped to the raw accelerometer)
 };
 
-class OrientationFilter {
+template <bool kFaultInjection>
+class BasicOrientationFilter {
  public:
   /// Defaults (docs/filter.md).
   static sh_filter_params default_params();
   /// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming the first bad parameter.
   static void validate(const sh_filter_params& params);
 
-  explicit OrientationFilter(const sh_filter_params& params = default_params());
+  explicit BasicOrientationFilter(const sh_filter_params& params = default_params());
 
   const sh_filter_params& params() const { return params_; }
   /// Replaces the parameters, keeping the state (a mode switch mid-stream is allowed).
   void set_params(const sh_filter_params& params);
-  void set_fault(FilterFault fault) { fault_ = fault; }
+  /// The test build only (it does not exist in OrientationFilter).
+  template <bool kEnabled = kFaultInjection, typename = std::enable_if_t<kEnabled>>
+  void set_fault(FilterFault fault) {
+    fault_ = fault;
+  }
   void reset();
 
   /// One sample: gyro rad/s, accel m/s^2 (specific force), mag uT or nullptr, dt in s.
@@ -47,9 +59,9 @@ class OrientationFilter {
   /// Sensor -> params().earth_frame.
   Eigen::Quaterniond orientation() const;
 
-  const Eigen::Vector3d& bias() const { return bias_; }
-  bool bias_valid() const { return bias_valid_; }
-  bool still() const { return still_run_s_ >= params_.bias_window_s; }
+  const Eigen::Vector3d& bias() const { return bias_.bias(); }
+  bool bias_valid() const { return bias_.valid(); }
+  bool still() const { return bias_.still(); }
   double alpha() const { return alpha_; }
   const Eigen::Quaterniond& gyro_orientation_enu() const { return q_gyro_; }
   const Eigen::Quaterniond& correction_gravity() const { return dq_a_; }
@@ -63,36 +75,43 @@ class OrientationFilter {
   /// Fills the C read-out struct (orientations in params().earth_frame).
   void get_state(sh_filter_state* out) const;
 
-  // Building blocks, public for the per-equation unit tests.
-  /// Eq. 3-4: q_G = exp(dt * q_dot (x) q0*) (x) q0 with q_dot = 1/2 q0 (x) w.
-  static Eigen::Quaterniond integrate(const Eigen::Quaterniond& q0, const Eigen::Vector3d& w_body,
-                                      double dt_s);
-  /// Eq. 5 / 10: the earth-frame reference seen in the sensor frame, q* (x) ref (x) q.
-  static Eigen::Vector3d predict(const Eigen::Quaterniond& q, const Eigen::Vector3d& ref_earth);
-  /// Eq. 6-8 / 11-13: normalize([measured x predicted, |m||p| + m.p]); identity when degenerate.
-  static Eigen::Quaterniond correction(const Eigen::Vector3d& measured,
-                                       const Eigen::Vector3d& predicted);
-  /// Eq. 15-16 SLERP(q_GM, q_GA; alpha) (alpha = 1 gives q_GA), along the shorter arc.
-  static Eigen::Quaterniond slerp(const Eigen::Quaterniond& q_gm, const Eigen::Quaterniond& q_ga,
-                                  double alpha);
-  /// Sensor -> ENU from one accelerometer and magnetometer reading (TRIAD; heading from
-  /// magnetic north). Without mag (nullptr) the sensor's x axis is taken as east.
+  // The paper's equations (paper_equations.hpp), here for the per-equation unit tests.
+  static Eigen::Quaterniond integrate(const Eigen::Quaterniond& q0, const Eigen::Vector3d& w,
+                                      double dt_s) {
+    return paper::integrate(q0, w, dt_s);
+  }
+  static Eigen::Vector3d predict(const Eigen::Quaterniond& q, const Eigen::Vector3d& ref) {
+    return paper::predict(q, ref);
+  }
+  static Eigen::Quaterniond correction(const Eigen::Vector3d& m, const Eigen::Vector3d& p) {
+    return paper::correction(m, p);
+  }
+  static Eigen::Quaterniond slerp(const Eigen::Quaterniond& gm, const Eigen::Quaterniond& ga,
+                                  double alpha) {
+    return paper::slerp(gm, ga, alpha);
+  }
   static Eigen::Quaterniond orientation_from_vectors(const Eigen::Vector3d& accel,
-                                                     const Eigen::Vector3d* mag);
+                                                     const Eigen::Vector3d* mag) {
+    return paper::orientation_from_vectors(accel, mag);
+  }
 
  private:
+  bool fault(FilterFault f) const {
+    if constexpr (kFaultInjection) return fault_ == f;
+    return false;
+  }
+  BiasEstimatorParams bias_params() const;
   void initialise(const Eigen::Vector3d& accel, const Eigen::Vector3d* mag);
-  void update_bias(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
-                   const Eigen::Vector3d* mag, double dt_s);
-  double stillness(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel) const;
   void step_paper(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                   const Eigen::Vector3d* mag, double dt_s);
   void step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                      const Eigen::Vector3d* mag, double dt_s);
   void improved_start(const Eigen::Vector3d& accel);
+  void improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness);
+  void improved_heading(const Eigen::Vector3d* mag, double dt_s, double heading_tau_s);
 
   sh_filter_params params_;
-  FilterFault fault_ = FilterFault::None;
+  FilterFault fault_ = FilterFault::None;  ///< read only when kFaultInjection
 
   bool initialised_ = false;
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
@@ -105,33 +124,28 @@ class OrientationFilter {
   double alpha_ = 0;
   uint64_t samples_ = 0;
   double elapsed_s_ = 0;
+  BiasEstimator bias_;
 
-  // IMPROVED: the accelerometer low-passed in the earth frame, disturbance timers, and the
-  // magnetic reference's norm and dip (re-learnt after a long steady disturbance).
+  // IMPROVED (docs/filter.md "IMPROVED"). The orientation is q = q_corr (x) q_ins: q_ins
+  // integrates the gyro only (sensor -> an almost inertial frame I), q_corr takes I to ENU
+  // and holds every correction. The accelerometer is low-passed in I, where the corrections
+  // never reach it, so the low-pass and the orientation cannot disagree about a correction.
   bool improved_ready_ = false;
-  Eigen::Vector3d acc_lp_ = Eigen::Vector3d(0, 0, 9.81);
+  Eigen::Quaterniond q_ins_ = Eigen::Quaterniond::Identity();
+  Eigen::Quaterniond q_corr_ = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d acc_lp1_ = Eigen::Vector3d(0, 0, 9.81), acc_lp2_ = Eigen::Vector3d(0, 0, 9.81);
+  Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();  ///< the last unbiased rate, rad/s
+  double dt_usual_s_ = 0;  ///< the usual time step (slow low-pass; gaps are found against it)
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
-  double acc_rejected_s_ = 0;
+  double shock_s_ = 0;          ///< time the tilt correction has been held for shocks
   double mag_rejected_s_ = 0;
-  double mag_ref_norm_ = 0, mag_ref_sin_dip_ = 0;
-  double mag_cand_norm_ = 0, mag_cand_sin_dip_ = 0;
+  double mag_home_norm_ = 0, mag_home_sin_dip_ = 0;  ///< the field at initialisation
+  double mag_ref_norm_ = 0, mag_ref_sin_dip_ = 0;    ///< the field trusted now
+  double mag_cand_norm_ = 0, mag_cand_sin_dip_ = 0;  ///< ~1 s low-pass of the field seen
   bool mag_trusted_ = true;
-
-  // Bias estimation: the current still run.
-  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
-  bool bias_valid_ = false;
-  double still_run_s_ = 0;
-  Eigen::Vector3d run_gyro_sum_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d run_accel_sum_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d run_mag_sum_ = Eigen::Vector3d::Zero();
-  uint64_t run_count_ = 0;
-  uint64_t run_mag_count_ = 0;
-  // The last bias_window_s of still samples (for SH_BIAS_AVERAGE_WINDOW).
-  static constexpr size_t kWindowCapacity = 4096;
-  std::array<Eigen::Vector3d, kWindowCapacity> window_gyro_{};
-  std::array<double, kWindowCapacity> window_dt_{};
-  size_t window_head_ = 0, window_size_ = 0;
-  double window_time_s_ = 0;
 };
+
+using OrientationFilter = BasicOrientationFilter<false>;
+extern template class BasicOrientationFilter<false>;
 
 }  // namespace steadyhand

@@ -1,0 +1,95 @@
+#include "filter/bias_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace steadyhand {
+
+void BiasEstimator::end_run() {
+  run_s_ = 0;
+  run_gyro_.setZero();
+  run_accel_.setZero();
+  run_mag_.setZero();
+  run_n_ = run_mag_n_ = 0;
+  have_run_start_ = false;
+  blocks_.fill(Block{});
+  head_ = filled_ = 0;
+}
+
+Eigen::Vector3d BiasEstimator::window_mean() const {
+  // The filling block plus the complete blocks before it, back to one window.
+  Eigen::Vector3d sum = blocks_[static_cast<size_t>(head_)].gyro;
+  uint64_t n = blocks_[static_cast<size_t>(head_)].n;
+  for (int i = 1; i <= filled_; ++i) {
+    const Block& b = blocks_[static_cast<size_t>((head_ - i + kBlocks + 1) % (kBlocks + 1))];
+    sum += b.gyro;
+    n += b.n;
+  }
+  return n ? Eigen::Vector3d(sum / static_cast<double>(n)) : Eigen::Vector3d::Zero();
+}
+
+void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                           const Eigen::Vector3d* mag, double dt_s, bool estimate) {
+  // Still: the raw rate below the threshold (above any bias expected, so the test never
+  // depends on the estimate it feeds) and the specific force near g. IMPROVED also asks the
+  // run to be steady: rate and accelerometer within a quarter of the thresholds of the run's
+  // first sample, so slow motion passing through a low rate is not taken for stillness.
+  bool still_sample = gyro.norm() < p_.still_gyro_rad_s &&
+                      std::abs(accel.norm() - p_.gravity_m_s2) < p_.still_accel_m_s2;
+  if (still_sample && p_.refine && run_n_ > 0) {
+    still_sample = (gyro - run_first_gyro_).norm() < 0.25 * p_.still_gyro_rad_s &&
+                   (accel - run_first_accel_).norm() < 0.25 * p_.still_accel_m_s2;
+  }
+  if (!still_sample) {
+    end_run();
+    return;
+  }
+  if (run_n_ == 0) {
+    run_first_gyro_ = gyro;
+    run_first_accel_ = accel;
+  }
+  run_s_ += dt_s;
+  run_gyro_ += gyro;
+  run_accel_ += accel;
+  ++run_n_;
+  if (mag) {
+    run_mag_ += *mag;
+    ++run_mag_n_;
+  }
+  // The window's blocks: each window_s / kBlocks long.
+  Block& b = blocks_[static_cast<size_t>(head_)];
+  b.gyro += gyro;
+  ++b.n;
+  b.s += dt_s;
+  if (b.s >= p_.window_s / kBlocks) {
+    head_ = (head_ + 1) % (kBlocks + 1);
+    blocks_[static_cast<size_t>(head_)] = Block{};
+    filled_ = std::min(filled_ + 1, kBlocks);
+  }
+
+  if (!still() || !estimate) return;
+  Eigen::Vector3d e = p_.window_average ? window_mean()
+                                        : Eigen::Vector3d(run_gyro_ / static_cast<double>(run_n_));
+  if (p_.refine && valid_) {
+    // A run of length T counts T / (T + tau) against the estimate it started from.
+    if (run_n_ == 1 || !have_run_start_) {
+      run_start_bias_ = bias_;
+      have_run_start_ = true;
+    }
+    double w = run_s_ / (run_s_ + p_.refine_tau_s);
+    bias_ = run_start_bias_ + w * (e - run_start_bias_);
+  } else {
+    bias_ = e;
+  }
+  valid_ = true;
+}
+
+bool BiasEstimator::run_means(Eigen::Vector3d* accel, Eigen::Vector3d* mag, bool* has_mag) const {
+  if (!still() || run_n_ == 0) return false;
+  *accel = run_accel_ / static_cast<double>(run_n_);
+  *has_mag = run_mag_n_ > 0;
+  if (*has_mag) *mag = run_mag_ / static_cast<double>(run_mag_n_);
+  return true;
+}
+
+}  // namespace steadyhand

@@ -1,0 +1,74 @@
+// Gyro bias estimation in still periods (paper Eq. 2 and IMPROVED's refinement,
+// docs/filter.md): finds runs of still samples, and once a run is bias_window_s long takes the
+// bias as the mean of the run (SH_BIAS_AVERAGE_RUN) or of its last bias_window_s
+// (SH_BIAS_AVERAGE_WINDOW). The window is a running estimate over kBlocks sub-blocks of
+// window/kBlocks each, so its memory does not depend on the sample rate (any window at any
+// rate; the mean covers the last window to within one block). Not thread safe.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace steadyhand {
+
+struct BiasEstimatorParams {
+  bool window_average = false;     ///< SH_BIAS_AVERAGE_WINDOW (else the whole run)
+  double window_s = 0.25;          ///< still time before an estimate, s
+  double still_gyro_rad_s = 0.1;   ///< rate threshold of a still sample, rad/s
+  double still_accel_m_s2 = 0.5;   ///< | |a| - g | threshold of a still sample, m/s^2
+  double gravity_m_s2 = 9.81;
+  /// IMPROVED: a still run must also be steady (rate and accelerometer within a quarter of
+  /// the thresholds of its first sample), and a run of length T moves the estimate the
+  /// fraction T / (T + refine_tau_s) of the way to its mean.
+  bool refine = false;
+  double refine_tau_s = 10.0;
+};
+
+class BiasEstimator {
+ public:
+  static constexpr int kBlocks = 32;
+
+  explicit BiasEstimator(const BiasEstimatorParams& p = {}) : p_(p) {}
+  void set_params(const BiasEstimatorParams& p) { p_ = p; }
+
+  /// One sample; `estimate` false (mode OFF) tracks stillness without estimating.
+  void update(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2,
+              const Eigen::Vector3d* mag_uT, double dt_s, bool estimate);
+
+  const Eigen::Vector3d& bias() const { return bias_; }
+  bool valid() const { return valid_; }
+  /// The current still run is at least window_s long.
+  bool still() const { return run_s_ + 1e-9 >= p_.window_s; }
+  /// Adds a correction to the estimate (bias estimation in motion).
+  void adjust(const Eigen::Vector3d& delta_rad_s) { bias_ += delta_rad_s; }
+
+  /// Means of the current still run (for initialisation); false when there is none.
+  bool run_means(Eigen::Vector3d* accel, Eigen::Vector3d* mag, bool* has_mag) const;
+
+ private:
+  void end_run();
+  Eigen::Vector3d window_mean() const;
+
+  BiasEstimatorParams p_;
+  Eigen::Vector3d bias_ = Eigen::Vector3d::Zero();
+  bool valid_ = false;
+  double run_s_ = 0;
+  Eigen::Vector3d run_gyro_ = Eigen::Vector3d::Zero(), run_accel_ = Eigen::Vector3d::Zero(),
+                  run_mag_ = Eigen::Vector3d::Zero();
+  uint64_t run_n_ = 0, run_mag_n_ = 0;
+  Eigen::Vector3d run_first_gyro_ = Eigen::Vector3d::Zero(), run_first_accel_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d run_start_bias_ = Eigen::Vector3d::Zero();
+  bool have_run_start_ = false;
+  // The window: a ring of block sums; block `head_` is filling.
+  struct Block {
+    Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+    uint64_t n = 0;
+    double s = 0;
+  };
+  std::array<Block, kBlocks + 1> blocks_{};
+  int head_ = 0, filled_ = 0;  ///< filled_: complete blocks behind head_ (at most kBlocks)
+};
+
+}  // namespace steadyhand

@@ -1,0 +1,435 @@
+// Definitions of BasicOrientationFilter (orientation_filter.hpp). Included by
+// orientation_filter.cpp (the production filter) and by the tests' fault-injection build only.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/raw_enum.hpp"
+#include "filter/conventions.hpp"
+#include "filter/orientation_filter.hpp"
+
+namespace steadyhand {
+namespace filter_detail {
+
+constexpr double kTiny = 1e-12;
+
+inline double clamp01(double v) { return std::min(1.0, std::max(0.0, v)); }
+
+/// The gain of a first-order low-pass with time constant tau over dt: exact for any rate.
+inline double lowpass_gain(double dt_s, double tau_s) { return -std::expm1(-dt_s / tau_s); }
+
+/// q0 (x) exp(w dt / 2), the body-frame form of Eqs. 3-4 (the same rotation), with sin/cos by
+/// their series for the small angle of one sample (error < 1e-12 below 0.05 rad).
+inline Eigen::Quaterniond integrate_body(const Eigen::Quaterniond& q0, const Eigen::Vector3d& w,
+                                         double dt_s) {
+  Eigen::Vector3d h = (0.5 * dt_s) * w;
+  double t2 = h.squaredNorm();
+  Eigen::Quaterniond e;
+  if (t2 < 0.0025) {
+    double c = 1.0 - t2 * (0.5 - t2 * (1.0 / 24.0 - t2 / 720.0));
+    double sc = 1.0 - t2 * (1.0 / 6.0 - t2 * (1.0 / 120.0 - t2 / 5040.0));
+    e = Eigen::Quaterniond(c, sc * h.x(), sc * h.y(), sc * h.z());
+  } else {
+    e = paper::exp_pure(h);
+  }
+  return (q0 * e).normalized();
+}
+
+/// A rotation about the horizontal axis (x, y, 0) by `angle` (rad).
+inline Eigen::Quaterniond rotation_about(const Eigen::Vector3d& unit_axis, double angle) {
+  double s = std::sin(0.5 * angle);
+  return Eigen::Quaterniond(std::cos(0.5 * angle), s * unit_axis.x(), s * unit_axis.y(),
+                            s * unit_axis.z());
+}
+
+inline void check(bool ok, const char* name, const std::string& rule) {
+  if (!ok) {
+    throw Error(SH_ERROR_INVALID_ARGUMENT,
+                std::string("filter parameter '") + name + "' must be " + rule);
+  }
+}
+
+inline bool finite_pos(float v) { return std::isfinite(v) && v > 0.0f; }
+
+}  // namespace filter_detail
+
+template <bool F>
+sh_filter_params BasicOrientationFilter<F>::default_params() {
+  sh_filter_params p{};
+  p.struct_size = sizeof(sh_filter_params);
+  p.mode = SH_FILTER_MODE_IMPROVED;
+  p.earth_frame = SH_CONVENTION_ENU;
+  p.bias_average = SH_BIAS_AVERAGE_RUN;
+  p.bias_window_s = 0.25f;
+  p.still_gyro_threshold_rad_s = 0.1f;
+  p.still_accel_threshold_m_s2 = 0.5f;
+  p.alpha_still = 0.98f;
+  p.alpha_moving = 0.0f;
+  p.alpha_gyro_scale_rad_s = 1.0f;
+  p.alpha_accel_scale_m_s2 = 2.0f;
+  p.gravity_m_s2 = 9.81f;
+  p.init_timeout_s = 1.0f;
+  p.improved_tilt_tau_s = 1.5f;
+  p.improved_heading_tau_s = 10.0f;
+  p.improved_bias_tau_s = 10.0f;
+  p.improved_acc_lowpass_tau_s = 1.5f;
+  p.improved_motion_bias_tau_s = 600.0f;
+  p.improved_acc_reject_m_s2 = 50.0f;
+  p.improved_acc_reject_max_s = 1.0f;
+  p.improved_mag_norm_tolerance = 0.1f;
+  p.improved_mag_dip_tolerance_rad = 0.1f;
+  p.improved_mag_reject_max_s = 20.0f;
+  p.improved_still_gain_boost = 1.0f;
+  return p;
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::validate(const sh_filter_params& p) {
+  // The enums may hold any 32-bit value a caller put there: compared as integers.
+  const int32_t mode = raw_enum(p.mode), bias_average = raw_enum(p.bias_average);
+  filter_detail::check(mode == SH_FILTER_MODE_OFF || mode == SH_FILTER_MODE_PAPER ||
+            mode == SH_FILTER_MODE_IMPROVED,
+        "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
+  filter_detail::check(convention_is_valid(raw_enum(p.earth_frame)), "earth_frame", "a valid sh_convention");
+  filter_detail::check(bias_average == SH_BIAS_AVERAGE_RUN || bias_average == SH_BIAS_AVERAGE_WINDOW,
+        "bias_average", "SH_BIAS_AVERAGE_RUN or _WINDOW");
+  filter_detail::check(filter_detail::finite_pos(p.bias_window_s) && p.bias_window_s <= 10.0f, "bias_window_s", "in (0, 10] s");
+  filter_detail::check(filter_detail::finite_pos(p.still_gyro_threshold_rad_s), "still_gyro_threshold_rad_s", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.still_accel_threshold_m_s2), "still_accel_threshold_m_s2", "> 0");
+  filter_detail::check(std::isfinite(p.alpha_still) && p.alpha_still >= 0.0f && p.alpha_still <= 1.0f,
+        "alpha_still", "in [0, 1]");
+  filter_detail::check(std::isfinite(p.alpha_moving) && p.alpha_moving >= 0.0f && p.alpha_moving <= 1.0f,
+        "alpha_moving", "in [0, 1]");
+  filter_detail::check(filter_detail::finite_pos(p.alpha_gyro_scale_rad_s), "alpha_gyro_scale_rad_s", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.alpha_accel_scale_m_s2), "alpha_accel_scale_m_s2", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.gravity_m_s2), "gravity_m_s2", "> 0");
+  filter_detail::check(std::isfinite(p.init_timeout_s) && p.init_timeout_s >= 0.0f, "init_timeout_s", ">= 0");
+  filter_detail::check(filter_detail::finite_pos(p.improved_tilt_tau_s), "improved_tilt_tau_s", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.improved_heading_tau_s), "improved_heading_tau_s", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.improved_bias_tau_s), "improved_bias_tau_s", "> 0");
+  filter_detail::check(filter_detail::finite_pos(p.improved_acc_lowpass_tau_s), "improved_acc_lowpass_tau_s", "> 0");
+  filter_detail::check(std::isfinite(p.improved_motion_bias_tau_s) && p.improved_motion_bias_tau_s >= 0.0f,
+        "improved_motion_bias_tau_s", ">= 0 (0 = off)");
+  filter_detail::check(filter_detail::finite_pos(p.improved_acc_reject_m_s2), "improved_acc_reject_m_s2", "> 0");
+  filter_detail::check(std::isfinite(p.improved_acc_reject_max_s) && p.improved_acc_reject_max_s >= 0.0f,
+        "improved_acc_reject_max_s", ">= 0");
+  filter_detail::check(filter_detail::finite_pos(p.improved_mag_norm_tolerance) && p.improved_mag_norm_tolerance < 1.0f,
+        "improved_mag_norm_tolerance", "in (0, 1)");
+  filter_detail::check(filter_detail::finite_pos(p.improved_mag_dip_tolerance_rad) && p.improved_mag_dip_tolerance_rad <= 3.2f,
+        "improved_mag_dip_tolerance_rad", "in (0, pi]");
+  filter_detail::check(std::isfinite(p.improved_mag_reject_max_s) && p.improved_mag_reject_max_s >= 0.0f,
+        "improved_mag_reject_max_s", ">= 0");
+  filter_detail::check(std::isfinite(p.improved_still_gain_boost) && p.improved_still_gain_boost >= 0.0f &&
+            p.improved_still_gain_boost <= 100.0f,
+        "improved_still_gain_boost", "in [0, 100]");
+}
+
+template <bool F>
+BasicOrientationFilter<F>::BasicOrientationFilter(const sh_filter_params& params) {
+  validate(params);
+  params_ = params;
+  params_.struct_size = sizeof(sh_filter_params);
+  bias_.set_params(bias_params());
+}
+
+template <bool F>
+BiasEstimatorParams BasicOrientationFilter<F>::bias_params() const {
+  BiasEstimatorParams b;
+  b.window_average = params_.bias_average == SH_BIAS_AVERAGE_WINDOW;
+  b.window_s = params_.bias_window_s;
+  b.still_gyro_rad_s = params_.still_gyro_threshold_rad_s;
+  b.still_accel_m_s2 = params_.still_accel_threshold_m_s2;
+  b.gravity_m_s2 = params_.gravity_m_s2;
+  b.refine = params_.mode == SH_FILTER_MODE_IMPROVED;
+  b.refine_tau_s = params_.improved_bias_tau_s;
+  return b;
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::set_params(const sh_filter_params& params) {
+  validate(params);
+  if (params.mode != params_.mode) improved_ready_ = false;  // IMPROVED restarts its low-pass
+  params_ = params;
+  params_.struct_size = sizeof(sh_filter_params);
+  bias_.set_params(bias_params());
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::reset() {
+  sh_filter_params p = params_;
+  FilterFault f = fault_;
+  *this = BasicOrientationFilter(p);
+  fault_ = f;
+}
+
+template <bool F>
+Eigen::Quaterniond BasicOrientationFilter<F>::orientation() const {
+  return orientation_from_enu(q_, params_.earth_frame);
+}
+
+// --- The per-sample pipeline ---------------------------------------------------------------
+
+template <bool F>
+void BasicOrientationFilter<F>::initialise(const Eigen::Vector3d& accel,
+                                           const Eigen::Vector3d* mag) {
+  q_ = paper::orientation_from_vectors(accel, mag);
+  q_gyro_ = q_;
+  a_int_ = Eigen::Vector3d(0, 0, accel.norm());  // A_int: gravity's specific force, ENU
+  has_mag_ref_ = mag != nullptr && mag->norm() > 0;
+  m_int_ = has_mag_ref_ ? Eigen::Vector3d(q_ * *mag) : Eigen::Vector3d::Zero();  // M_int
+  initialised_ = true;
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                                       const Eigen::Vector3d* mag, double dt_s) {
+  ++samples_;
+  elapsed_s_ += dt_s;
+  bias_.update(gyro, accel, mag, dt_s, params_.mode != SH_FILTER_MODE_OFF);
+  if (!initialised_) {
+    // Initialise from the mean accelerometer and magnetometer of the first still period, or
+    // from the current sample once init_timeout_s has passed without one.
+    Eigen::Vector3d a, m;
+    bool has_m = false;
+    if (bias_.run_means(&a, &m, &has_m)) {
+      initialise(a, has_m ? &m : nullptr);
+    } else if (elapsed_s_ >= params_.init_timeout_s) {
+      initialise(accel, mag);
+    }
+    return;
+  }
+  Eigen::Vector3d w_b = gyro;
+  if (params_.mode != SH_FILTER_MODE_OFF) w_b -= bias_.bias();  // Eq. 2
+  if (params_.mode == SH_FILTER_MODE_OFF) {
+    q_gyro_ = paper::integrate(q_, w_b, dt_s);
+    q_ = q_gyro_;
+    dq_a_ = dq_m_ = Eigen::Quaterniond::Identity();
+    alpha_ = 0;
+  } else if (params_.mode == SH_FILTER_MODE_PAPER) {
+    step_paper(w_b, accel, mag, dt_s);
+  } else {
+    step_improved(w_b, accel, mag, dt_s);
+  }
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::step_paper(const Eigen::Vector3d& w_b,
+                                           const Eigen::Vector3d& accel,
+                                           const Eigen::Vector3d* mag, double dt_s) {
+  using namespace paper;
+  q_gyro_ = integrate(q_, w_b, dt_s);                              // Eqs. 3-4
+  dq_a_ = correction(accel, predict(q_gyro_, a_int_));             // Eqs. 5-8
+  dq_m_ = (mag && has_mag_ref_) ? correction(*mag, predict(q_gyro_, m_int_))  // Eqs. 10-13
+                                : Eigen::Quaterniond::Identity();
+  if (fault(FilterFault::NoCorrections)) {
+    dq_a_ = dq_m_ = Eigen::Quaterniond::Identity();
+  } else if (fault(FilterFault::InvertedCorrection)) {
+    dq_a_ = dq_a_.conjugate();
+    dq_m_ = dq_m_.conjugate();
+  }
+  Eigen::Quaterniond q_ga = q_gyro_ * dq_a_;  // Eq. 9
+  Eigen::Quaterniond q_gm = q_gyro_ * dq_m_;  // Eq. 14
+  double sg = filter_detail::clamp01(1.0 - w_b.norm() / params_.alpha_gyro_scale_rad_s);
+  double sa = filter_detail::clamp01(1.0 - std::abs(accel.norm() - params_.gravity_m_s2) /
+                                               params_.alpha_accel_scale_m_s2);
+  alpha_ = params_.alpha_moving + (params_.alpha_still - params_.alpha_moving) * sg * sa;
+  if (fault(FilterFault::AlphaZero)) alpha_ = 0;
+  if (fault(FilterFault::AlphaOne)) alpha_ = 1;
+  q_ = slerp(q_gm, q_ga, alpha_);  // Eqs. 15-16; q_OUT is q0 of the next sample
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
+  // Entering IMPROVED (at initialisation or by a mode switch): I is ENU at this instant, so
+  // q_ins starts at the estimate and q_corr at identity; the low-pass at the current specific
+  // force; the magnetic references at M_int.
+  q_ins_ = q_;
+  q_corr_ = Eigen::Quaterniond::Identity();
+  acc_lp1_ = acc_lp2_ = q_ins_ * accel;
+  w_prev_ = Eigen::Vector3d::Zero();
+  dt_usual_s_ = 0;
+  shock_s_ = mag_rejected_s_ = 0;
+  double n = m_int_.norm();
+  mag_home_norm_ = mag_ref_norm_ = mag_cand_norm_ = n;
+  mag_home_sin_dip_ = mag_ref_sin_dip_ = mag_cand_sin_dip_ = n > 0 ? -m_int_.z() / n : 0.0;
+  mag_trusted_ = true;
+  improved_time_s_ = 0;
+  improved_ready_ = true;
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
+                                              const Eigen::Vector3d& accel,
+                                              const Eigen::Vector3d* mag, double dt_s) {
+  // The paper's structure, arranged so no correction can feed back into what it measures
+  // (docs/filter.md "IMPROVED"): the gyro is integrated alone (q_ins, Eqs. 3-4); every
+  // accelerometer sample is low-passed in q_ins's frame I; q_corr is pulled towards the
+  // rotation that makes that low-pass vertical (tilt), and about the vertical towards
+  // magnetic north (heading); q = q_corr (x) q_ins. The bias is estimated in still periods
+  // and, slowly, from the corrections during motion.
+  if (!improved_ready_) improved_start(accel);
+  const auto& p = params_;
+  // A gap in the samples (a step far above the usual one) leaves the gyro's orientation
+  // uncertain: the gains restart their start-up ramp, so the estimate re-converges quickly.
+  if (dt_usual_s_ > 0 && dt_s > 4.0 * dt_usual_s_) improved_time_s_ = 0;
+  dt_usual_s_ = dt_usual_s_ > 0 ? dt_usual_s_ + 0.01 * (std::min(dt_s, 2.0 * dt_usual_s_) - dt_usual_s_)
+                                : dt_s;
+  // The gyro samples the rate at the sample instants: the rotation over the step is the
+  // trapezoid of the last two (the rectangle of the newest alone lags by half a step, an
+  // error that rectifies with linear acceleration in the same rhythm, as in shaking).
+  q_ins_ = filter_detail::integrate_body(q_ins_, 0.5 * (w_prev_ + w_b), dt_s);
+  w_prev_ = w_b;
+  q_gyro_ = (q_corr_ * q_ins_).normalized();  // this sample's prediction, before corrections
+
+  // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
+  double xg = w_b.norm() / p.alpha_gyro_scale_rad_s;
+  double xa = (accel.norm() - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
+  double s = 1.0 / ((1.0 + xg * xg) * (1.0 + xa * xa));
+  alpha_ = s;
+  // Start-up: the time constants grow from 1 s to their values over the first seconds, so
+  // an initial orientation taken in motion converges quickly.
+  improved_time_s_ += dt_s;
+  double ramp = 1.0 + improved_time_s_;
+  double heading_tau = std::min<double>(p.improved_heading_tau_s, ramp);
+
+  improved_tilt(accel, dt_s, s);
+  improved_heading(mag, dt_s, heading_tau);
+  q_ = (q_corr_ * q_ins_).normalized();
+
+  // Bias during motion: a correction that persists is a bias error (integral action). The
+  // correction this sample, as a rotation vector in the sensor frame.
+  if (p.improved_motion_bias_tau_s > 0 && !fault(FilterFault::NoCorrections) &&
+      !fault(FilterFault::InvertedCorrection) && !fault(FilterFault::AlphaZero) &&
+      !fault(FilterFault::AlphaOne)) {
+    Eigen::Quaterniond d = q_gyro_.conjugate() * q_;  // sensor frame
+    if (d.w() < 0) d.coeffs() = -d.coeffs();
+    Eigen::Vector3d rv = 2.0 * d.vec();
+    double boost = 1.0 + p.improved_still_gain_boost * s;
+    bias_.adjust(-rv / (p.improved_motion_bias_tau_s * boost));
+  }
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel, double dt_s,
+                                                double stillness) {
+  const auto& p = params_;
+  // Every sample enters the low-pass, shocks included: the mean of the linear acceleration
+  // over any span is the change of velocity over it divided by its length, so it averages out
+  // only if no sample is left out (docs/filter.md "The divergence"). Two first-order stages
+  // of tau/2: a ripple at f is attenuated by (pi f tau)^2 instead of 2 pi f tau.
+  double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.improved_acc_lowpass_tau_s);
+  acc_lp1_ += k_lp * (q_ins_ * accel - acc_lp1_);
+  acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
+  dq_a_ = Eigen::Quaterniond::Identity();
+  if (fault(FilterFault::NoCorrections)) return;
+  // A shock holds the correction (not the low-pass) for at most improved_acc_reject_max_s.
+  if (std::abs(accel.norm() - p.gravity_m_s2) > p.improved_acc_reject_m_s2) {
+    shock_s_ += dt_s;
+    if (shock_s_ <= p.improved_acc_reject_max_s) return;
+  } else {
+    shock_s_ = 0;
+  }
+  Eigen::Vector3d v = q_corr_ * acc_lp2_;  // the low-pass seen in ENU
+  // The broken "alpha stuck at 1": the paper's full gravity correction, each sample snapped
+  // to the raw accelerometer.
+  if (fault(FilterFault::AlphaOne)) v = q_corr_ * (q_ins_ * accel);
+  double h = std::hypot(v.x(), v.y());
+  if (h < filter_detail::kTiny) return;
+  Eigen::Vector3d axis(v.y() / h, -v.x() / h, 0.0);  // v x up: the rotation taking v to up
+  double error = std::atan2(h, v.z());               // angle from up, [0, pi]
+  double tilt_tau = std::min<double>(p.improved_tilt_tau_s, 1.0 + improved_time_s_);
+  double boost = 1.0 + p.improved_still_gain_boost * stillness;
+  double gain = filter_detail::lowpass_gain(dt_s * boost, tilt_tau);
+  if (fault(FilterFault::AlphaZero)) gain = 0;
+  if (fault(FilterFault::AlphaOne)) gain = 1;
+  if (fault(FilterFault::InvertedCorrection)) axis = -axis;
+  double angle = gain * error;
+  Eigen::Quaterniond r = filter_detail::rotation_about(axis, angle);
+  q_corr_ = (r * q_corr_).normalized();
+  dq_a_ = q_gyro_.conjugate() * r * q_gyro_;  // the same rotation, in the sensor frame
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag, double dt_s,
+                                                 double heading_tau) {
+  const auto& p = params_;
+  dq_m_ = Eigen::Quaterniond::Identity();
+  mag_trusted_ = false;
+  if (!mag || !has_mag_ref_ || fault(FilterFault::NoCorrections)) return;
+  Eigen::Quaterniond q = q_corr_ * q_ins_;
+  Eigen::Vector3d m_e = q * *mag;
+  double mn = m_e.norm();
+  if (mn < filter_detail::kTiny || mag_ref_norm_ < filter_detail::kTiny) return;
+  double sin_dip = -m_e.z() / mn;
+  double k_c = std::min(1.0, dt_s);  // the candidate reference: ~1 s low-pass
+  mag_cand_norm_ += k_c * (mn - mag_cand_norm_);
+  mag_cand_sin_dip_ += k_c * (sin_dip - mag_cand_sin_dip_);
+  // Dip difference from the sines: d(sin dip) = cos(dip) d(dip), so no asin per sample.
+  auto agrees = [&](double norm, double sdip) {
+    double cos_dip = std::sqrt(std::max(0.0, 1.0 - sdip * sdip));
+    return std::abs(mn - norm) < p.improved_mag_norm_tolerance * norm &&
+           std::abs(sin_dip - sdip) < p.improved_mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
+  };
+  bool ok = agrees(mag_ref_norm_, mag_ref_sin_dip_);
+  if (!ok && agrees(mag_home_norm_, mag_home_sin_dip_)) {
+    // Back in the field of the start (the disturbance went away): trusted at once.
+    mag_ref_norm_ = mag_home_norm_;
+    mag_ref_sin_dip_ = mag_home_sin_dip_;
+    ok = true;
+  }
+  if (ok) {
+    mag_rejected_s_ = 0;
+  } else {
+    mag_rejected_s_ += dt_s;
+    // Bounded: a field that has been steady long enough becomes the reference.
+    if (mag_rejected_s_ > p.improved_mag_reject_max_s &&
+        agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
+      mag_ref_norm_ = mag_cand_norm_;
+      mag_ref_sin_dip_ = mag_cand_sin_dip_;
+      mag_rejected_s_ = 0;
+      ok = true;
+    }
+  }
+  double h = std::hypot(m_e.x(), m_e.y());
+  if (!ok || h < 1e-6) return;
+  mag_trusted_ = true;
+  // Heading error: angle from the measured horizontal field to the reference's.
+  double err = std::atan2(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
+                          m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
+  if (fault(FilterFault::InvertedCorrection)) err = -err;
+  // A field other than the start's (adopted after a long steady disturbance) may be a local
+  // offset, an iron desk: it corrects heading at a quarter of the rate.
+  bool home = mag_ref_norm_ == mag_home_norm_ && mag_ref_sin_dip_ == mag_home_sin_dip_;
+  double gain = filter_detail::lowpass_gain(dt_s, home ? heading_tau : 4.0 * heading_tau);
+  if (fault(FilterFault::AlphaZero)) gain = 0;
+  double ang = gain * err;
+  Eigen::Quaterniond r = filter_detail::rotation_about(Eigen::Vector3d::UnitZ(), ang);
+  dq_m_ = q.conjugate() * r * q;  // the same rotation, in the sensor frame
+  q_corr_ = (r * q_corr_).normalized();
+}
+
+template <bool F>
+void BasicOrientationFilter<F>::get_state(sh_filter_state* out) const {
+  sh_filter_state s{};
+  s.struct_size = sizeof(sh_filter_state);
+  s.flags = (initialised_ ? uint32_t{SH_FILTER_INITIALISED} : 0u) |
+            (still() ? uint32_t{SH_FILTER_STILL} : 0u) |
+            (bias_valid() ? uint32_t{SH_FILTER_BIAS_VALID} : 0u);
+  s.samples = samples_;
+  s.orientation = to_sh(orientation());
+  s.orientation_gyro = to_sh(orientation_from_enu(q_gyro_, params_.earth_frame));
+  s.correction_gravity = to_sh(dq_a_);
+  s.correction_mag = to_sh(dq_m_);
+  s.gyro_bias_rad_s = to_sh(bias());
+  s.stillness_alpha = static_cast<float>(alpha_);
+  s.correction_gravity_rad = static_cast<float>(rotation_angle(dq_a_));
+  s.correction_mag_rad = static_cast<float>(rotation_angle(dq_m_));
+  s.gravity_ref_m_s2 = to_sh(a_int_);
+  s.mag_ref_uT = to_sh(m_int_);
+  *out = s;
+}
+
+}  // namespace steadyhand
