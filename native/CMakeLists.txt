@@ -86,7 +86,9 @@ endif()
 
 # The simulator and the filter are optimised in every build: the filter stress suite and the
 # scenario tests spend their time there (a debug build is ~30x slower; CI's budget).
-set_source_files_properties(src/drivers/sim/glove_model.cpp src/drivers/sim/stress_motions.cpp
-                            src/filter/orientation_filter.cpp src/filter/bias_estimator.cpp
-                            src/filter/paper_equations.cpp
-                            PROPERTIES COMPILE_OPTIONS "-O2")
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_source_files_properties(src/drivers/sim/glove_model.cpp src/drivers/sim/stress_motions.cpp
+                              src/filter/orientation_filter.cpp src/filter/bias_estimator.cpp
+                              src/filter/paper_equations.cpp
+                              PROPERTIES COMPILE_OPTIONS "-O2")
+endif()

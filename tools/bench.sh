@@ -23,7 +23,8 @@ jobs=${STEADYHAND_BENCH_JOBS:-2}
 echo "=== build (release, benchmarks on) ==="
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEADYHAND_BUILD_TESTS=OFF \
   -DSTEADYHAND_BUILD_BENCH=ON -DSTEADYHAND_BROAD_DIR="$data" >"$work/configure.log"
-cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost
+cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost \
+  steadyhand_bench_stress
 
 echo "=== anchors: virtual environment (PyPI: numpy scipy vqf imufusion) ==="
 venv="$build/venv"
@@ -43,6 +44,20 @@ g++ -O2 -std=c++17 -o "$work/anchor_cost" "$root/bench/accuracy/anchor_cost.cpp"
 echo "=== steadyhand accuracy (public C API) and simulator ==="
 "$build/bench/accuracy/steadyhand_bench_accuracy" --data "$data" --out "$work/native"
 
+echo "=== held-out folds: IMPROVED with the parameters chosen on the other fold (bench/accuracy/folds.json) ==="
+folds="$root/bench/accuracy/folds.json"
+fold_sets() {  # --set arguments for the parameters chosen on fold $1
+  "$venv/bin/python" -c 'import json,sys; p=json.load(open(sys.argv[1]))["chosen_on_"+sys.argv[2]]; print(" ".join("--set %s=%s" % kv for kv in p.items()))' "$folds" "$1"
+}
+# shellcheck disable=SC2046
+"$build/bench/accuracy/steadyhand_bench_accuracy" --data "$data" --out "$work/native_A" --no-sim $(fold_sets A)
+# shellcheck disable=SC2046
+"$build/bench/accuracy/steadyhand_bench_accuracy" --data "$data" --out "$work/native_B" --no-sim $(fold_sets B)
+
+echo "=== stress suite (simulator), exported for VQF ==="
+rm -rf "$work/stress" && mkdir -p "$work/stress"
+"$build/bench/accuracy/steadyhand_bench_stress" --export "$work/stress" --json "$work/stress.json"
+
 echo "=== cost per sample and pose reads (Google Benchmark) ==="
 "$build/bench/accuracy/steadyhand_bench_cost" --data "$data" --benchmark_min_time=0.5 \
   --benchmark_out="$work/cost_steadyhand.json" --benchmark_out_format=json
@@ -54,4 +69,5 @@ rate=$("$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" -
 echo "=== scoring every filter with one metric; writing bench/RESULTS.md and README.md ==="
 "$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" --native "$work/native" \
   --cost "$work/cost_steadyhand.json,$work/cost_anchors.json" \
+  --heldout "$work/native_A,$work/native_B" --folds "$folds" --stress "$work/stress.json,$work/stress" \
   --results "$root/bench/RESULTS.md" --readme "$root/README.md"

@@ -15,3 +15,7 @@ target_link_libraries(steadyhand_bench_cost PRIVATE steadyhand_broad benchmark::
 target_compile_definitions(steadyhand_bench_cost PRIVATE
                            STEADYHAND_BROAD_DIR_DEFAULT="${STEADYHAND_BROAD_DIR}")
 steadyhand_warnings(steadyhand_bench_cost)
+
+add_executable(steadyhand_bench_stress bench_stress.cpp)
+target_link_libraries(steadyhand_bench_stress PRIVATE steadyhand_broad nlohmann_json::nlohmann_json)
+steadyhand_warnings(steadyhand_bench_stress)

@@ -137,6 +137,112 @@ def run_fusion(gyr, acc, mag, rate):
     return out
 
 
+def heldout_section(a, names, res, filters):
+    """Held-out folds: IMPROVED with the parameters chosen on the other fold, beside VQF."""
+    folds = json.load(open(a.folds))
+    dirs = a.heldout.split(",")
+    rows, ratios = [], []
+    for chosen_on, held, d in (("A", "B", dirs[0]), ("B", "A", dirs[1])):
+        ours, theirs = [], []
+        for n in folds["folds"][held]:
+            m = scipy.io.loadmat(os.path.join(a.data, n + ".mat"))
+            ref = np.asarray(m["opt_quat"], float); mv = np.ravel(m["movement"]).astype(bool)
+            valid = mv & np.all(np.isfinite(ref), axis=1) & (np.linalg.norm(np.nan_to_num(ref), axis=1) > 0.7)
+            q = np.fromfile(os.path.join(d, f"{n}.improved.f64"), dtype="<f8").reshape(-1, 4)
+            e = errors(q[valid], ref[valid])[0]
+            ours.append(e); theirs.append(res[n][filters[2]][0]); ratios.append((e / theirs[-1], n))
+        params = ", ".join(f"`{k}` {v}" for k, v in folds[f"chosen_on_{chosen_on}"].items())
+        rows.append([f"{held} (chosen on {chosen_on}: {params})", ", ".join(folds["folds"][held]),
+                     f"{np.mean(ours):.2f}", f"{np.mean(theirs):.2f}",
+                     "yes" if np.mean(ours) <= np.mean(theirs) else "NO"])
+    worst = max(ratios)
+    print(f"held-out: {rows[0][2]} vs VQF {rows[0][3]} (fold B), {rows[1][2]} vs VQF {rows[1][3]} (fold A); "
+          f"worst trial ratio {worst[0]:.2f} ({worst[1]})")
+    return ["## Held-out folds (docs/filter.md, \"Choosing the parameters\")", "",
+            "IMPROVED run on each fold with the parameters chosen (bench/accuracy/tune.py: stress suite plus the "
+            "other fold) without seeing it, beside VQF 9D on the same trials. Mean total RMSE in degrees.", "",
+            md_table(["held-out fold", "trials", "steadyhand IMPROVED", "VQF 9D", "at or below VQF"], rows), "",
+            f"Worst held-out trial against VQF: {worst[0]:.2f}x ({worst[1]}); the bound is 1.5x.", ""]
+
+
+def stress_section(a):
+    """The stress suite (simulated, exact truth) for steadyhand and for VQF on the same samples."""
+    js, folder = a.stress.split(",")
+    ours = json.load(open(js))
+    rows = []
+    for name, o in ours.items():
+        worst = {"span": 0.0, "settle": 0.0, "head": 0.0, "hdist": 0.0, "hafter": 0.0}
+        runs = sorted(f for f in os.listdir(folder) if f.startswith(name + "_") and f.endswith(".f64")
+                      and f[len(name) + 1:-4].replace("_", "").isdigit())
+        ok = True
+        for f in runs:
+            x = np.fromfile(os.path.join(folder, f), dtype="<f8").reshape(-1, 18)
+            rate = float(f[len(name) + 1:-4].split("_")[0])
+            q = vqf_on(x, rate)
+            w = stress_score(x, q, o, rate)
+            ok = ok and w["within"]
+            for k in worst:
+                worst[k] = max(worst[k], w[k])
+        rows.append([name, "within" if o["within"] else "EXCEEDED",
+                     f"{o['max_incl_deg']:.1f} / {o['incl_span_s']:.2f} s / {o['incl_after_settle_deg']:.2f}",
+                     f"{max(o['heading_deg'], o['heading_disturbed_deg']):.2f} / {o['heading_after_deg']:.2f}",
+                     "within" if ok else "EXCEEDED",
+                     f"{worst['incl']:.1f} / {worst['span']:.2f} s / {worst['settle']:.2f}",
+                     f"{max(worst['head'], worst['hdist']):.2f} / {worst['hafter']:.2f}"])
+        print(f"stress {name}: steadyhand {rows[-1][1]}, VQF {rows[-1][4]}", flush=True)
+    return ["## Stress suite (simulator, exact truth; steadyhand and VQF 9D on the same samples)", "",
+            "Bounds (tests/common/stress_harness.hpp): inclination above 5° for at most 0.5 s and below 2° 2 s after "
+            "a disturbance; heading ≤ 5° undisturbed, ≤ 10° during a magnetic disturbance or after a gap, within 3° "
+            "10 s after a magnetic one. steadyhand: all three IMUs, 50/100/286/800 Hz, seeds 1-2; VQF: the palm IMU "
+            "of the same runs (the float32 samples steadyhand saw; defaults, its sample time set to the nominal "
+            "step). Figures are the worst case: inclination max / longest span above 5° / max after settling; "
+            "heading max / max after recovery.", "",
+            md_table(["scenario", "steadyhand", "incl.", "heading", "VQF 9D", "incl.", "heading"], rows), ""]
+
+
+def vqf_on(x, rate):
+    gyr = np.ascontiguousarray(x[:, 2:5]); acc = np.ascontiguousarray(x[:, 5:8]); mag = np.ascontiguousarray(x[:, 8:11])
+    return vqf.VQF(1.0 / rate).updateBatch(gyr, acc, mag)["quat9D"]
+
+
+def stress_score(x, q, o, rate):
+    """The scorer of tests/common/stress_harness.hpp, sample by sample, for another filter."""
+    t = x[:, 0]; dt = x[:, 1]; ref = x[:, 11:15]
+    e = qmul(q / np.linalg.norm(q, axis=1)[:, None], ref * np.array([1, -1, -1, -1]))
+    e *= np.where(e[:, :1] < 0, -1.0, 1.0)
+    w, z = e[:, 0], e[:, 3]
+    head = np.degrees(np.abs((2 * np.arctan2(z, w) + np.pi) % (2 * np.pi) - np.pi))
+    incl = np.degrees(2 * np.arccos(np.clip(np.sqrt(w * w + z * z), -1, 1)))
+    end = x[0, 15]  # the disturbance's end, as the native scorer took it
+    r = {"incl": 0.0, "span": 0.0, "settle": 0.0, "head": 0.0, "hdist": 0.0, "hafter": 0.0}
+    start, last_gap = -1.0, -1.0
+    for k in range(len(t)):
+        if dt[k] > 3.0 / rate:
+            last_gap = t[k]
+        if t[k] < 2.0:
+            continue
+        r["incl"] = max(r["incl"], incl[k])
+        if incl[k] > 5.0:
+            start = t[k] if start < 0 else start
+            r["span"] = max(r["span"], t[k] - start)
+        else:
+            start = -1.0
+        after_gap = last_gap >= 0 and t[k] < last_gap + 10.0
+        if t[k] >= end + 2.0 and not (last_gap >= 0 and t[k] < last_gap + 2.0):
+            r["settle"] = max(r["settle"], incl[k])
+        if after_gap:
+            r["hdist"] = max(r["hdist"], head[k]); continue
+        if o["magnetic"] and o["t0_s"] <= t[k] < o["t1_s"]:
+            r["hdist"] = max(r["hdist"], head[k])
+        elif o["magnetic"] and t[k] >= o["t1_s"] + 10.0:
+            r["hafter"] = max(r["hafter"], head[k])
+        elif not (o["magnetic"] and t[k] >= o["t1_s"]):
+            r["head"] = max(r["head"], head[k])
+    r["within"] = (r["span"] <= 0.5 and r["settle"] <= 2.0 and r["head"] <= 5.0 and r["hdist"] <= 10.0
+                   and r["hafter"] <= 3.0)
+    return r
+
+
 def md_table(header, rows):
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join(" --- " for _ in header) + "|"]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -152,6 +258,10 @@ def main():
     ap.add_argument("--readme", required=True)
     ap.add_argument("--export", help="write trial 01's gyr/acc/mag as N x 9 float64 and exit")
     ap.add_argument("--skip-paper-check", action="store_true")
+    ap.add_argument("--heldout", help="native output dirs of the fold runs: params chosen on A, on B (comma "
+                                      "separated; folds and parameters in --folds)")
+    ap.add_argument("--folds", help="folds.json of bench/accuracy/tune.py")
+    ap.add_argument("--stress", help="steadyhand_bench_stress's JSON and its --export folder (comma separated)")
     a = ap.parse_args()
     trials = json.load(open(os.path.join(a.data, "trials.json")))["trials"]
     names = sorted(f[:-4] for f in os.listdir(a.data) if f.endswith(".mat"))
@@ -190,6 +300,8 @@ def main():
             d = errors(qp[valid], est[filters[0]][valid])[0]
             paper_check[name] = (py, res[name][filters[0]][0], d)
         print(name, "  ".join(f"{f}: {res[name][f][0]:.2f}" for f in filters), flush=True)
+    heldout_text = heldout_section(a, names, res, filters) if a.heldout and a.folds else []
+    stress_text = stress_section(a) if a.stress else []
     groups = {"undisturbed": [n for n in names if "undisturbed" in trials[n]["groups"]],
               "disturbed": [n for n in names if "disturbed" in trials[n]["groups"]], "all": names}
     cost = {}
@@ -237,6 +349,7 @@ def main():
             "## Pose reads (ns per call, Google Benchmark, CPU time)", "", md_table(["read", "ns"], reads), "",
             "## Simulator (exact truth, 100 Hz, RMSE after 3 s, total / heading / inclination)", "",
             md_table(["scenario", "segment", "steadyhand PAPER", "steadyhand IMPROVED"], sim_rows), ""]
+    text += heldout_text + stress_text
     if paper_check:
         worst = max(v[2] for v in paper_check.values())
         text += ["## Independent paper implementation", "",

@@ -781,17 +781,16 @@ typedef struct sh_filter_params {
   float improved_tilt_tau_s;        /**< IMPROVED: tilt correction time constant, s (gain 1/tau
                                          in 1/s; default 1.5) */
   float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant, s (default 30) */
-  float improved_bias_tau_s;        /**< IMPROVED: bias low-pass time constant when still, s
-                                         (default 10) */
+  float improved_bias_tau_s;        /**< IMPROVED: a still run of T s moves the bias estimate
+                                         T / (T + tau) of the way to its mean, s (default 1) */
   /* Appended in 0.1 (issue 9); all IMPROVED only, documented in docs/filter.md. */
-  float improved_acc_lowpass_tau_s; /**< earth-frame low-pass of the accelerometer before the tilt
-                                         correction, s (default 1.5) */
+  float improved_acc_lowpass_tau_s; /**< low-pass of the accelerometer in the gyro's frame before
+                                         the tilt correction (two stages of tau/2), s (default 1.5) */
   float improved_motion_bias_tau_s; /**< bias estimation in motion from the corrections, s; 0 = off
                                          (default 600) */
-  float improved_acc_reject_m_s2;   /**< | |a| - g | above which a sample is left out of the tilt
-                                         correction, m/s^2 (default 50) */
-  float improved_acc_reject_max_s;  /**< rejection lasts at most this long, then samples count
-                                         again, s (default 1) */
+  float improved_acc_reject_m_s2;   /**< | |a| - g | above which a shock holds the tilt correction
+                                         (never the low-pass), m/s^2 (default 50) */
+  float improved_acc_reject_max_s;  /**< a hold lasts at most this long, s (default 1) */
   float improved_mag_norm_tolerance; /**< |m| off the reference by more than this fraction = a
                                          magnetic disturbance (default 0.1) */
   float improved_mag_dip_tolerance_rad; /**< dip angle off the reference by more = a disturbance,

@@ -407,8 +407,8 @@ void Tracker::publish_imu(int slot, const ImuSample& x, SourceCounters& counters
   vf_to(x.accel_m_s2, snap.accel);
   vf_to(x.mag_uT, snap.mag);
   snap.alpha = static_cast<float>(f.alpha());
-  snap.corr_a = static_cast<float>(rotation_angle(f.correction_gravity()));
-  snap.corr_m = static_cast<float>(rotation_angle(f.correction_mag()));
+  snap.corr_a = static_cast<float>(f.correction_gravity_rad());
+  snap.corr_m = static_cast<float>(f.correction_mag_rad());
   s.value.store(snap);
   if (observer_) observer_(s.id, snap);
 

@@ -6,6 +6,7 @@
 namespace steadyhand {
 
 void BiasEstimator::end_run() {
+  if (run_n_ == 0) return;  // nothing to clear (the usual case in motion)
   run_s_ = 0;
   run_gyro_.setZero();
   run_accel_.setZero();
@@ -28,25 +29,59 @@ Eigen::Vector3d BiasEstimator::window_mean() const {
   return n ? Eigen::Vector3d(sum / static_cast<double>(n)) : Eigen::Vector3d::Zero();
 }
 
+bool BiasEstimator::SteadyRun::add(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+                                   const Eigen::Vector3d* mag, double dt_s,
+                                   const BiasEstimatorParams& p) {
+  bool ok = gyro.norm() < p.still_gyro_rad_s &&
+            std::abs(accel.norm() - p.gravity_m_s2) < p.still_accel_m_s2;
+  if (ok && n > 0) {
+    double inv = 1.0 / static_cast<double>(n);
+    ok = (gyro - gyro_sum * inv).norm() < 0.25 * p.still_gyro_rad_s &&
+         (accel.normalized() - (accel_sum * inv).normalized()).norm() < kMaxTilt_rad &&
+         (!mag || mag_n == 0 ||
+          (mag->normalized() - (mag_sum / static_cast<double>(mag_n)).normalized()).norm() <
+              kMaxTurn_rad);
+  }
+  if (!ok) {
+    *this = SteadyRun{};
+    return false;
+  }
+  gyro_sum += gyro;
+  accel_sum += accel;
+  ++n;
+  if (mag) {
+    mag_sum += *mag;
+    ++mag_n;
+  }
+  s += dt_s;
+  return true;
+}
+
 void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                            const Eigen::Vector3d* mag, double dt_s, bool estimate) {
-  // Still: the raw rate below the threshold (above any bias expected, so the test never
-  // depends on the estimate it feeds) and the specific force near g. IMPROVED also asks the
-  // run to be steady: rate and accelerometer within a quarter of the thresholds of the run's
-  // first sample, so slow motion passing through a low rate is not taken for stillness.
-  bool still_sample = gyro.norm() < p_.still_gyro_rad_s &&
+  // Still: the rate below the threshold and the specific force near g. IMPROVED, once a bias
+  // is known, tests the unbiased rate against a quarter of the threshold: slow motion passing
+  // through a low rate is not taken for stillness.
+  Eigen::Vector3d test_rate = gyro;
+  double threshold = p_.still_gyro_rad_s;
+  if (p_.refine && valid_) {
+    test_rate -= bias_;
+    threshold *= 0.25;
+  }
+  bool still_sample = test_rate.norm() < threshold &&
                       std::abs(accel.norm() - p_.gravity_m_s2) < p_.still_accel_m_s2;
-  if (still_sample && p_.refine && run_n_ > 0) {
-    still_sample = (gyro - run_first_gyro_).norm() < 0.25 * p_.still_gyro_rad_s &&
-                   (accel - run_first_accel_).norm() < 0.25 * p_.still_accel_m_s2;
+  if (p_.refine && valid_) {
+    // The test above needs a right estimate: a bias that has drifted by more than a quarter
+    // of the threshold would never be still again. A run that is still by the raw rate and
+    // steady (its rate, accelerometer and magnetometer directions constant: no rotation) for
+    // kSteadyRun_s is taken as still whatever the estimate says.
+    if (steady_.add(gyro, accel, mag, dt_s, p_) && steady_.s >= std::max(kSteadyRun_s, p_.window_s)) {
+      still_sample = true;
+    }
   }
   if (!still_sample) {
     end_run();
     return;
-  }
-  if (run_n_ == 0) {
-    run_first_gyro_ = gyro;
-    run_first_accel_ = accel;
   }
   run_s_ += dt_s;
   run_gyro_ += gyro;

@@ -19,8 +19,9 @@ struct BiasEstimatorParams {
   double still_gyro_rad_s = 0.1;   ///< rate threshold of a still sample, rad/s
   double still_accel_m_s2 = 0.5;   ///< | |a| - g | threshold of a still sample, m/s^2
   double gravity_m_s2 = 9.81;
-  /// IMPROVED: a still run must also be steady (rate and accelerometer within a quarter of
-  /// the thresholds of its first sample), and a run of length T moves the estimate the
+  /// IMPROVED: once a bias is known, test the unbiased rate against a quarter of the
+  /// threshold (slow motion is not stillness); a run still by the raw rate and steady for 1 s
+  /// counts too (a drifted bias is found again); a run of length T moves the estimate the
   /// fraction T / (T + refine_tau_s) of the way to its mean.
   bool refine = false;
   double refine_tau_s = 10.0;
@@ -58,7 +59,6 @@ class BiasEstimator {
   Eigen::Vector3d run_gyro_ = Eigen::Vector3d::Zero(), run_accel_ = Eigen::Vector3d::Zero(),
                   run_mag_ = Eigen::Vector3d::Zero();
   uint64_t run_n_ = 0, run_mag_n_ = 0;
-  Eigen::Vector3d run_first_gyro_ = Eigen::Vector3d::Zero(), run_first_accel_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d run_start_bias_ = Eigen::Vector3d::Zero();
   bool have_run_start_ = false;
   // The window: a ring of block sums; block `head_` is filling.
@@ -68,6 +68,20 @@ class BiasEstimator {
     double s = 0;
   };
   std::array<Block, kBlocks + 1> blocks_{};
+  // IMPROVED: a run still by the raw rate and steady (no rotation seen by any sensor).
+  static constexpr double kSteadyRun_s = 1.0;
+  static constexpr double kMaxTilt_rad = 0.01;  ///< accelerometer direction from the run's mean
+  static constexpr double kMaxTurn_rad = 0.02;  ///< magnetometer direction from the run's mean
+  struct SteadyRun {
+    Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero(), accel_sum = Eigen::Vector3d::Zero(),
+                    mag_sum = Eigen::Vector3d::Zero();
+    uint64_t n = 0, mag_n = 0;
+    double s = 0;
+    /// Adds a sample; false (and the run restarts) when it is not still and steady.
+    bool add(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
+             const Eigen::Vector3d* mag, double dt_s, const BiasEstimatorParams& p);
+  };
+  SteadyRun steady_;
   int head_ = 0, filled_ = 0;  ///< filled_: complete blocks behind head_ (at most kBlocks)
 };
 

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "filter/bias_estimator.hpp"
+#include "filter/conventions.hpp"
 #include "filter/paper_equations.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -64,8 +65,18 @@ class BasicOrientationFilter {
   bool still() const { return bias_.still(); }
   double alpha() const { return alpha_; }
   const Eigen::Quaterniond& gyro_orientation_enu() const { return q_gyro_; }
-  const Eigen::Quaterniond& correction_gravity() const { return dq_a_; }
-  const Eigen::Quaterniond& correction_mag() const { return dq_m_; }
+  /// This sample's corrections as rotations in the sensor frame (Eqs. 6 and 11).
+  Eigen::Quaterniond correction_gravity() const {
+    if (improved_active()) return q_gyro_.conjugate() * r_a_ * q_gyro_;
+    return dq_a_;
+  }
+  Eigen::Quaterniond correction_mag() const {
+    if (improved_active()) return q_tilted_.conjugate() * r_m_ * q_tilted_;
+    return dq_m_;
+  }
+  /// Their angles, rad (cheap: a conjugation keeps the angle).
+  double correction_gravity_rad() const { return rotation_angle(improved_active() ? r_a_ : dq_a_); }
+  double correction_mag_rad() const { return rotation_angle(improved_active() ? r_m_ : dq_m_); }
   const Eigen::Vector3d& gravity_ref() const { return a_int_; }
   const Eigen::Vector3d& mag_ref() const { return m_int_; }
   uint64_t samples() const { return samples_; }
@@ -107,8 +118,15 @@ class BasicOrientationFilter {
   void step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                      const Eigen::Vector3d* mag, double dt_s);
   void improved_start(const Eigen::Vector3d& accel);
-  void improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness);
-  void improved_heading(const Eigen::Vector3d* mag, double dt_s, double heading_tau_s);
+  bool improved_active() const {
+    return params_.mode == SH_FILTER_MODE_IMPROVED && improved_ready_;
+  }
+  /// The tilt correction this sample (a rotation in ENU, applied on the left of q).
+  Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness,
+                                   double tilt_tau_s, const Eigen::Quaterniond& q);
+  /// The heading correction this sample (about ENU's up), for the tilt-corrected q.
+  Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s,
+                                      double heading_tau_s, const Eigen::Quaterniond& q);
 
   sh_filter_params params_;
   FilterFault fault_ = FilterFault::None;  ///< read only when kFaultInjection
@@ -135,12 +153,16 @@ class BasicOrientationFilter {
   Eigen::Quaterniond q_corr_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d acc_lp1_ = Eigen::Vector3d(0, 0, 9.81), acc_lp2_ = Eigen::Vector3d(0, 0, 9.81);
   Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();  ///< the last unbiased rate, rad/s
+  Eigen::Quaterniond r_a_ = Eigen::Quaterniond::Identity();  ///< this sample's tilt correction, ENU
+  Eigen::Quaterniond r_m_ = Eigen::Quaterniond::Identity();  ///< and heading correction, ENU
+  Eigen::Quaterniond q_tilted_ = Eigen::Quaterniond::Identity();  ///< q after the tilt correction
   double dt_usual_s_ = 0;  ///< the usual time step (slow low-pass; gaps are found against it)
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
   double shock_s_ = 0;          ///< time the tilt correction has been held for shocks
   double mag_rejected_s_ = 0;
   double mag_home_norm_ = 0, mag_home_sin_dip_ = 0;  ///< the field at initialisation
   double mag_ref_norm_ = 0, mag_ref_sin_dip_ = 0;    ///< the field trusted now
+  double mag_ref_cos_dip_ = -1;                      ///< its cos(dip), floored; < 0: to compute
   double mag_cand_norm_ = 0, mag_cand_sin_dip_ = 0;  ///< ~1 s low-pass of the field seen
   bool mag_trusted_ = true;
 };

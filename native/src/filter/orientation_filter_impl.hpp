@@ -18,8 +18,31 @@ constexpr double kTiny = 1e-12;
 
 inline double clamp01(double v) { return std::min(1.0, std::max(0.0, v)); }
 
-/// The gain of a first-order low-pass with time constant tau over dt: exact for any rate.
-inline double lowpass_gain(double dt_s, double tau_s) { return -std::expm1(-dt_s / tau_s); }
+/// The gain of a first-order low-pass with time constant tau over dt, 1 - e^(-dt/tau): exact
+/// for any rate (its series for the small x of one sample, error < x^5 / 120).
+inline double lowpass_gain(double dt_s, double tau_s) {
+  double x = dt_s / tau_s;
+  if (x < 0.02) return x * (1.0 - x * (0.5 - x * (1.0 / 6.0 - x / 24.0)));
+  return -std::expm1(-x);
+}
+
+/// atan2(y, x); by its series when |y| is small against x > 0 (the error of one sample;
+/// error < 1e-11 rad below 0.1).
+inline double angle_of(double y, double x) {
+  if (x > 0 && std::abs(y) < 0.1 * x) {
+    double r = y / x, r2 = r * r;
+    return r * (1.0 - r2 * (1.0 / 3.0 - r2 * (1.0 / 5.0 - r2 * (1.0 / 7.0 - r2 / 9.0))));
+  }
+  return std::atan2(y, x);
+}
+
+/// q / |q| for a q within rounding of unit length, by one Newton step (no sqrt, no division;
+/// the remaining error is the square of the one it had).
+inline Eigen::Quaterniond renormalised(const Eigen::Quaterniond& q) {
+  Eigen::Quaterniond r = q;
+  r.coeffs() *= 0.5 * (3.0 - q.coeffs().squaredNorm());
+  return r;
+}
 
 /// q0 (x) exp(w dt / 2), the body-frame form of Eqs. 3-4 (the same rotation), with sin/cos by
 /// their series for the small angle of one sample (error < 1e-12 below 0.05 rad).
@@ -35,14 +58,22 @@ inline Eigen::Quaterniond integrate_body(const Eigen::Quaterniond& q0, const Eig
   } else {
     e = paper::exp_pure(h);
   }
-  return (q0 * e).normalized();
+  return renormalised(q0 * e);
 }
 
-/// A rotation about the horizontal axis (x, y, 0) by `angle` (rad).
+/// A rotation about a unit axis by `angle` (rad); sin and cos of the half angle by their
+/// series for the small angle of one correction (error < 1e-13 below 0.01 rad).
 inline Eigen::Quaterniond rotation_about(const Eigen::Vector3d& unit_axis, double angle) {
-  double s = std::sin(0.5 * angle);
-  return Eigen::Quaterniond(std::cos(0.5 * angle), s * unit_axis.x(), s * unit_axis.y(),
-                            s * unit_axis.z());
+  double h = 0.5 * angle, c, s;
+  if (std::abs(h) < 0.005) {
+    double h2 = h * h;
+    c = 1.0 - h2 * (0.5 - h2 / 24.0);
+    s = h * (1.0 - h2 * (1.0 / 6.0 - h2 / 120.0));
+  } else {
+    c = std::cos(h);
+    s = std::sin(h);
+  }
+  return Eigen::Quaterniond(c, s * unit_axis.x(), s * unit_axis.y(), s * unit_axis.z());
 }
 
 inline void check(bool ok, const char* name, const std::string& rule) {
@@ -73,8 +104,8 @@ sh_filter_params BasicOrientationFilter<F>::default_params() {
   p.gravity_m_s2 = 9.81f;
   p.init_timeout_s = 1.0f;
   p.improved_tilt_tau_s = 1.5f;
-  p.improved_heading_tau_s = 10.0f;
-  p.improved_bias_tau_s = 10.0f;
+  p.improved_heading_tau_s = 30.0f;
+  p.improved_bias_tau_s = 1.0f;
   p.improved_acc_lowpass_tau_s = 1.5f;
   p.improved_motion_bias_tau_s = 600.0f;
   p.improved_acc_reject_m_s2 = 50.0f;
@@ -247,7 +278,8 @@ void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
   // q_ins starts at the estimate and q_corr at identity; the low-pass at the current specific
   // force; the magnetic references at M_int.
   q_ins_ = q_;
-  q_corr_ = Eigen::Quaterniond::Identity();
+  q_corr_ = r_a_ = r_m_ = Eigen::Quaterniond::Identity();
+  q_tilted_ = q_;
   acc_lp1_ = acc_lp2_ = q_ins_ * accel;
   w_prev_ = Eigen::Vector3d::Zero();
   dt_usual_s_ = 0;
@@ -255,6 +287,7 @@ void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
   double n = m_int_.norm();
   mag_home_norm_ = mag_ref_norm_ = mag_cand_norm_ = n;
   mag_home_sin_dip_ = mag_ref_sin_dip_ = mag_cand_sin_dip_ = n > 0 ? -m_int_.z() / n : 0.0;
+  mag_ref_cos_dip_ = -1;
   mag_trusted_ = true;
   improved_time_s_ = 0;
   improved_ready_ = true;
@@ -274,6 +307,8 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   const auto& p = params_;
   // A gap in the samples (a step far above the usual one) leaves the gyro's orientation
   // uncertain: the gains restart their start-up ramp, so the estimate re-converges quickly.
+  // (Restarting the low-pass at the current sample was measured worse: in fast motion one
+  // sample is no estimate of gravity.)
   if (dt_usual_s_ > 0 && dt_s > 4.0 * dt_usual_s_) improved_time_s_ = 0;
   dt_usual_s_ = dt_usual_s_ > 0 ? dt_usual_s_ + 0.01 * (std::min(dt_s, 2.0 * dt_usual_s_) - dt_usual_s_)
                                 : dt_s;
@@ -282,40 +317,44 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   // error that rectifies with linear acceleration in the same rhythm, as in shaking).
   q_ins_ = filter_detail::integrate_body(q_ins_, 0.5 * (w_prev_ + w_b), dt_s);
   w_prev_ = w_b;
-  q_gyro_ = (q_corr_ * q_ins_).normalized();  // this sample's prediction, before corrections
+  q_gyro_ = q_corr_ * q_ins_;  // this sample's prediction, before corrections
 
   // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
-  double xg = w_b.norm() / p.alpha_gyro_scale_rad_s;
+  double xg2 = w_b.squaredNorm() / (p.alpha_gyro_scale_rad_s * p.alpha_gyro_scale_rad_s);
   double xa = (accel.norm() - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
-  double s = 1.0 / ((1.0 + xg * xg) * (1.0 + xa * xa));
+  double s = 1.0 / ((1.0 + xg2) * (1.0 + xa * xa));
   alpha_ = s;
   // Start-up: the time constants grow from 1 s to their values over the first seconds, so
   // an initial orientation taken in motion converges quickly.
   improved_time_s_ += dt_s;
   double ramp = 1.0 + improved_time_s_;
-  double heading_tau = std::min<double>(p.improved_heading_tau_s, ramp);
 
-  improved_tilt(accel, dt_s, s);
-  improved_heading(mag, dt_s, heading_tau);
-  q_ = (q_corr_ * q_ins_).normalized();
+  Eigen::Quaterniond q = q_gyro_;
+  r_a_ = improved_tilt(accel, dt_s, s, std::min<double>(p.improved_tilt_tau_s, ramp), q);
+  q_tilted_ = r_a_ * q;
+  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.improved_heading_tau_s, ramp), q_tilted_);
+  q_corr_ = filter_detail::renormalised(r_m_ * (r_a_ * q_corr_));
+  q_ = filter_detail::renormalised(r_m_ * q_tilted_);
 
   // Bias during motion: a correction that persists is a bias error (integral action). The
-  // correction this sample, as a rotation vector in the sensor frame.
+  // correction this sample, as a rotation vector (small: twice the vector part), in the
+  // sensor frame.
   if (p.improved_motion_bias_tau_s > 0 && !fault(FilterFault::NoCorrections) &&
       !fault(FilterFault::InvertedCorrection) && !fault(FilterFault::AlphaZero) &&
       !fault(FilterFault::AlphaOne)) {
-    Eigen::Quaterniond d = q_gyro_.conjugate() * q_;  // sensor frame
-    if (d.w() < 0) d.coeffs() = -d.coeffs();
-    Eigen::Vector3d rv = 2.0 * d.vec();
+    Eigen::Vector3d rv_e = 2.0 * (r_a_.vec() + r_m_.vec());
     double boost = 1.0 + p.improved_still_gain_boost * s;
-    bias_.adjust(-rv / (p.improved_motion_bias_tau_s * boost));
+    bias_.adjust(-(q_.conjugate() * rv_e) / (p.improved_motion_bias_tau_s * boost));
   }
 }
 
 template <bool F>
-void BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel, double dt_s,
-                                                double stillness) {
+Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel,
+                                                            double dt_s, double stillness,
+                                                            double tilt_tau,
+                                                            const Eigen::Quaterniond& q) {
   const auto& p = params_;
+  const Eigen::Quaterniond none = Eigen::Quaterniond::Identity();
   // Every sample enters the low-pass, shocks included: the mean of the linear acceleration
   // over any span is the change of velocity over it divided by its length, so it averages out
   // only if no sample is left out (docs/filter.md "The divergence"). Two first-order stages
@@ -323,46 +362,41 @@ void BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel, doub
   double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.improved_acc_lowpass_tau_s);
   acc_lp1_ += k_lp * (q_ins_ * accel - acc_lp1_);
   acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
-  dq_a_ = Eigen::Quaterniond::Identity();
-  if (fault(FilterFault::NoCorrections)) return;
+  if (fault(FilterFault::NoCorrections)) return none;
   // A shock holds the correction (not the low-pass) for at most improved_acc_reject_max_s.
   if (std::abs(accel.norm() - p.gravity_m_s2) > p.improved_acc_reject_m_s2) {
     shock_s_ += dt_s;
-    if (shock_s_ <= p.improved_acc_reject_max_s) return;
+    if (shock_s_ <= p.improved_acc_reject_max_s) return none;
   } else {
     shock_s_ = 0;
   }
   Eigen::Vector3d v = q_corr_ * acc_lp2_;  // the low-pass seen in ENU
   // The broken "alpha stuck at 1": the paper's full gravity correction, each sample snapped
   // to the raw accelerometer.
-  if (fault(FilterFault::AlphaOne)) v = q_corr_ * (q_ins_ * accel);
-  double h = std::hypot(v.x(), v.y());
-  if (h < filter_detail::kTiny) return;
+  if (fault(FilterFault::AlphaOne)) v = q * accel;
+  double h = std::sqrt(v.x() * v.x() + v.y() * v.y());
+  if (h < filter_detail::kTiny) return none;
   Eigen::Vector3d axis(v.y() / h, -v.x() / h, 0.0);  // v x up: the rotation taking v to up
-  double error = std::atan2(h, v.z());               // angle from up, [0, pi]
-  double tilt_tau = std::min<double>(p.improved_tilt_tau_s, 1.0 + improved_time_s_);
+  double error = filter_detail::angle_of(h, v.z());  // angle from up, [0, pi]
   double boost = 1.0 + p.improved_still_gain_boost * stillness;
   double gain = filter_detail::lowpass_gain(dt_s * boost, tilt_tau);
   if (fault(FilterFault::AlphaZero)) gain = 0;
   if (fault(FilterFault::AlphaOne)) gain = 1;
   if (fault(FilterFault::InvertedCorrection)) axis = -axis;
-  double angle = gain * error;
-  Eigen::Quaterniond r = filter_detail::rotation_about(axis, angle);
-  q_corr_ = (r * q_corr_).normalized();
-  dq_a_ = q_gyro_.conjugate() * r * q_gyro_;  // the same rotation, in the sensor frame
+  return filter_detail::rotation_about(axis, gain * error);
 }
 
 template <bool F>
-void BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag, double dt_s,
-                                                 double heading_tau) {
+Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag,
+                                                               double dt_s, double heading_tau,
+                                                               const Eigen::Quaterniond& q) {
   const auto& p = params_;
-  dq_m_ = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond none = Eigen::Quaterniond::Identity();
   mag_trusted_ = false;
-  if (!mag || !has_mag_ref_ || fault(FilterFault::NoCorrections)) return;
-  Eigen::Quaterniond q = q_corr_ * q_ins_;
+  if (!mag || !has_mag_ref_ || fault(FilterFault::NoCorrections)) return none;
   Eigen::Vector3d m_e = q * *mag;
   double mn = m_e.norm();
-  if (mn < filter_detail::kTiny || mag_ref_norm_ < filter_detail::kTiny) return;
+  if (mn < filter_detail::kTiny || mag_ref_norm_ < filter_detail::kTiny) return none;
   double sin_dip = -m_e.z() / mn;
   double k_c = std::min(1.0, dt_s);  // the candidate reference: ~1 s low-pass
   mag_cand_norm_ += k_c * (mn - mag_cand_norm_);
@@ -373,12 +407,19 @@ void BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag, dou
     return std::abs(mn - norm) < p.improved_mag_norm_tolerance * norm &&
            std::abs(sin_dip - sdip) < p.improved_mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
   };
-  bool ok = agrees(mag_ref_norm_, mag_ref_sin_dip_);
-  if (!ok && agrees(mag_home_norm_, mag_home_sin_dip_)) {
+  // The trusted field's test, with its cos(dip) kept (it changes only with the reference).
+  if (mag_ref_cos_dip_ < 0) {
+    mag_ref_cos_dip_ = std::max(std::sqrt(std::max(0.0, 1.0 - mag_ref_sin_dip_ * mag_ref_sin_dip_)), 0.05);
+  }
+  bool ok = std::abs(mn - mag_ref_norm_) < p.improved_mag_norm_tolerance * mag_ref_norm_ &&
+            std::abs(sin_dip - mag_ref_sin_dip_) < p.improved_mag_dip_tolerance_rad * mag_ref_cos_dip_;
+  bool home = mag_ref_norm_ == mag_home_norm_ && mag_ref_sin_dip_ == mag_home_sin_dip_;
+  if (!ok && !home && agrees(mag_home_norm_, mag_home_sin_dip_)) {
     // Back in the field of the start (the disturbance went away): trusted at once.
     mag_ref_norm_ = mag_home_norm_;
     mag_ref_sin_dip_ = mag_home_sin_dip_;
-    ok = true;
+    mag_ref_cos_dip_ = -1;
+    ok = home = true;
   }
   if (ok) {
     mag_rejected_s_ = 0;
@@ -389,26 +430,24 @@ void BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag, dou
         agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
       mag_ref_norm_ = mag_cand_norm_;
       mag_ref_sin_dip_ = mag_cand_sin_dip_;
+      mag_ref_cos_dip_ = -1;
       mag_rejected_s_ = 0;
       ok = true;
+      home = false;
     }
   }
-  double h = std::hypot(m_e.x(), m_e.y());
-  if (!ok || h < 1e-6) return;
+  double h2 = m_e.x() * m_e.x() + m_e.y() * m_e.y();
+  if (!ok || h2 < 1e-12) return none;
   mag_trusted_ = true;
   // Heading error: angle from the measured horizontal field to the reference's.
-  double err = std::atan2(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
-                          m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
+  double err = filter_detail::angle_of(m_e.x() * m_int_.y() - m_e.y() * m_int_.x(),
+                                       m_e.x() * m_int_.x() + m_e.y() * m_int_.y());
   if (fault(FilterFault::InvertedCorrection)) err = -err;
   // A field other than the start's (adopted after a long steady disturbance) may be a local
   // offset, an iron desk: it corrects heading at a quarter of the rate.
-  bool home = mag_ref_norm_ == mag_home_norm_ && mag_ref_sin_dip_ == mag_home_sin_dip_;
   double gain = filter_detail::lowpass_gain(dt_s, home ? heading_tau : 4.0 * heading_tau);
   if (fault(FilterFault::AlphaZero)) gain = 0;
-  double ang = gain * err;
-  Eigen::Quaterniond r = filter_detail::rotation_about(Eigen::Vector3d::UnitZ(), ang);
-  dq_m_ = q.conjugate() * r * q;  // the same rotation, in the sensor frame
-  q_corr_ = (r * q_corr_).normalized();
+  return filter_detail::rotation_about(Eigen::Vector3d::UnitZ(), gain * err);
 }
 
 template <bool F>
@@ -421,12 +460,12 @@ void BasicOrientationFilter<F>::get_state(sh_filter_state* out) const {
   s.samples = samples_;
   s.orientation = to_sh(orientation());
   s.orientation_gyro = to_sh(orientation_from_enu(q_gyro_, params_.earth_frame));
-  s.correction_gravity = to_sh(dq_a_);
-  s.correction_mag = to_sh(dq_m_);
+  s.correction_gravity = to_sh(correction_gravity());
+  s.correction_mag = to_sh(correction_mag());
   s.gyro_bias_rad_s = to_sh(bias());
   s.stillness_alpha = static_cast<float>(alpha_);
-  s.correction_gravity_rad = static_cast<float>(rotation_angle(dq_a_));
-  s.correction_mag_rad = static_cast<float>(rotation_angle(dq_m_));
+  s.correction_gravity_rad = static_cast<float>(correction_gravity_rad());
+  s.correction_mag_rad = static_cast<float>(correction_mag_rad());
   s.gravity_ref_m_s2 = to_sh(a_int_);
   s.mag_ref_uT = to_sh(m_int_);
   *out = s;
