@@ -44,8 +44,11 @@ g++ -O2 -std=c++17 -o "$work/anchor_cost" "$root/bench/accuracy/anchor_cost.cpp"
 echo "=== steadyhand accuracy (public C API) and simulator ==="
 "$build/bench/accuracy/steadyhand_bench_accuracy" --data "$data" --out "$work/native"
 
-echo "=== held-out folds: IMPROVED with the parameters chosen on the other fold (bench/accuracy/folds.json) ==="
+echo "=== choosing the parameters per fold (bench/accuracy/tune.py: stress suite + one fold) ==="
 folds="$root/bench/accuracy/folds.json"
+"$venv/bin/python" "$root/bench/accuracy/tune.py" --data "$data" --bench-dir "$build/bench/accuracy" --out "$folds"
+
+echo "=== held-out folds: IMPROVED with the parameters chosen on the other fold ==="
 fold_sets() {  # --set arguments for the parameters chosen on fold $1
   "$venv/bin/python" -c 'import json,sys; p=json.load(open(sys.argv[1]))["chosen_on_"+sys.argv[2]]; print(" ".join("--set %s=%s" % kv for kv in p.items()))' "$folds" "$1"
 }

@@ -171,7 +171,7 @@ def stress_section(a):
     ours = json.load(open(js))
     rows = []
     for name, o in ours.items():
-        worst = {"span": 0.0, "settle": 0.0, "head": 0.0, "hdist": 0.0, "hafter": 0.0}
+        worst = {"incl": 0.0, "span": 0.0, "settle": 0.0, "head": 0.0, "hdist": 0.0, "hafter": 0.0}
         runs = sorted(f for f in os.listdir(folder) if f.startswith(name + "_") and f.endswith(".f64")
                       and f[len(name) + 1:-4].replace("_", "").isdigit())
         ok = True

@@ -29,6 +29,8 @@ struct StressScenario {
   double disturbance_t0_s = 0, disturbance_t1_s = 0;  ///< magnetic disturbances only
   double jitter = 0;
   bool gaps = false;
+  /// The same scenario as `sim:` URI keys (docs/uris.md), for the run through a tracker.
+  std::string uri_keys = {};
 };
 
 /// Bounds, written before any run (issue 14): inclination never above 5 deg for longer than
@@ -48,13 +50,19 @@ inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   using M = sim::Motion;
   std::vector<StressScenario> s;
   s.push_back({"shake", M::Shake, 40.0, {}});
+  s.back().uri_keys = "motion=shake";
   s.push_back({"impacts", M::Impacts, 40.0, {}});
+  s.back().uri_keys = "motion=impacts";
   s.push_back({"spin", M::Spin, 40.0, {}});
+  s.back().uri_keys = "motion=spin";
   s.push_back({"fast_translation", M::FastTranslation, 75.0, {}});
+  s.back().uri_keys = "motion=fast_translation";
   s.push_back({"impacts_clipped_16g", M::Impacts, 40.0,
                [](sim::GloveConfig& g) { g.accel_clip_m_s2 = 16 * 9.81; }});
+  s.back().uri_keys = "motion=impacts&accel_clip_g=16";
   s.push_back({"shake_clipped_16g", M::Shake, 40.0,
                [](sim::GloveConfig& g) { g.accel_clip_m_s2 = 16 * 9.81; }});
+  s.back().uri_keys = "motion=shake&accel_clip_g=16";
   StressScenario magnet{"magnet_2cm", M::SlowRotation, 40.0,
                         [](sim::GloveConfig& g) {
                           g.magnet_distance_m = 0.02;
@@ -63,6 +71,7 @@ inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   magnet.magnetic = true;
   magnet.disturbance_t0_s = 10.0;
   magnet.disturbance_t1_s = 21.0;
+  magnet.uri_keys = "motion=slow_rotation&magnet_cm=2";
   s.push_back(magnet);
   StressScenario desk{"iron_desk", M::SlowRotation, 60.0,
                       [](sim::GloveConfig& g) {
@@ -73,19 +82,24 @@ inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   desk.magnetic = true;
   desk.disturbance_t0_s = 10.0;
   desk.disturbance_t1_s = 40.0;
+  desk.uri_keys = "motion=slow_rotation&desk_uT=6,-4,-14";
   s.push_back(desk);
   if (all) s.push_back({"bias_drift_2dps", M::SlowRotation, 90.0, [](sim::GloveConfig& g) {
                  // Warming up: each bias grows by up to 2 deg/s over the 90 s (a quarter period).
                  g.gyro_bias_drift_rad_s = 2.0 * M_PI / 180.0;
                  g.gyro_bias_drift_period_s = 360.0;
                }});
+  if (all) s.back().uri_keys = "motion=slow_rotation&bias_drift_dps=2&bias_drift_period_s=360";
   s.push_back({"gyro_scale_1pct", M::FastRotation, 60.0,
                [](sim::GloveConfig& g) { g.gyro_scale_error = 0.01; }});
+  s.back().uri_keys = "motion=fast_rotation&gyro_scale_error=0.01";
   StressScenario jitter{"jitter_30pct", M::FastMotion, 40.0, {}};
   jitter.jitter = 0.3;
+  jitter.uri_keys = "motion=fast_motion&jitter=0.3";
   s.push_back(jitter);
   StressScenario gaps{"gaps_50_200ms", M::FastRotation, 40.0, {}};
   gaps.gaps = true;
+  gaps.uri_keys = "motion=fast_rotation&gaps=1";
   if (all) s.push_back(gaps);
   return s;
 }

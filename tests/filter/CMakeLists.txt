@@ -7,4 +7,10 @@ if(NOT STEADYHAND_SANITIZE)
     LIBS steadyhand_static steadyhand_test_faulty_filter
     LABELS filter
     TIMEOUT 300)
+  # The same scenarios through a tracker with three IMUs (sim: sources in simulated time).
+  steadyhand_gtest(filter_stress_tracker_tests
+    SOURCES test_filter_stress_tracker.cpp
+    LIBS steadyhand_static
+    LABELS filter
+    TIMEOUT 300)
 endif()

@@ -1,5 +1,5 @@
 // The filter stress suite (docs/filter.md "Stress suite"): every scenario of
-// common/stress_harness.hpp at 50, 100, 286 and 800 Hz and several seeds, through the public
+// common/stress_harness.hpp at 50, 100, 286 and 800 Hz and 1-3 seeds, through the public
 // sh_filter_* API with the library's defaults, each of the glove's three IMUs; the bounds were
 // written in stress_harness.hpp before any run. Simulated time only.
 #include <array>
@@ -17,8 +17,12 @@ using namespace steadyhand::testing;
 
 namespace {
 
-constexpr double kRates_hz[] = {50.0, 100.0, 286.0, 800.0};
-constexpr uint64_t kSeeds[] = {1, 2};
+/// Rates and seeds: several seeds where a run is cheap, fewer where it is long (CI's budget).
+struct RateSeeds {
+  double rate_hz;
+  std::vector<uint64_t> seeds;
+};
+const RateSeeds kRuns[] = {{50.0, {1, 2, 3}}, {100.0, {1, 2, 3}}, {286.0, {1, 2}}, {800.0, {1}}};
 
 /// The glove's three IMUs, each through its own public filter with the library's defaults.
 std::array<StressOutcome, sim::kImuCount> run_public_filters(const StressScenario& s,
@@ -58,8 +62,9 @@ class FilterStress : public ::testing::TestWithParam<StressScenario> {};
 TEST_P(FilterStress, DefaultFilterHoldsTheBoundsAtEveryRateAndSeed) {
   const StressScenario& s = GetParam();
   StressBounds bounds;
-  for (double rate : kRates_hz) {
-    for (uint64_t seed : kSeeds) {
+  for (const RateSeeds& run : kRuns) {
+    const double rate = run.rate_hz;
+    for (uint64_t seed : run.seeds) {
       auto outcomes = run_public_filters(s, rate, seed);
       for (int imu = 0; imu < sim::kImuCount; ++imu) {
         const StressOutcome& o = outcomes[static_cast<size_t>(imu)];

@@ -32,18 +32,23 @@ Eigen::Vector3d BiasEstimator::window_mean() const {
 bool BiasEstimator::SteadyRun::add(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                                    const Eigen::Vector3d* mag, double dt_s,
                                    const BiasEstimatorParams& p) {
-  bool ok = gyro.norm() < p.still_gyro_rad_s &&
+  // Directions compared without square roots: the angle between u and v is below e when
+  // (u.v)^2 >= cos^2(e) |u|^2 |v|^2 (and u.v > 0).
+  auto within = [](const Eigen::Vector3d& u, const Eigen::Vector3d& v, double cos2) {
+    double d = u.dot(v);
+    return d > 0 && d * d >= cos2 * u.squaredNorm() * v.squaredNorm();
+  };
+  const double thr = p.still_gyro_rad_s;
+  bool ok = gyro.squaredNorm() < thr * thr &&
             std::abs(accel.norm() - p.gravity_m_s2) < p.still_accel_m_s2;
   if (ok && n > 0) {
     double inv = 1.0 / static_cast<double>(n);
-    ok = (gyro - gyro_sum * inv).norm() < 0.25 * p.still_gyro_rad_s &&
-         (accel.normalized() - (accel_sum * inv).normalized()).norm() < kMaxTilt_rad &&
-         (!mag || mag_n == 0 ||
-          (mag->normalized() - (mag_sum / static_cast<double>(mag_n)).normalized()).norm() <
-              kMaxTurn_rad);
+    ok = (gyro - gyro_sum * inv).squaredNorm() < 0.0625 * thr * thr &&
+         within(accel, accel_sum, kCos2MaxTilt) &&
+         (!mag || mag_n == 0 || within(*mag, mag_sum, kCos2MaxTurn));
   }
   if (!ok) {
-    *this = SteadyRun{};
+    if (n > 0) *this = SteadyRun{};
     return false;
   }
   gyro_sum += gyro;

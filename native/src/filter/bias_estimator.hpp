@@ -70,8 +70,10 @@ class BiasEstimator {
   std::array<Block, kBlocks + 1> blocks_{};
   // IMPROVED: a run still by the raw rate and steady (no rotation seen by any sensor).
   static constexpr double kSteadyRun_s = 1.0;
-  static constexpr double kMaxTilt_rad = 0.01;  ///< accelerometer direction from the run's mean
-  static constexpr double kMaxTurn_rad = 0.02;  ///< magnetometer direction from the run's mean
+  /// cos^2 of the largest angle of the accelerometer (0.01 rad) and magnetometer (0.02 rad)
+  /// directions from the run's mean.
+  static constexpr double kCos2MaxTilt = 0.99990000333;  // cos^2(0.01)
+  static constexpr double kCos2MaxTurn = 0.99960005333;  // cos^2(0.02)
   struct SteadyRun {
     Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero(), accel_sum = Eigen::Vector3d::Zero(),
                     mag_sum = Eigen::Vector3d::Zero();

@@ -64,15 +64,20 @@ class BasicOrientationFilter {
   bool bias_valid() const { return bias_.valid(); }
   bool still() const { return bias_.still(); }
   double alpha() const { return alpha_; }
-  const Eigen::Quaterniond& gyro_orientation_enu() const { return q_gyro_; }
+  /// This sample's gyro prediction (before its corrections), sensor -> ENU.
+  Eigen::Quaterniond gyro_orientation_enu() const {
+    return improved_active() ? Eigen::Quaterniond(q_corr_prev_ * q_ins_) : q_gyro_;
+  }
   /// This sample's corrections as rotations in the sensor frame (Eqs. 6 and 11).
   Eigen::Quaterniond correction_gravity() const {
-    if (improved_active()) return q_gyro_.conjugate() * r_a_ * q_gyro_;
-    return dq_a_;
+    if (!improved_active()) return dq_a_;
+    Eigen::Quaterniond g = gyro_orientation_enu();
+    return g.conjugate() * r_a_ * g;
   }
   Eigen::Quaterniond correction_mag() const {
-    if (improved_active()) return q_tilted_.conjugate() * r_m_ * q_tilted_;
-    return dq_m_;
+    if (!improved_active()) return dq_m_;
+    Eigen::Quaterniond t = r_a_ * gyro_orientation_enu();
+    return t.conjugate() * r_m_ * t;
   }
   /// Their angles, rad (cheap: a conjugation keeps the angle).
   double correction_gravity_rad() const { return rotation_angle(improved_active() ? r_a_ : dq_a_); }
@@ -122,11 +127,11 @@ class BasicOrientationFilter {
     return params_.mode == SH_FILTER_MODE_IMPROVED && improved_ready_;
   }
   /// The tilt correction this sample (a rotation in ENU, applied on the left of q).
-  Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness,
-                                   double tilt_tau_s, const Eigen::Quaterniond& q);
-  /// The heading correction this sample (about ENU's up), for the tilt-corrected q.
+  Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double anorm, double dt_s,
+                                   double stillness, double tilt_tau_s);
+  /// The heading correction this sample (about ENU's up); corr_tilted is q_corr after the tilt.
   Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s,
-                                      double heading_tau_s, const Eigen::Quaterniond& q);
+                                      double heading_tau_s, const Eigen::Quaterniond& corr_tilted);
 
   sh_filter_params params_;
   FilterFault fault_ = FilterFault::None;  ///< read only when kFaultInjection
@@ -155,7 +160,7 @@ class BasicOrientationFilter {
   Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();  ///< the last unbiased rate, rad/s
   Eigen::Quaterniond r_a_ = Eigen::Quaterniond::Identity();  ///< this sample's tilt correction, ENU
   Eigen::Quaterniond r_m_ = Eigen::Quaterniond::Identity();  ///< and heading correction, ENU
-  Eigen::Quaterniond q_tilted_ = Eigen::Quaterniond::Identity();  ///< q after the tilt correction
+  Eigen::Quaterniond q_corr_prev_ = Eigen::Quaterniond::Identity();  ///< q_corr before this sample
   double dt_usual_s_ = 0;  ///< the usual time step (slow low-pass; gaps are found against it)
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
   double shock_s_ = 0;          ///< time the tilt correction has been held for shocks

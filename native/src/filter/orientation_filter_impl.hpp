@@ -278,8 +278,7 @@ void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
   // q_ins starts at the estimate and q_corr at identity; the low-pass at the current specific
   // force; the magnetic references at M_int.
   q_ins_ = q_;
-  q_corr_ = r_a_ = r_m_ = Eigen::Quaterniond::Identity();
-  q_tilted_ = q_;
+  q_corr_ = q_corr_prev_ = r_a_ = r_m_ = Eigen::Quaterniond::Identity();
   acc_lp1_ = acc_lp2_ = q_ins_ * accel;
   w_prev_ = Eigen::Vector3d::Zero();
   dt_usual_s_ = 0;
@@ -317,11 +316,12 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   // error that rectifies with linear acceleration in the same rhythm, as in shaking).
   q_ins_ = filter_detail::integrate_body(q_ins_, 0.5 * (w_prev_ + w_b), dt_s);
   w_prev_ = w_b;
-  q_gyro_ = q_corr_ * q_ins_;  // this sample's prediction, before corrections
+  q_corr_prev_ = q_corr_;  // q_corr_prev_ (x) q_ins_: this sample's prediction (read lazily)
 
   // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
+  double anorm = accel.norm();
   double xg2 = w_b.squaredNorm() / (p.alpha_gyro_scale_rad_s * p.alpha_gyro_scale_rad_s);
-  double xa = (accel.norm() - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
+  double xa = (anorm - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
   double s = 1.0 / ((1.0 + xg2) * (1.0 + xa * xa));
   alpha_ = s;
   // Start-up: the time constants grow from 1 s to their values over the first seconds, so
@@ -329,12 +329,11 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   improved_time_s_ += dt_s;
   double ramp = 1.0 + improved_time_s_;
 
-  Eigen::Quaterniond q = q_gyro_;
-  r_a_ = improved_tilt(accel, dt_s, s, std::min<double>(p.improved_tilt_tau_s, ramp), q);
-  q_tilted_ = r_a_ * q;
-  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.improved_heading_tau_s, ramp), q_tilted_);
-  q_corr_ = filter_detail::renormalised(r_m_ * (r_a_ * q_corr_));
-  q_ = filter_detail::renormalised(r_m_ * q_tilted_);
+  r_a_ = improved_tilt(accel, anorm, dt_s, s, std::min<double>(p.improved_tilt_tau_s, ramp));
+  Eigen::Quaterniond corr_tilted = r_a_ * q_corr_;  // q after the tilt: corr_tilted (x) q_ins
+  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.improved_heading_tau_s, ramp), corr_tilted);
+  q_corr_ = filter_detail::renormalised(r_m_ * corr_tilted);
+  q_ = q_corr_ * q_ins_;  // both unit: no renormalisation needed for a product read out
 
   // Bias during motion: a correction that persists is a bias error (integral action). The
   // correction this sample, as a rotation vector (small: twice the vector part), in the
@@ -350,9 +349,8 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
 
 template <bool F>
 Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel,
-                                                            double dt_s, double stillness,
-                                                            double tilt_tau,
-                                                            const Eigen::Quaterniond& q) {
+                                                            double anorm, double dt_s,
+                                                            double stillness, double tilt_tau) {
   const auto& p = params_;
   const Eigen::Quaterniond none = Eigen::Quaterniond::Identity();
   // Every sample enters the low-pass, shocks included: the mean of the linear acceleration
@@ -364,7 +362,7 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3
   acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
   if (fault(FilterFault::NoCorrections)) return none;
   // A shock holds the correction (not the low-pass) for at most improved_acc_reject_max_s.
-  if (std::abs(accel.norm() - p.gravity_m_s2) > p.improved_acc_reject_m_s2) {
+  if (std::abs(anorm - p.gravity_m_s2) > p.improved_acc_reject_m_s2) {
     shock_s_ += dt_s;
     if (shock_s_ <= p.improved_acc_reject_max_s) return none;
   } else {
@@ -373,7 +371,7 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3
   Eigen::Vector3d v = q_corr_ * acc_lp2_;  // the low-pass seen in ENU
   // The broken "alpha stuck at 1": the paper's full gravity correction, each sample snapped
   // to the raw accelerometer.
-  if (fault(FilterFault::AlphaOne)) v = q * accel;
+  if (fault(FilterFault::AlphaOne)) v = q_corr_ * (q_ins_ * accel);
   double h = std::sqrt(v.x() * v.x() + v.y() * v.y());
   if (h < filter_detail::kTiny) return none;
   Eigen::Vector3d axis(v.y() / h, -v.x() / h, 0.0);  // v x up: the rotation taking v to up
@@ -387,14 +385,14 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3
 }
 
 template <bool F>
-Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(const Eigen::Vector3d* mag,
-                                                               double dt_s, double heading_tau,
-                                                               const Eigen::Quaterniond& q) {
+Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(
+    const Eigen::Vector3d* mag, double dt_s, double heading_tau,
+    const Eigen::Quaterniond& corr_tilted) {
   const auto& p = params_;
   const Eigen::Quaterniond none = Eigen::Quaterniond::Identity();
   mag_trusted_ = false;
   if (!mag || !has_mag_ref_ || fault(FilterFault::NoCorrections)) return none;
-  Eigen::Vector3d m_e = q * *mag;
+  Eigen::Vector3d m_e = corr_tilted * (q_ins_ * *mag);  // the field in ENU after the tilt
   double mn = m_e.norm();
   if (mn < filter_detail::kTiny || mag_ref_norm_ < filter_detail::kTiny) return none;
   double sin_dip = -m_e.z() / mn;
@@ -459,7 +457,7 @@ void BasicOrientationFilter<F>::get_state(sh_filter_state* out) const {
             (bias_valid() ? uint32_t{SH_FILTER_BIAS_VALID} : 0u);
   s.samples = samples_;
   s.orientation = to_sh(orientation());
-  s.orientation_gyro = to_sh(orientation_from_enu(q_gyro_, params_.earth_frame));
+  s.orientation_gyro = to_sh(orientation_from_enu(gyro_orientation_enu(), params_.earth_frame));
   s.correction_gravity = to_sh(correction_gravity());
   s.correction_mag = to_sh(correction_mag());
   s.gyro_bias_rad_s = to_sh(bias());

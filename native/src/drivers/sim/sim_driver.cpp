@@ -137,6 +137,8 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.disturbance_uT = o.get_double("disturbance_uT", s.glove.disturbance_uT, 0.0, 1000.0);
   s.glove.index_flexes = o.get_bool("flex", true);
   s.glove.gyro_bias_drift_rad_s = o.get_double("bias_drift_dps", 0.0, 0.0, 100.0) * kDegToRad;
+  s.glove.gyro_bias_drift_period_s =
+      o.get_double("bias_drift_period_s", s.glove.gyro_bias_drift_period_s, 1.0, 1e6);
   s.glove.gyro_scale_error = o.get_double("gyro_scale_error", 0.0, -0.5, 0.5);
   s.glove.accel_clip_m_s2 = o.get_double("accel_clip_g", 0.0, 0.0, 1000.0) * 9.81;
   s.glove.magnet_distance_m = o.get_double("magnet_cm", 0.0, 0.0, 100.0) / 100.0;
