@@ -18,6 +18,7 @@ add_library(steadyhand_core STATIC
   src/filter/paper_equations.cpp
   src/filter/bias_estimator.cpp
   src/filter/conventions.cpp
+  src/api/filter_params_map.cpp  # the ABI filter parameters, mapped (used by core and the shims)
   src/skeleton/hand_model.cpp
   src/skeleton/flexion.cpp
   src/drivers/sim/glove_model.cpp

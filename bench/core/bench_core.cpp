@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "drivers/sim/glove_model.hpp"
+#include "api/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -24,9 +25,9 @@ double filter_ns_per_sample(sh_filter_mode mode) {
   std::vector<sim::GloveReading> data;
   data.reserve(n);
   for (int k = 0; k < n; ++k) data.push_back(model.measure(0, k * 0.005));
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.mode = mode;
-  OrientationFilter f(p);
+  OrientationFilter f(filter_params_from_abi(p));
   auto t0 = Clock::now();
   for (const auto& r : data) f.update(r.gyro_rad_s, r.accel_m_s2, &r.mag_uT, 0.005);
   auto t1 = Clock::now();

@@ -15,6 +15,7 @@
 
 #include "accuracy_eval.hpp"
 #include "broad_trial.hpp"
+#include "api/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/sim_harness.hpp"
 
@@ -37,7 +38,7 @@ bool in_ci() {
 
 /// The trial through the internal filter with a fault injected (the C API has no faults).
 Rmse run_with_fault(const BroadTrial& t, sh_filter_mode mode, FilterFault fault) {
-  FaultyOrientationFilter f(bench_params(mode));
+  FaultyOrientationFilter f(filter_params_from_abi(bench_params(mode)));
   f.set_fault(fault);
   std::vector<std::array<double, 4>> q(t.size());
   for (size_t k = 0; k < t.size(); ++k) {

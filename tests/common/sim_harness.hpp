@@ -7,6 +7,7 @@
 
 #include "common/orientation_metrics.hpp"
 #include "drivers/sim/glove_model.hpp"
+#include "api/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 
 namespace steadyhand::testing {
@@ -25,7 +26,8 @@ ScenarioResult run_scenario(const sim::GloveConfig& glove, const sh_filter_param
                             double duration_s, double rate_hz, double warmup_s,
                             const std::function<void(Filter&)>& setup = {}) {
   sim::GloveModel model(glove);
-  std::array<Filter, sim::kImuCount> filters = {Filter(params), Filter(params), Filter(params)};
+  const FilterParams fp = filter_params_from_abi(params);
+  std::array<Filter, sim::kImuCount> filters = {Filter(fp), Filter(fp), Filter(fp)};
   if (setup) {
     for (auto& f : filters) setup(f);
   }
@@ -63,7 +65,7 @@ ScenarioResult run_scenario(const sim::GloveConfig& glove, const sh_filter_param
 }
 
 inline sh_filter_params params_for(sh_filter_mode mode) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.mode = mode;
   return p;
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "api/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/stress_harness.hpp"
 #include "steadyhand/steadyhand.h"
@@ -94,7 +95,7 @@ TEST(FilterStress, EveryBrokenVariantFailsABound) {
     for (const StressScenario& s : stress_scenarios()) {
       sh_filter_params p;
       sh_filter_params_init(&p);
-      FaultyOrientationFilter f(p);
+      FaultyOrientationFilter f(filter_params_from_abi(p));
       f.set_fault(faults[k]);
       sim::GloveModel model(stress_glove(s, 1));
       StressScorer scorer(s, disturbance_end_s(s, model));

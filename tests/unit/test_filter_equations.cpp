@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "filter/conventions.hpp"
+#include "api/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 
 using namespace steadyhand;
@@ -137,9 +138,9 @@ TEST(Eq2Bias, ConstantBiasIsRecoveredWithin5PercentUnderDefaultNoise) {
   // A still sensor with a constant bias and the simulator's default gyro noise.
   std::normal_distribution<double> n;
   for (double bias_dps : {0.5, 1.0, 2.0}) {
-    sh_filter_params p = OrientationFilter::default_params();
+    sh_filter_params p = default_abi_filter_params();
     p.mode = SH_FILTER_MODE_PAPER;  // the paper's Eq. 2 estimator
-    OrientationFilter f(p);
+    OrientationFilter f(filter_params_from_abi(p));
     Vector3d bias = Vector3d(1, -2, 0.5).normalized() * bias_dps * M_PI / 180.0;
     Vector3d a(0.5, 0.2, 9.79);
     a = a.normalized() * 9.81;
@@ -156,10 +157,10 @@ TEST(Eq2Bias, ConstantBiasIsRecoveredWithin5PercentUnderDefaultNoise) {
 }
 
 TEST(Eq2Bias, PaperWindowMeanUsesOnlyTheLastWindow) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.mode = SH_FILTER_MODE_PAPER;
   p.bias_average = SH_BIAS_AVERAGE_WINDOW;
-  OrientationFilter f(p);
+  OrientationFilter f(filter_params_from_abi(p));
   Vector3d a(0, 0, 9.81), m(0, 20, -40);
   // 1 s with bias b1, then 0.5 s with bias b2 (both "still"): the window mean is b2 only.
   Vector3d b1(0.02, 0, 0), b2(0, 0.03, 0);
@@ -169,9 +170,9 @@ TEST(Eq2Bias, PaperWindowMeanUsesOnlyTheLastWindow) {
 }
 
 TEST(Eq2Bias, MotionEndsTheStillRunAndKeepsTheLastEstimate) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.mode = SH_FILTER_MODE_PAPER;
-  OrientationFilter f(p);
+  OrientationFilter f(filter_params_from_abi(p));
   Vector3d a(0, 0, 9.81), m(0, 20, -40);
   Vector3d b(0.01, 0.0, 0.0);
   for (int i = 0; i < 100; ++i) f.update(b, a, &m, 0.01);
@@ -182,9 +183,9 @@ TEST(Eq2Bias, MotionEndsTheStillRunAndKeepsTheLastEstimate) {
 }
 
 TEST(ModeOff, IntegratesOnlyAndNeverEstimatesBias) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.mode = SH_FILTER_MODE_OFF;
-  OrientationFilter f(p);
+  OrientationFilter f(filter_params_from_abi(p));
   Vector3d a(0, 0, 9.81), m(0, 20, -40);
   Vector3d b(0.0, 0.0, 0.01);
   for (int i = 0; i < 1100; ++i) f.update(b, a, &m, 0.01);  // 11 s
@@ -195,10 +196,10 @@ TEST(ModeOff, IntegratesOnlyAndNeverEstimatesBias) {
 }
 
 TEST(Params, InvalidParameterIsNamed) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.alpha_still = 1.5f;
   try {
-    OrientationFilter f(p);
+    OrientationFilter f(filter_params_from_abi(p));
     FAIL() << "accepted alpha_still = 1.5";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), SH_ERROR_INVALID_ARGUMENT);
@@ -228,8 +229,35 @@ TEST(Eq2Bias, WindowOfTenSecondsAt500HzAveragesTheWholeWindow) {
 }
 
 TEST(Params, TenSecondWindowIsAccepted) {
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   p.bias_window_s = 10.0f;
   p.bias_average = SH_BIAS_AVERAGE_WINDOW;
-  EXPECT_NO_THROW(OrientationFilter::validate(p));
+  EXPECT_NO_THROW(validate_filter_params(p));
+}
+
+// The filter's own parameter struct and the ABI's defaults are one set of numbers: a filter
+// made with FilterParams{} is the filter sh_filter_create makes with the defaults.
+TEST(Params, TheFiltersOwnDefaultsAreTheAbisDefaults) {
+  FilterParams a = filter_params_from_abi(default_abi_filter_params());
+  FilterParams b;
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.earth_frame, b.earth_frame);
+  EXPECT_EQ(a.bias.window_average, b.bias.window_average);
+  EXPECT_EQ(a.bias.refine, b.bias.refine);
+  const double pairs[][2] = {
+      {a.gravity_m_s2, b.gravity_m_s2}, {a.init_timeout_s, b.init_timeout_s},
+      {a.bias.window_s, b.bias.window_s}, {a.bias.still_gyro_rad_s, b.bias.still_gyro_rad_s},
+      {a.bias.still_accel_m_s2, b.bias.still_accel_m_s2}, {a.bias.gravity_m_s2, b.bias.gravity_m_s2},
+      {a.bias.refine_tau_s, b.bias.refine_tau_s}, {a.alpha_still, b.alpha_still},
+      {a.alpha_moving, b.alpha_moving}, {a.stillness_gyro_scale_rad_s, b.stillness_gyro_scale_rad_s},
+      {a.stillness_accel_scale_m_s2, b.stillness_accel_scale_m_s2}, {a.tilt_tau_s, b.tilt_tau_s},
+      {a.heading_tau_s, b.heading_tau_s}, {a.acc_lowpass_tau_s, b.acc_lowpass_tau_s},
+      {a.motion_bias_tau_s, b.motion_bias_tau_s}, {a.shock_m_s2, b.shock_m_s2},
+      {a.shock_hold_max_s, b.shock_hold_max_s}, {a.mag_norm_tolerance, b.mag_norm_tolerance},
+      {a.mag_dip_tolerance_rad, b.mag_dip_tolerance_rad}, {a.mag_adopt_after_s, b.mag_adopt_after_s},
+      {a.still_gain_boost, b.still_gain_boost}};
+  for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; ++i) {
+    // The ABI holds floats: equal to the float of the filter's default.
+    EXPECT_EQ(pairs[i][0], static_cast<double>(static_cast<float>(pairs[i][1]))) << "field " << i;
+  }
 }

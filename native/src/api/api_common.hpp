@@ -7,6 +7,7 @@
 #include <new>
 #include <string>
 
+#include "api/filter_params_map.hpp"
 #include "api/handle_registry.hpp"
 #include "core/error.hpp"
 #include "core/raw_enum.hpp"
@@ -24,8 +25,11 @@ struct sh_tracker {
 struct sh_filter {
   static constexpr uint64_t kMagic = 0x534846494C544552ull;  // "SHFILTER"
   uint64_t magic = kMagic;
+  sh_filter_params abi;  ///< as the caller set them (sh_filter_get_params)
   steadyhand::OrientationFilter impl;
-  explicit sh_filter(const sh_filter_params& p) : impl(p) {}
+  explicit sh_filter(const sh_filter_params& p) : abi(p), impl(steadyhand::filter_params_from_abi(p)) {
+    abi.struct_size = sizeof(sh_filter_params);
+  }
 };
 
 // The registry keeps a handle's kind in the pointer's three low bits.

@@ -21,7 +21,7 @@ extern "C" {
 SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params) {
   return guard([&] {
     require(params, "params");
-    *params = OrientationFilter::default_params();
+    *params = steadyhand::default_abi_filter_params();
     return SH_OK;
   });
 }
@@ -30,7 +30,8 @@ SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_fil
   if (out) *out = nullptr;
   return guard([&] {
     require(out, "out");
-    sh_filter_params p = params ? read_versioned(params, "params") : OrientationFilter::default_params();
+    sh_filter_params p =
+        params ? read_versioned(params, "params") : steadyhand::default_abi_filter_params();
     auto f = std::make_unique<sh_filter>(p);
     if (!HandleRegistry::insert(f.get(), HandleKind::kFilter)) {
       throw Error(SH_ERROR_LIMIT, "too many live trackers and filters (at most " +
@@ -83,8 +84,8 @@ SH_API sh_result SH_CALL sh_filter_get_orientation(const sh_filter* filter, sh_q
 
 SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter_params* out) {
   return guard([&] {
-    const auto& f = filter_of(filter);
-    write_versioned(out, f.params(), "out");
+    filter_of(filter);  // validates the handle
+    write_versioned(out, filter->abi, "out");
     return SH_OK;
   });
 }
@@ -92,7 +93,10 @@ SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter
 SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter_params* params) {
   return guard([&] {
     auto& f = filter_of(filter);
-    f.set_params(read_versioned(params, "params"));
+    sh_filter_params p = read_versioned(params, "params");
+    f.set_params(steadyhand::filter_params_from_abi(p));  // validates first: nothing changes on error
+    filter->abi = p;
+    filter->abi.struct_size = sizeof(sh_filter_params);
     return SH_OK;
   });
 }

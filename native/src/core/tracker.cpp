@@ -1,5 +1,9 @@
 #include "core/tracker.hpp"
 
+// The one edge from core to api: the ABI filter parameters are mapped where they are
+// validated (issue 15 moves this behind the layers it defines).
+#include "api/filter_params_map.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -69,7 +73,7 @@ sh_pose to_pose(const skeleton::JointPose& j, sh_convention convention) {
 
 Tracker::Tracker(const sh_tracker_desc& desc)
     : convention_(desc.convention),
-      filter_params_(OrientationFilter::default_params()),
+      filter_params_(default_abi_filter_params()),
       logger_(desc.log_callback, desc.log_user, desc.log_level) {
   for (auto& hand : imu_binding_) {
     for (auto& b : hand) b.store(-1);
@@ -226,9 +230,10 @@ int Tracker::register_channel(int source_index, const ChannelDesc& desc) {
     s.config.store(cfg);
     if (desc.kind == SH_CHANNEL_IMU) {
       sh_filter_params p = desc.has_filter_params ? desc.filter_params : filter_params_;
-      s.filter = std::make_unique<OrientationFilter>(p);
+      s.filter_abi = p;
+      s.filter = std::make_unique<OrientationFilter>(filter_params_from_abi(p));
       p.mode = SH_FILTER_MODE_OFF;
-      s.filter_off = std::make_unique<OrientationFilter>(p);
+      s.filter_off = std::make_unique<OrientationFilter>(filter_params_from_abi(p));
     } else {
       s.filter.reset();
       s.filter_off.reset();

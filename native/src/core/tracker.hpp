@@ -148,6 +148,7 @@ class Tracker {
     sh_segment segment = SH_SEGMENT_NONE;
     // Driver-thread state.
     std::unique_ptr<OrientationFilter> filter, filter_off;
+    sh_filter_params filter_abi{};  ///< the parameters `filter` was made from (recordings)
     int64_t last_time_ns = 0;
     bool has_last = false;
     ChannelSnapshot snap;

@@ -15,6 +15,7 @@
 
 #include "filter/bias_estimator.hpp"
 #include "filter/conventions.hpp"
+#include "filter/filter_params.hpp"
 #include "filter/paper_equations.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -32,16 +33,13 @@ enum class FilterFault {
 template <bool kFaultInjection>
 class BasicOrientationFilter {
  public:
-  /// Defaults (docs/filter.md).
-  static sh_filter_params default_params();
-  /// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming the first bad parameter.
-  static void validate(const sh_filter_params& params);
+  /// Parameters as the filter reads them (filter_params.hpp; the ABI struct is mapped and
+  /// validated in api/filter_params_map.hpp). The defaults are the documented ones.
+  explicit BasicOrientationFilter(const FilterParams& params = FilterParams{});
 
-  explicit BasicOrientationFilter(const sh_filter_params& params = default_params());
-
-  const sh_filter_params& params() const { return params_; }
+  const FilterParams& params() const { return params_; }
   /// Replaces the parameters, keeping the state (a mode switch mid-stream is allowed).
-  void set_params(const sh_filter_params& params);
+  void set_params(const FilterParams& params);
   /// The test build only (it does not exist in OrientationFilter).
   template <bool kEnabled = kFaultInjection, typename = std::enable_if_t<kEnabled>>
   void set_fault(FilterFault fault) {
@@ -116,7 +114,6 @@ class BasicOrientationFilter {
     if constexpr (kFaultInjection) return fault_ == f;
     return false;
   }
-  BiasEstimatorParams bias_params() const;
   void initialise(const Eigen::Vector3d& accel, const Eigen::Vector3d* mag);
   void step_paper(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                   const Eigen::Vector3d* mag, double dt_s);
@@ -124,7 +121,7 @@ class BasicOrientationFilter {
                      const Eigen::Vector3d* mag, double dt_s);
   void improved_start(const Eigen::Vector3d& accel);
   bool improved_active() const {
-    return params_.mode == SH_FILTER_MODE_IMPROVED && improved_ready_;
+    return params_.mode == FilterMode::Improved && improved_ready_;
   }
   /// The tilt correction this sample (a rotation in ENU, applied on the left of q).
   Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double anorm, double dt_s,
@@ -133,7 +130,7 @@ class BasicOrientationFilter {
   Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s,
                                       double heading_tau_s, const Eigen::Quaterniond& corr_tilted);
 
-  sh_filter_params params_;
+  FilterParams params_;
   FilterFault fault_ = FilterFault::None;  ///< read only when kFaultInjection
 
   bool initialised_ = false;

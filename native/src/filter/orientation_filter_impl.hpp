@@ -4,10 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 
-#include "core/error.hpp"
-#include "core/raw_enum.hpp"
 #include "filter/conventions.hpp"
 #include "filter/orientation_filter.hpp"
 
@@ -76,121 +73,22 @@ inline Eigen::Quaterniond rotation_about(const Eigen::Vector3d& unit_axis, doubl
   return Eigen::Quaterniond(c, s * unit_axis.x(), s * unit_axis.y(), s * unit_axis.z());
 }
 
-inline void check(bool ok, const char* name, const std::string& rule) {
-  if (!ok) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT,
-                std::string("filter parameter '") + name + "' must be " + rule);
-  }
-}
-
-inline bool finite_pos(float v) { return std::isfinite(v) && v > 0.0f; }
-
 }  // namespace filter_detail
 
 template <bool F>
-sh_filter_params BasicOrientationFilter<F>::default_params() {
-  sh_filter_params p{};
-  p.struct_size = sizeof(sh_filter_params);
-  p.mode = SH_FILTER_MODE_IMPROVED;
-  p.earth_frame = SH_CONVENTION_ENU;
-  p.bias_average = SH_BIAS_AVERAGE_RUN;
-  p.bias_window_s = 0.25f;
-  p.still_gyro_threshold_rad_s = 0.1f;
-  p.still_accel_threshold_m_s2 = 0.5f;
-  p.alpha_still = 0.98f;
-  p.alpha_moving = 0.0f;
-  p.alpha_gyro_scale_rad_s = 1.0f;
-  p.alpha_accel_scale_m_s2 = 2.0f;
-  p.gravity_m_s2 = 9.81f;
-  p.init_timeout_s = 1.0f;
-  p.improved_tilt_tau_s = 1.5f;
-  p.improved_heading_tau_s = 30.0f;
-  p.improved_bias_tau_s = 1.0f;
-  p.improved_acc_lowpass_tau_s = 1.5f;
-  p.improved_motion_bias_tau_s = 600.0f;
-  p.improved_acc_reject_m_s2 = 50.0f;
-  p.improved_acc_reject_max_s = 1.0f;
-  p.improved_mag_norm_tolerance = 0.1f;
-  p.improved_mag_dip_tolerance_rad = 0.1f;
-  p.improved_mag_reject_max_s = 20.0f;
-  p.improved_still_gain_boost = 1.0f;
-  return p;
-}
+BasicOrientationFilter<F>::BasicOrientationFilter(const FilterParams& params)
+    : params_(params), bias_(params.bias) {}
 
 template <bool F>
-void BasicOrientationFilter<F>::validate(const sh_filter_params& p) {
-  // The enums may hold any 32-bit value a caller put there: compared as integers.
-  const int32_t mode = raw_enum(p.mode), bias_average = raw_enum(p.bias_average);
-  filter_detail::check(mode == SH_FILTER_MODE_OFF || mode == SH_FILTER_MODE_PAPER ||
-            mode == SH_FILTER_MODE_IMPROVED,
-        "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
-  filter_detail::check(convention_is_valid(raw_enum(p.earth_frame)), "earth_frame", "a valid sh_convention");
-  filter_detail::check(bias_average == SH_BIAS_AVERAGE_RUN || bias_average == SH_BIAS_AVERAGE_WINDOW,
-        "bias_average", "SH_BIAS_AVERAGE_RUN or _WINDOW");
-  filter_detail::check(filter_detail::finite_pos(p.bias_window_s) && p.bias_window_s <= 10.0f, "bias_window_s", "in (0, 10] s");
-  filter_detail::check(filter_detail::finite_pos(p.still_gyro_threshold_rad_s), "still_gyro_threshold_rad_s", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.still_accel_threshold_m_s2), "still_accel_threshold_m_s2", "> 0");
-  filter_detail::check(std::isfinite(p.alpha_still) && p.alpha_still >= 0.0f && p.alpha_still <= 1.0f,
-        "alpha_still", "in [0, 1]");
-  filter_detail::check(std::isfinite(p.alpha_moving) && p.alpha_moving >= 0.0f && p.alpha_moving <= 1.0f,
-        "alpha_moving", "in [0, 1]");
-  filter_detail::check(filter_detail::finite_pos(p.alpha_gyro_scale_rad_s), "alpha_gyro_scale_rad_s", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.alpha_accel_scale_m_s2), "alpha_accel_scale_m_s2", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.gravity_m_s2), "gravity_m_s2", "> 0");
-  filter_detail::check(std::isfinite(p.init_timeout_s) && p.init_timeout_s >= 0.0f, "init_timeout_s", ">= 0");
-  filter_detail::check(filter_detail::finite_pos(p.improved_tilt_tau_s), "improved_tilt_tau_s", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.improved_heading_tau_s), "improved_heading_tau_s", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.improved_bias_tau_s), "improved_bias_tau_s", "> 0");
-  filter_detail::check(filter_detail::finite_pos(p.improved_acc_lowpass_tau_s), "improved_acc_lowpass_tau_s", "> 0");
-  filter_detail::check(std::isfinite(p.improved_motion_bias_tau_s) && p.improved_motion_bias_tau_s >= 0.0f,
-        "improved_motion_bias_tau_s", ">= 0 (0 = off)");
-  filter_detail::check(filter_detail::finite_pos(p.improved_acc_reject_m_s2), "improved_acc_reject_m_s2", "> 0");
-  filter_detail::check(std::isfinite(p.improved_acc_reject_max_s) && p.improved_acc_reject_max_s >= 0.0f,
-        "improved_acc_reject_max_s", ">= 0");
-  filter_detail::check(filter_detail::finite_pos(p.improved_mag_norm_tolerance) && p.improved_mag_norm_tolerance < 1.0f,
-        "improved_mag_norm_tolerance", "in (0, 1)");
-  filter_detail::check(filter_detail::finite_pos(p.improved_mag_dip_tolerance_rad) && p.improved_mag_dip_tolerance_rad <= 3.2f,
-        "improved_mag_dip_tolerance_rad", "in (0, pi]");
-  filter_detail::check(std::isfinite(p.improved_mag_reject_max_s) && p.improved_mag_reject_max_s >= 0.0f,
-        "improved_mag_reject_max_s", ">= 0");
-  filter_detail::check(std::isfinite(p.improved_still_gain_boost) && p.improved_still_gain_boost >= 0.0f &&
-            p.improved_still_gain_boost <= 100.0f,
-        "improved_still_gain_boost", "in [0, 100]");
-}
-
-template <bool F>
-BasicOrientationFilter<F>::BasicOrientationFilter(const sh_filter_params& params) {
-  validate(params);
-  params_ = params;
-  params_.struct_size = sizeof(sh_filter_params);
-  bias_.set_params(bias_params());
-}
-
-template <bool F>
-BiasEstimatorParams BasicOrientationFilter<F>::bias_params() const {
-  BiasEstimatorParams b;
-  b.window_average = params_.bias_average == SH_BIAS_AVERAGE_WINDOW;
-  b.window_s = params_.bias_window_s;
-  b.still_gyro_rad_s = params_.still_gyro_threshold_rad_s;
-  b.still_accel_m_s2 = params_.still_accel_threshold_m_s2;
-  b.gravity_m_s2 = params_.gravity_m_s2;
-  b.refine = params_.mode == SH_FILTER_MODE_IMPROVED;
-  b.refine_tau_s = params_.improved_bias_tau_s;
-  return b;
-}
-
-template <bool F>
-void BasicOrientationFilter<F>::set_params(const sh_filter_params& params) {
-  validate(params);
+void BasicOrientationFilter<F>::set_params(const FilterParams& params) {
   if (params.mode != params_.mode) improved_ready_ = false;  // IMPROVED restarts its low-pass
   params_ = params;
-  params_.struct_size = sizeof(sh_filter_params);
-  bias_.set_params(bias_params());
+  bias_.set_params(params_.bias);
 }
 
 template <bool F>
 void BasicOrientationFilter<F>::reset() {
-  sh_filter_params p = params_;
+  FilterParams p = params_;
   FilterFault f = fault_;
   *this = BasicOrientationFilter(p);
   fault_ = f;
@@ -219,7 +117,7 @@ void BasicOrientationFilter<F>::update(const Eigen::Vector3d& gyro, const Eigen:
                                        const Eigen::Vector3d* mag, double dt_s) {
   ++samples_;
   elapsed_s_ += dt_s;
-  bias_.update(gyro, accel, mag, dt_s, params_.mode != SH_FILTER_MODE_OFF);
+  bias_.update(gyro, accel, mag, dt_s, params_.mode != FilterMode::Off);
   if (!initialised_) {
     // Initialise from the mean accelerometer and magnetometer of the first still period, or
     // from the current sample once init_timeout_s has passed without one.
@@ -233,13 +131,13 @@ void BasicOrientationFilter<F>::update(const Eigen::Vector3d& gyro, const Eigen:
     return;
   }
   Eigen::Vector3d w_b = gyro;
-  if (params_.mode != SH_FILTER_MODE_OFF) w_b -= bias_.bias();  // Eq. 2
-  if (params_.mode == SH_FILTER_MODE_OFF) {
+  if (params_.mode != FilterMode::Off) w_b -= bias_.bias();  // Eq. 2
+  if (params_.mode == FilterMode::Off) {
     q_gyro_ = paper::integrate(q_, w_b, dt_s);
     q_ = q_gyro_;
     dq_a_ = dq_m_ = Eigen::Quaterniond::Identity();
     alpha_ = 0;
-  } else if (params_.mode == SH_FILTER_MODE_PAPER) {
+  } else if (params_.mode == FilterMode::Paper) {
     step_paper(w_b, accel, mag, dt_s);
   } else {
     step_improved(w_b, accel, mag, dt_s);
@@ -263,9 +161,9 @@ void BasicOrientationFilter<F>::step_paper(const Eigen::Vector3d& w_b,
   }
   Eigen::Quaterniond q_ga = q_gyro_ * dq_a_;  // Eq. 9
   Eigen::Quaterniond q_gm = q_gyro_ * dq_m_;  // Eq. 14
-  double sg = filter_detail::clamp01(1.0 - w_b.norm() / params_.alpha_gyro_scale_rad_s);
+  double sg = filter_detail::clamp01(1.0 - w_b.norm() / params_.stillness_gyro_scale_rad_s);
   double sa = filter_detail::clamp01(1.0 - std::abs(accel.norm() - params_.gravity_m_s2) /
-                                               params_.alpha_accel_scale_m_s2);
+                                               params_.stillness_accel_scale_m_s2);
   alpha_ = params_.alpha_moving + (params_.alpha_still - params_.alpha_moving) * sg * sa;
   if (fault(FilterFault::AlphaZero)) alpha_ = 0;
   if (fault(FilterFault::AlphaOne)) alpha_ = 1;
@@ -320,8 +218,8 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
 
   // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
   double anorm = accel.norm();
-  double xg2 = w_b.squaredNorm() / (p.alpha_gyro_scale_rad_s * p.alpha_gyro_scale_rad_s);
-  double xa = (anorm - p.gravity_m_s2) / p.alpha_accel_scale_m_s2;
+  double xg2 = w_b.squaredNorm() / (p.stillness_gyro_scale_rad_s * p.stillness_gyro_scale_rad_s);
+  double xa = (anorm - p.gravity_m_s2) / p.stillness_accel_scale_m_s2;
   double s = 1.0 / ((1.0 + xg2) * (1.0 + xa * xa));
   alpha_ = s;
   // Start-up: the time constants grow from 1 s to their values over the first seconds, so
@@ -329,21 +227,21 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   improved_time_s_ += dt_s;
   double ramp = 1.0 + improved_time_s_;
 
-  r_a_ = improved_tilt(accel, anorm, dt_s, s, std::min<double>(p.improved_tilt_tau_s, ramp));
+  r_a_ = improved_tilt(accel, anorm, dt_s, s, std::min<double>(p.tilt_tau_s, ramp));
   Eigen::Quaterniond corr_tilted = r_a_ * q_corr_;  // q after the tilt: corr_tilted (x) q_ins
-  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.improved_heading_tau_s, ramp), corr_tilted);
+  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.heading_tau_s, ramp), corr_tilted);
   q_corr_ = filter_detail::renormalised(r_m_ * corr_tilted);
   q_ = q_corr_ * q_ins_;  // both unit: no renormalisation needed for a product read out
 
   // Bias during motion: a correction that persists is a bias error (integral action). The
   // correction this sample, as a rotation vector (small: twice the vector part), in the
   // sensor frame.
-  if (p.improved_motion_bias_tau_s > 0 && !fault(FilterFault::NoCorrections) &&
+  if (p.motion_bias_tau_s > 0 && !fault(FilterFault::NoCorrections) &&
       !fault(FilterFault::InvertedCorrection) && !fault(FilterFault::AlphaZero) &&
       !fault(FilterFault::AlphaOne)) {
     Eigen::Vector3d rv_e = 2.0 * (r_a_.vec() + r_m_.vec());
-    double boost = 1.0 + p.improved_still_gain_boost * s;
-    bias_.adjust(-(q_.conjugate() * rv_e) / (p.improved_motion_bias_tau_s * boost));
+    double boost = 1.0 + p.still_gain_boost * s;
+    bias_.adjust(-(q_.conjugate() * rv_e) / (p.motion_bias_tau_s * boost));
   }
 }
 
@@ -357,14 +255,14 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3
   // over any span is the change of velocity over it divided by its length, so it averages out
   // only if no sample is left out (docs/filter.md "The divergence"). Two first-order stages
   // of tau/2: a ripple at f is attenuated by (pi f tau)^2 instead of 2 pi f tau.
-  double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.improved_acc_lowpass_tau_s);
+  double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.acc_lowpass_tau_s);
   acc_lp1_ += k_lp * (q_ins_ * accel - acc_lp1_);
   acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
   if (fault(FilterFault::NoCorrections)) return none;
   // A shock holds the correction (not the low-pass) for at most improved_acc_reject_max_s.
-  if (std::abs(anorm - p.gravity_m_s2) > p.improved_acc_reject_m_s2) {
+  if (std::abs(anorm - p.gravity_m_s2) > p.shock_m_s2) {
     shock_s_ += dt_s;
-    if (shock_s_ <= p.improved_acc_reject_max_s) return none;
+    if (shock_s_ <= p.shock_hold_max_s) return none;
   } else {
     shock_s_ = 0;
   }
@@ -376,7 +274,7 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3
   if (h < filter_detail::kTiny) return none;
   Eigen::Vector3d axis(v.y() / h, -v.x() / h, 0.0);  // v x up: the rotation taking v to up
   double error = filter_detail::angle_of(h, v.z());  // angle from up, [0, pi]
-  double boost = 1.0 + p.improved_still_gain_boost * stillness;
+  double boost = 1.0 + p.still_gain_boost * stillness;
   double gain = filter_detail::lowpass_gain(dt_s * boost, tilt_tau);
   if (fault(FilterFault::AlphaZero)) gain = 0;
   if (fault(FilterFault::AlphaOne)) gain = 1;
@@ -402,15 +300,15 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(
   // Dip difference from the sines: d(sin dip) = cos(dip) d(dip), so no asin per sample.
   auto agrees = [&](double norm, double sdip) {
     double cos_dip = std::sqrt(std::max(0.0, 1.0 - sdip * sdip));
-    return std::abs(mn - norm) < p.improved_mag_norm_tolerance * norm &&
-           std::abs(sin_dip - sdip) < p.improved_mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
+    return std::abs(mn - norm) < p.mag_norm_tolerance * norm &&
+           std::abs(sin_dip - sdip) < p.mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
   };
   // The trusted field's test, with its cos(dip) kept (it changes only with the reference).
   if (mag_ref_cos_dip_ < 0) {
     mag_ref_cos_dip_ = std::max(std::sqrt(std::max(0.0, 1.0 - mag_ref_sin_dip_ * mag_ref_sin_dip_)), 0.05);
   }
-  bool ok = std::abs(mn - mag_ref_norm_) < p.improved_mag_norm_tolerance * mag_ref_norm_ &&
-            std::abs(sin_dip - mag_ref_sin_dip_) < p.improved_mag_dip_tolerance_rad * mag_ref_cos_dip_;
+  bool ok = std::abs(mn - mag_ref_norm_) < p.mag_norm_tolerance * mag_ref_norm_ &&
+            std::abs(sin_dip - mag_ref_sin_dip_) < p.mag_dip_tolerance_rad * mag_ref_cos_dip_;
   bool home = mag_ref_norm_ == mag_home_norm_ && mag_ref_sin_dip_ == mag_home_sin_dip_;
   if (!ok && !home && agrees(mag_home_norm_, mag_home_sin_dip_)) {
     // Back in the field of the start (the disturbance went away): trusted at once.
@@ -424,7 +322,7 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(
   } else {
     mag_rejected_s_ += dt_s;
     // Bounded: a field that has been steady long enough becomes the reference.
-    if (mag_rejected_s_ > p.improved_mag_reject_max_s &&
+    if (mag_rejected_s_ > p.mag_adopt_after_s &&
         agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
       mag_ref_norm_ = mag_cand_norm_;
       mag_ref_sin_dip_ = mag_cand_sin_dip_;

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "api/filter_params_map.hpp"
 #include "core/error.hpp"
 #include "filter/conventions.hpp"
 #include "filter/orientation_filter.hpp"
@@ -77,7 +78,7 @@ nlohmann::json filter_params_to_json(const sh_filter_params& p) {
 sh_filter_params filter_params_from_json(const nlohmann::json& j) {
   auto bad = [](const std::string& why) { throw Error(SH_ERROR_FORMAT, "filter parameters: " + why); };
   if (!j.is_object()) bad("not a JSON object");
-  sh_filter_params p = OrientationFilter::default_params();
+  sh_filter_params p = default_abi_filter_params();
   if (j.contains("mode")) {
     int m = j["mode"].is_string() ? filter_mode_from_name(j["mode"].get<std::string>()) : -1;
     if (m < 0) bad("\"mode\" must be \"off\", \"paper\" or \"improved\"");
@@ -102,7 +103,7 @@ sh_filter_params filter_params_from_json(const nlohmann::json& j) {
     p.*(f.field) = static_cast<float>(j[f.name].get<double>());
   }
   try {
-    OrientationFilter::validate(p);
+    validate_filter_params(p);
   } catch (const Error& e) {
     bad(e.what());
   }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/filter_params_map.hpp"
 #include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/names.hpp"
@@ -88,7 +89,7 @@ std::string Tracker::channel_json_locked(int slot) const {
   s.config.load(cfg);
   j["mounting_xyzw"] = {cfg.mount[0], cfg.mount[1], cfg.mount[2], cfg.mount[3]};
   j["marker_to_wrist_m"] = {cfg.marker_to_wrist[0], cfg.marker_to_wrist[1], cfg.marker_to_wrist[2]};
-  if (s.filter) j["filter"] = record::filter_params_to_json(s.filter->params());
+  if (s.filter) j["filter"] = record::filter_params_to_json(s.filter_abi);
   return j.dump();
 }
 
@@ -234,14 +235,17 @@ void Tracker::apply_recorded_heading(double yaw_rad) {
 }
 
 void Tracker::set_filter_params(const sh_filter_params& params) {
-  OrientationFilter::validate(params);
+  const FilterParams mapped = filter_params_from_abi(params);  // validates
   if (running()) {
     throw Error(SH_ERROR_INVALID_STATE, "filter parameters can only be changed while the tracker is stopped");
   }
   std::lock_guard<std::mutex> lock(registry_mu_);
   filter_params_ = params;
   for (ChannelSlot& s : slots_) {
-    if (s.in_use.load() && s.filter && !s.desc.has_filter_params) s.filter->set_params(params);
+    if (s.in_use.load() && s.filter && !s.desc.has_filter_params) {
+      s.filter->set_params(mapped);
+      s.filter_abi = params;
+    }
   }
 }
 
