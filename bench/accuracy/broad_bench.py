@@ -137,6 +137,9 @@ def run_fusion(gyr, acc, mag, rate):
     return out
 
 
+SUMMARY_LINES = []  # held-out, stress and cost-ratio lines under the summary table
+
+
 def heldout_section(a, names, res, filters):
     """Held-out folds: IMPROVED with the parameters chosen on the other fold, beside VQF."""
     folds = json.load(open(a.folds))
@@ -158,6 +161,9 @@ def heldout_section(a, names, res, filters):
     worst = max(ratios)
     print(f"held-out: {rows[0][2]} vs VQF {rows[0][3]} (fold B), {rows[1][2]} vs VQF {rows[1][3]} (fold A); "
           f"worst trial ratio {worst[0]:.2f} ({worst[1]})")
+    SUMMARY_LINES.append(f"Held out (parameters chosen without the fold, bench/accuracy/tune.py): fold B "
+                         f"{rows[0][2]}° (VQF {rows[0][3]}°), fold A {rows[1][2]}° (VQF {rows[1][3]}°); worst "
+                         f"held-out trial {worst[0]:.2f}× VQF's.")
     return ["## Held-out folds (docs/filter.md, \"Choosing the parameters\")", "",
             "IMPROVED run on each fold with the parameters chosen (bench/accuracy/tune.py: stress suite plus the "
             "other fold) without seeing it, beside VQF 9D on the same trials. Mean total RMSE in degrees.", "",
@@ -190,6 +196,9 @@ def stress_section(a):
                      f"{worst['incl']:.1f} / {worst['span']:.2f} s / {worst['settle']:.2f}",
                      f"{max(worst['head'], worst['hdist']):.2f} / {worst['hafter']:.2f}"])
         print(f"stress {name}: steadyhand {rows[-1][1]}, VQF {rows[-1][4]}", flush=True)
+    SUMMARY_LINES.append(f"Simulated stress suite: steadyhand within every bound in "
+                         f"{sum(r[1] == 'within' for r in rows)} of {len(rows)} scenarios, VQF 9D in "
+                         f"{sum(r[4] == 'within' for r in rows)}.")
     return ["## Stress suite (simulator, exact truth; steadyhand and VQF 9D on the same samples)", "",
             "Bounds (tests/common/stress_harness.hpp): inclination above 5° for at most 0.5 s and below 2° 2 s after "
             "a disturbance; heading ≤ 5° undisturbed, ≤ 10° during a magnetic disturbance or after a gap, within 3° "
@@ -322,9 +331,14 @@ def main():
     summary = md_table(["filter", f"undisturbed ({len(groups['undisturbed'])} trials)",
                         f"disturbed ({len(groups['disturbed'])} trials)", f"all ({len(names)})", "ns/sample"],
                        summary_rows)
+    if per_sample[filters[1]] and per_sample[filters[2]]:
+        SUMMARY_LINES.append(f"Cost per sample, IMPROVED / VQF's C++ core in this run: "
+                             f"{per_sample[filters[1]] / per_sample[filters[2]]:.2f}× "
+                             f"({per_sample[filters[1]]:.0f} / {per_sample[filters[2]]:.0f} ns).")
     summary_block = ("<!-- bench:summary:begin -->\nMean RMSE in degrees, total / heading / inclination, "
                      "over the shared BROAD trials; cost per sample natively (Google Benchmark).\n\n"
-                     + summary + "\n<!-- bench:summary:end -->")
+                     + summary + "\n\n" + "\n".join("- " + l for l in SUMMARY_LINES)
+                     + ("\n" if SUMMARY_LINES else "") + "<!-- bench:summary:end -->")
     trial_rows = [[n, trials[n]["groups"][1]] + ["%.2f / %.2f / %.2f" % tuple(res[n][f]) for f in filters] for n in names]
     reads = [[k, fmt(cost.get(v))] for k, v in (
         ("sh_tracker_get_segment_pose, uncontended", "BM_segment_pose/writers:0/real_time"),
