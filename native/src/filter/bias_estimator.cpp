@@ -13,7 +13,7 @@ void BiasEstimator::end_run() {
   run_mag_.setZero();
   run_n_ = run_mag_n_ = 0;
   have_run_start_ = false;
-  blocks_.fill(Block{});
+  if (filled_ > 0 || blocks_[static_cast<size_t>(head_)].n > 0) blocks_.fill(Block{});
   head_ = filled_ = 0;
 }
 
@@ -96,15 +96,17 @@ void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& a
     run_mag_ += *mag;
     ++run_mag_n_;
   }
-  // The window's blocks: each window_s / kBlocks long.
-  Block& b = blocks_[static_cast<size_t>(head_)];
-  b.gyro += gyro;
-  ++b.n;
-  b.s += dt_s;
-  if (b.s >= p_.window_s / kBlocks) {
-    head_ = (head_ + 1) % (kBlocks + 1);
-    blocks_[static_cast<size_t>(head_)] = Block{};
-    filled_ = std::min(filled_ + 1, kBlocks);
+  // The window's blocks (SH_BIAS_AVERAGE_WINDOW only): each window_s / kBlocks long.
+  if (p_.window_average) {
+    Block& b = blocks_[static_cast<size_t>(head_)];
+    b.gyro += gyro;
+    ++b.n;
+    b.s += dt_s;
+    if (b.s >= p_.window_s / kBlocks) {
+      head_ = (head_ + 1) % (kBlocks + 1);
+      blocks_[static_cast<size_t>(head_)] = Block{};
+      filled_ = std::min(filled_ + 1, kBlocks);
+    }
   }
 
   if (!still() || !estimate) return;

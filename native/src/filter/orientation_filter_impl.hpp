@@ -298,17 +298,19 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(
   mag_cand_norm_ += k_c * (mn - mag_cand_norm_);
   mag_cand_sin_dip_ += k_c * (sin_dip - mag_cand_sin_dip_);
   // Dip difference from the sines: d(sin dip) = cos(dip) d(dip), so no asin per sample.
-  auto agrees = [&](double norm, double sdip) {
-    double cos_dip = std::sqrt(std::max(0.0, 1.0 - sdip * sdip));
-    return std::abs(mn - norm) < p.mag_norm_tolerance * norm &&
-           std::abs(sin_dip - sdip) < p.mag_dip_tolerance_rad * std::max(cos_dip, 0.05);
+  auto cos_dip_of = [](double sdip) {
+    return std::max(std::sqrt(std::max(0.0, 1.0 - sdip * sdip)), 0.05);
   };
-  // The trusted field's test, with its cos(dip) kept (it changes only with the reference).
-  if (mag_ref_cos_dip_ < 0) {
-    mag_ref_cos_dip_ = std::max(std::sqrt(std::max(0.0, 1.0 - mag_ref_sin_dip_ * mag_ref_sin_dip_)), 0.05);
-  }
-  bool ok = std::abs(mn - mag_ref_norm_) < p.mag_norm_tolerance * mag_ref_norm_ &&
-            std::abs(sin_dip - mag_ref_sin_dip_) < p.mag_dip_tolerance_rad * mag_ref_cos_dip_;
+  auto agrees_with_cos = [&](double norm, double sdip, double cos_dip) {
+    return std::abs(mn - norm) < p.mag_norm_tolerance * norm &&
+           std::abs(sin_dip - sdip) < p.mag_dip_tolerance_rad * cos_dip;
+  };
+  auto agrees = [&](double norm, double sdip) {
+    return agrees_with_cos(norm, sdip, cos_dip_of(sdip));
+  };
+  // The trusted field's cos(dip) is kept (it changes only with the reference).
+  if (mag_ref_cos_dip_ < 0) mag_ref_cos_dip_ = cos_dip_of(mag_ref_sin_dip_);
+  bool ok = agrees_with_cos(mag_ref_norm_, mag_ref_sin_dip_, mag_ref_cos_dip_);
   bool home = mag_ref_norm_ == mag_home_norm_ && mag_ref_sin_dip_ == mag_home_sin_dip_;
   if (!ok && !home && agrees(mag_home_norm_, mag_home_sin_dip_)) {
     // Back in the field of the start (the disturbance went away): trusted at once.
