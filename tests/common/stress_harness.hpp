@@ -44,8 +44,8 @@ struct StressBounds {
 };
 
 /// The stress suite (the same list for every rate and seed). `all` adds the scenarios the
-/// filter does not meet yet (docs/filter.md "Stress suite: open"): the drifting bias and
-/// the sample gaps, run by the benchmark, not by CTest, until they hold.
+/// filter does not meet yet (docs/filter.md "Stress suite: open"): the sample gaps, run by
+/// the benchmark, not by CTest, until they hold.
 inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   using M = sim::Motion;
   std::vector<StressScenario> s;
@@ -84,12 +84,12 @@ inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   desk.disturbance_t1_s = 40.0;
   desk.uri_keys = "motion=slow_rotation&desk_uT=6,-4,-14";
   s.push_back(desk);
-  if (all) s.push_back({"bias_drift_2dps", M::SlowRotation, 90.0, [](sim::GloveConfig& g) {
+  s.push_back({"bias_drift_2dps", M::SlowRotation, 90.0, [](sim::GloveConfig& g) {
                  // Warming up: each bias grows by up to 2 deg/s over the 90 s (a quarter period).
                  g.gyro_bias_drift_rad_s = 2.0 * M_PI / 180.0;
                  g.gyro_bias_drift_period_s = 360.0;
                }});
-  if (all) s.back().uri_keys = "motion=slow_rotation&bias_drift_dps=2&bias_drift_period_s=360";
+  s.back().uri_keys = "motion=slow_rotation&bias_drift_dps=2&bias_drift_period_s=360";
   s.push_back({"gyro_scale_1pct", M::FastRotation, 60.0,
                [](sim::GloveConfig& g) { g.gyro_scale_error = 0.01; }});
   s.back().uri_keys = "motion=fast_rotation&gyro_scale_error=0.01";

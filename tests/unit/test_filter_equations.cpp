@@ -228,6 +228,75 @@ TEST(Eq2Bias, WindowOfTenSecondsAt500HzAveragesTheWholeWindow) {
   EXPECT_GT((b.bias() - bias_at(15.0)).norm(), 0.005);
 }
 
+// IMPROVED's drift model: a bias measured at two still runs 20 s apart is followed at its rate
+// of change during the motion after them, for no longer than those 20 s; PAPER keeps the last
+// estimate (Eq. 2 alone).
+namespace {
+struct DriftRun {
+  Vector3d bias_run_end;        ///< the estimate at the end of the second still run
+  Vector3d bias_after_motion;   ///< the estimate 10 s into the motion after the second run
+  Vector3d bias_long_after;     ///< ... 40 s into it (past the 20 s the rate was measured over)
+};
+DriftRun run_drift(bool refine, const Vector3d& b1, const Vector3d& b2) {
+  BiasEstimatorParams p;
+  p.refine = refine;
+  p.refine_tau_s = 1.0;
+  BiasEstimator est(p);
+  const double dt = 0.01;
+  Vector3d g(0, 0, 9.81);
+  Vector3d moving(0.5, 0, 0);  // a rotation: never still
+  auto run = [&](const Vector3d& rate, double s) {
+    for (int k = 0; k < static_cast<int>(s / dt + 0.5); ++k) est.update(rate, g, nullptr, dt, true);
+  };
+  run(b1, 4.0);     // still, run middle at 2 s
+  run(moving, 18.0);
+  run(b2, 4.0);     // still, run middle at 24 s: 22 s after the first
+  DriftRun r;
+  r.bias_run_end = est.bias();
+  run(moving, 10.0);
+  r.bias_after_motion = est.bias();
+  run(moving, 30.0);
+  r.bias_long_after = est.bias();
+  return r;
+}
+}  // namespace
+
+TEST(BiasDrift, ImprovedFollowsTheRateMeasuredBetweenStillRuns) {
+  const double deg = M_PI / 180.0;
+  Vector3d b1(0.5 * deg, 0, 0), b2(0.5 * deg + 0.44 * deg, -0.22 * deg, 0);  // 0.02, -0.01 deg/s^2
+  DriftRun r = run_drift(true, b1, b2);
+  // 10 s into the motion the estimate has moved by 10 s of the rate measured between the two
+  // runs' means (22 s apart); then by the 22 s the rate was measured over, and no further.
+  Vector3d rate = (b2 - b1) / 22.0;
+  Vector3d expected = r.bias_run_end + rate * 10.0;
+  EXPECT_LT((r.bias_after_motion - expected).norm(), 1e-3 * deg)
+      << r.bias_after_motion.transpose() / deg << " vs " << expected.transpose() / deg;
+  Vector3d held = r.bias_run_end + rate * 22.0;
+  EXPECT_LT((r.bias_long_after - held).norm(), 1e-3 * deg)
+      << r.bias_long_after.transpose() / deg << " vs " << held.transpose() / deg;
+}
+
+TEST(BiasDrift, ApparentDriftFasterThanAGyroCanIsLimited) {
+  // Two runs 1 deg/s apart within 22 s (0.045 deg/s^2) are a warm-up; 5 deg/s apart (0.23
+  // deg/s^2) is motion taken for stillness, and moves the estimate at most 0.1 deg/s per s.
+  const double deg = M_PI / 180.0;
+  Vector3d b1(0, 0, 0), b2(0, 0, 5.0 * deg);
+  DriftRun r = run_drift(true, b1, b2);
+  double moved = (r.bias_long_after - r.bias_run_end).norm();
+  double span_s = 22.0 + 0.5;  // the second run is still from 1 s in (the steady-run escape)
+  EXPECT_LE(moved, kMaxBiasDrift_rad_s2 * span_s + 1e-9);
+  EXPECT_GT(moved, 0.9 * kMaxBiasDrift_rad_s2 * 22.0);
+}
+
+TEST(BiasDrift, PaperKeepsTheLastEstimate) {
+  const double deg = M_PI / 180.0;
+  Vector3d b1(0.5 * deg, 0, 0), b2(0.9 * deg, 0, 0);
+  DriftRun r = run_drift(false, b1, b2);
+  EXPECT_LT((r.bias_run_end - b2).norm(), 1e-9);
+  EXPECT_LT((r.bias_after_motion - b2).norm(), 1e-9);
+  EXPECT_LT((r.bias_long_after - b2).norm(), 1e-9);
+}
+
 TEST(Params, TenSecondWindowIsAccepted) {
   sh_filter_params p = default_abi_filter_params();
   p.bias_window_s = 10.0f;

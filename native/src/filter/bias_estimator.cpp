@@ -5,8 +5,25 @@
 
 namespace steadyhand {
 
+void BiasEstimator::record_run() {
+  Eigen::Vector3d mean = run_gyro_ / static_cast<double>(run_n_);
+  double mid_s = time_s_ - 0.5 * run_s_;
+  if (have_last_run_) {
+    double span_s = mid_s - last_run_mid_s_;
+    Eigen::Vector3d d = (mean - last_run_mean_) / span_s;
+    double n = d.norm();
+    if (n > kMaxBiasDrift_rad_s2) d *= kMaxBiasDrift_rad_s2 / n;
+    drift_ = d;
+    drift_left_s_ = span_s;
+  }
+  last_run_mean_ = mean;
+  last_run_mid_s_ = mid_s;
+  have_last_run_ = true;
+}
+
 void BiasEstimator::end_run() {
   if (run_n_ == 0) return;  // nothing to clear (the usual case in motion)
+  if (p_.refine && valid_ && still()) record_run();
   run_s_ = 0;
   run_gyro_.setZero();
   run_accel_.setZero();
@@ -64,6 +81,7 @@ bool BiasEstimator::SteadyRun::add(const Eigen::Vector3d& gyro, const Eigen::Vec
 
 void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
                            const Eigen::Vector3d* mag, double dt_s, bool estimate) {
+  time_s_ += dt_s;
   // Still: the rate below the threshold and the specific force near g. IMPROVED, once a bias
   // is known, tests the unbiased rate against a quarter of the threshold: slow motion passing
   // through a low rate is not taken for stillness.
@@ -86,6 +104,11 @@ void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& a
   }
   if (!still_sample) {
     end_run();
+    if (drift_left_s_ > 0 && estimate) {
+      // In motion the estimate follows the drift measured between the last still runs.
+      bias_ += drift_ * dt_s;
+      drift_left_s_ -= dt_s;
+    }
     return;
   }
   run_s_ += dt_s;

@@ -27,6 +27,13 @@ struct BiasEstimatorParams {
   double refine_tau_s = 10.0;
 };
 
+/// IMPROVED's drift model of the bias: a gyro warming up drifts steadily, so two still runs
+/// apart give the bias's rate of change, and between still runs the estimate follows it, for no
+/// longer than the span the rate was measured over. A MEMS gyro's bias drifts by far less than
+/// kMaxBiasDrift_rad_s2 (0.1 deg/s per s); a faster apparent drift is a slow motion taken for
+/// stillness, and is limited to it.
+constexpr double kMaxBiasDrift_rad_s2 = 0.1 * 3.14159265358979323846 / 180.0;
+
 class BiasEstimator {
  public:
   static constexpr int kBlocks = 32;
@@ -44,12 +51,18 @@ class BiasEstimator {
   bool still() const { return run_s_ + 1e-9 >= p_.window_s; }
   /// Adds a correction to the estimate (bias estimation in motion).
   void adjust(const Eigen::Vector3d& delta_rad_s) { bias_ += delta_rad_s; }
+  /// The bias's rate of change the estimate follows now (zero when none is known).
+  Eigen::Vector3d drift_rad_s2() const {
+    return drift_left_s_ > 0 ? drift_ : Eigen::Vector3d::Zero();
+  }
 
   /// Means of the current still run (for initialisation); false when there is none.
   bool run_means(Eigen::Vector3d* accel, Eigen::Vector3d* mag, bool* has_mag) const;
 
  private:
   void end_run();
+  /// A still run that gave an estimate ended: its mean at its middle measures the drift.
+  void record_run();
   Eigen::Vector3d window_mean() const;
 
   BiasEstimatorParams p_;
@@ -61,6 +74,13 @@ class BiasEstimator {
   uint64_t run_n_ = 0, run_mag_n_ = 0;
   Eigen::Vector3d run_start_bias_ = Eigen::Vector3d::Zero();
   bool have_run_start_ = false;
+  // The drift model (refine only): the last still run's mean and middle, the rate.
+  double time_s_ = 0;
+  Eigen::Vector3d last_run_mean_ = Eigen::Vector3d::Zero();
+  double last_run_mid_s_ = 0;
+  bool have_last_run_ = false;
+  Eigen::Vector3d drift_ = Eigen::Vector3d::Zero();
+  double drift_left_s_ = 0;  ///< how much longer the estimate follows drift_
   // The window: a ring of block sums; block `head_` is filling.
   struct Block {
     Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
