@@ -4,6 +4,15 @@
 #include <cmath>
 
 namespace steadyhand {
+namespace {
+
+/// | |a| - g | < tol, on |a|^2 (no square root per sample).
+bool near_gravity(const Eigen::Vector3d& a, double g, double tol) {
+  double a2 = a.squaredNorm(), hi = g + tol, lo = g - tol;
+  return a2 < hi * hi && (lo <= 0 || a2 > lo * lo);
+}
+
+}  // namespace
 
 void BiasEstimator::record_run() {
   Eigen::Vector3d mean = run_gyro_ / static_cast<double>(run_n_);
@@ -56,8 +65,7 @@ bool BiasEstimator::SteadyRun::add(const Eigen::Vector3d& gyro, const Eigen::Vec
     return d > 0 && d * d >= cos2 * u.squaredNorm() * v.squaredNorm();
   };
   const double thr = p.still_gyro_rad_s;
-  bool ok = gyro.squaredNorm() < thr * thr &&
-            std::abs(accel.norm() - p.gravity_m_s2) < p.still_accel_m_s2;
+  bool ok = gyro.squaredNorm() < thr * thr && near_gravity(accel, p.gravity_m_s2, p.still_accel_m_s2);
   if (ok && n > 0) {
     double inv = 1.0 / static_cast<double>(n);
     ok = (gyro - gyro_sum * inv).squaredNorm() < 0.0625 * thr * thr &&
@@ -91,8 +99,8 @@ void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& a
     test_rate -= bias_;
     threshold *= 0.25;
   }
-  bool still_sample = test_rate.norm() < threshold &&
-                      std::abs(accel.norm() - p_.gravity_m_s2) < p_.still_accel_m_s2;
+  bool still_sample = test_rate.squaredNorm() < threshold * threshold &&
+                      near_gravity(accel, p_.gravity_m_s2, p_.still_accel_m_s2);
   if (p_.refine && valid_) {
     // The test above needs a right estimate: a bias that has drifted by more than a quarter
     // of the threshold would never be still again. A run that is still by the raw rate and

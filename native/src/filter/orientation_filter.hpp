@@ -123,10 +123,11 @@ class BasicOrientationFilter {
   bool improved_active() const {
     return params_.mode == FilterMode::Improved && improved_ready_;
   }
-  /// The tilt correction this sample (a rotation in ENU, applied on the left of q).
-  Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double anorm, double dt_s,
-                                   double stillness, double tilt_tau_s);
-  /// The heading correction this sample (about ENU's up); corr_tilted is q_corr after the tilt.
+  /// The tilt correction over dt_s (a rotation in ENU, applied on the left of q); `shock`:
+  /// this sample is one.
+  Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness,
+                                   bool shock, double tilt_tau_s);
+  /// The heading correction over dt_s (about ENU's up); corr_tilted is q_corr after the tilt.
   Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s,
                                       double heading_tau_s, const Eigen::Quaterniond& corr_tilted);
 
@@ -157,6 +158,10 @@ class BasicOrientationFilter {
   Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();  ///< the last unbiased rate, rad/s
   Eigen::Quaterniond r_a_ = Eigen::Quaterniond::Identity();  ///< this sample's tilt correction, ENU
   Eigen::Quaterniond r_m_ = Eigen::Quaterniond::Identity();  ///< and heading correction, ENU
+  /// The corrections run every kCorrectionPeriod_s of samples (every sample at 100 Hz and
+  /// below); corr_dt_s_ is the time since they last ran.
+  static constexpr double kCorrectionPeriod_s = 0.01;
+  double corr_dt_s_ = 0;
   Eigen::Quaterniond q_corr_prev_ = Eigen::Quaterniond::Identity();  ///< q_corr before this sample
   double dt_usual_s_ = 0;  ///< the usual time step (slow low-pass; gaps are found against it)
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)

@@ -180,7 +180,7 @@ void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
   acc_lp1_ = acc_lp2_ = q_ins_ * accel;
   w_prev_ = Eigen::Vector3d::Zero();
   dt_usual_s_ = 0;
-  shock_s_ = mag_rejected_s_ = 0;
+  shock_s_ = mag_rejected_s_ = corr_dt_s_ = 0;
   double n = m_int_.norm();
   mag_home_norm_ = mag_ref_norm_ = mag_cand_norm_ = n;
   mag_home_sin_dip_ = mag_ref_sin_dip_ = mag_cand_sin_dip_ = n > 0 ? -m_int_.z() / n : 0.0;
@@ -216,56 +216,69 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   w_prev_ = w_b;
   q_corr_prev_ = q_corr_;  // q_corr_prev_ (x) q_ins_: this sample's prediction (read lazily)
 
+  // Every accelerometer sample enters the low-pass, shocks included: the mean of the linear
+  // acceleration over any span is the change of velocity over it divided by its length, so it
+  // averages out only if no sample is left out (docs/filter.md "The divergence"). Two
+  // first-order stages of tau/2: a ripple at f is attenuated by (pi f tau)^2, not 2 pi f tau.
+  double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.acc_lowpass_tau_s);
+  acc_lp1_ += k_lp * (q_ins_ * accel - acc_lp1_);
+  acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
+  // A shock (| |a| - g | above shock_m_s2, compared squared) holds the correction, never the
+  // low-pass, for at most shock_hold_max_s.
+  double a2 = accel.squaredNorm();
+  double hi = p.gravity_m_s2 + p.shock_m_s2, lo = p.gravity_m_s2 - p.shock_m_s2;
+  bool shock = a2 > hi * hi || (lo > 0 && a2 < lo * lo);
+  shock_s_ = shock ? shock_s_ + dt_s : 0.0;
+
+  // The corrections act over seconds (tilt_tau_s, heading_tau_s): they run every
+  // kCorrectionPeriod_s of samples, on the time since the last, not on every sample (the
+  // integration and the low-pass do). At 100 Hz and below that is every sample.
+  corr_dt_s_ += dt_s;
+  improved_time_s_ += dt_s;
+  if (corr_dt_s_ + 1e-9 < kCorrectionPeriod_s) {
+    r_a_ = r_m_ = Eigen::Quaterniond::Identity();
+    q_ = q_corr_ * q_ins_;
+    return;
+  }
+  double dt_c = corr_dt_s_;
+  corr_dt_s_ = 0;
+
   // Smooth stillness in [0, 1]: 1 / (1 + x^2) per test, no threshold.
-  double anorm = accel.norm();
+  double anorm = std::sqrt(a2);
   double xg2 = w_b.squaredNorm() / (p.stillness_gyro_scale_rad_s * p.stillness_gyro_scale_rad_s);
   double xa = (anorm - p.gravity_m_s2) / p.stillness_accel_scale_m_s2;
-  double s = 1.0 / ((1.0 + xg2) * (1.0 + xa * xa));
-  alpha_ = s;
+  double st = 1.0 / ((1.0 + xg2) * (1.0 + xa * xa));
+  alpha_ = st;
   // Start-up: the time constants grow from 1 s to their values over the first seconds, so
   // an initial orientation taken in motion converges quickly.
-  improved_time_s_ += dt_s;
   double ramp = 1.0 + improved_time_s_;
 
-  r_a_ = improved_tilt(accel, anorm, dt_s, s, std::min<double>(p.tilt_tau_s, ramp));
+  r_a_ = improved_tilt(accel, dt_c, st, shock, std::min<double>(p.tilt_tau_s, ramp));
   Eigen::Quaterniond corr_tilted = r_a_ * q_corr_;  // q after the tilt: corr_tilted (x) q_ins
-  r_m_ = improved_heading(mag, dt_s, std::min<double>(p.heading_tau_s, ramp), corr_tilted);
+  r_m_ = improved_heading(mag, dt_c, std::min<double>(p.heading_tau_s, ramp), corr_tilted);
   q_corr_ = filter_detail::renormalised(r_m_ * corr_tilted);
   q_ = q_corr_ * q_ins_;  // both unit: no renormalisation needed for a product read out
 
   // Bias during motion: a correction that persists is a bias error (integral action). The
-  // correction this sample, as a rotation vector (small: twice the vector part), in the
+  // correction this step, as a rotation vector (small: twice the vector part), in the
   // sensor frame.
   if (p.motion_bias_tau_s > 0 && !fault(FilterFault::NoCorrections) &&
       !fault(FilterFault::InvertedCorrection) && !fault(FilterFault::AlphaZero) &&
       !fault(FilterFault::AlphaOne)) {
     Eigen::Vector3d rv_e = 2.0 * (r_a_.vec() + r_m_.vec());
-    double boost = 1.0 + p.still_gain_boost * s;
+    double boost = 1.0 + p.still_gain_boost * st;
     bias_.adjust(-(q_.conjugate() * rv_e) / (p.motion_bias_tau_s * boost));
   }
 }
 
 template <bool F>
 Eigen::Quaterniond BasicOrientationFilter<F>::improved_tilt(const Eigen::Vector3d& accel,
-                                                            double anorm, double dt_s,
-                                                            double stillness, double tilt_tau) {
+                                                            double dt_s, double stillness,
+                                                            bool shock, double tilt_tau) {
   const auto& p = params_;
   const Eigen::Quaterniond none = Eigen::Quaterniond::Identity();
-  // Every sample enters the low-pass, shocks included: the mean of the linear acceleration
-  // over any span is the change of velocity over it divided by its length, so it averages out
-  // only if no sample is left out (docs/filter.md "The divergence"). Two first-order stages
-  // of tau/2: a ripple at f is attenuated by (pi f tau)^2 instead of 2 pi f tau.
-  double k_lp = filter_detail::lowpass_gain(dt_s, 0.5 * p.acc_lowpass_tau_s);
-  acc_lp1_ += k_lp * (q_ins_ * accel - acc_lp1_);
-  acc_lp2_ += k_lp * (acc_lp1_ - acc_lp2_);
   if (fault(FilterFault::NoCorrections)) return none;
-  // A shock holds the correction (not the low-pass) for at most improved_acc_reject_max_s.
-  if (std::abs(anorm - p.gravity_m_s2) > p.shock_m_s2) {
-    shock_s_ += dt_s;
-    if (shock_s_ <= p.shock_hold_max_s) return none;
-  } else {
-    shock_s_ = 0;
-  }
+  if (shock && shock_s_ <= p.shock_hold_max_s) return none;
   Eigen::Vector3d v = q_corr_ * acc_lp2_;  // the low-pass seen in ENU
   // The broken "alpha stuck at 1": the paper's full gravity correction, each sample snapped
   // to the raw accelerometer.
