@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(steadyhand VERSION 0.1.0 LANGUAGES C CXX
+project(steadyhand VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Drift-free IMU hand tracking for game engines")
 
 set(CMAKE_CXX_STANDARD 17)

@@ -45,6 +45,7 @@ endif()
 
 add_subdirectory(unit)
 add_subdirectory(api)
+add_subdirectory(abi)
 add_subdirectory(integration)
 add_subdirectory(filter)
 foreach(part drivers/yost drivers/natnet record bindings fuzz accuracy demo experiments stress robustness)

@@ -141,7 +141,9 @@ std::string thread_name() {
 // --- NULL pointers ---------------------------------------------------------------------------
 
 TEST(Misuse, NullPointers) {
-  SH_EXPECT_MISUSE(sh_tracker_desc_init(nullptr), SH_ERROR_INVALID_ARGUMENT, "desc");
+  SH_EXPECT_MISUSE(sh_tracker_desc_init_sized(nullptr, sizeof(sh_tracker_desc)),
+                   SH_ERROR_INVALID_ARGUMENT, "desc");
+  SH_EXPECT_MISUSE((sh_tracker_desc_init)(nullptr), SH_ERROR_INVALID_ARGUMENT, "desc");
   sh_tracker* t = nullptr;
   SH_EXPECT_MISUSE(sh_tracker_create(nullptr, &t), SH_ERROR_INVALID_ARGUMENT, "desc");
   EXPECT_EQ(t, nullptr);
@@ -206,7 +208,9 @@ TEST(Misuse, NullPointers) {
   sh_tracker_destroy(t);
 
   // The standalone filter.
-  SH_EXPECT_MISUSE(sh_filter_params_init(nullptr), SH_ERROR_INVALID_ARGUMENT, "params");
+  SH_EXPECT_MISUSE(sh_filter_params_init_sized(nullptr, sizeof(sh_filter_params)),
+                   SH_ERROR_INVALID_ARGUMENT, "params");
+  SH_EXPECT_MISUSE((sh_filter_params_init)(nullptr), SH_ERROR_INVALID_ARGUMENT, "params");
   SH_EXPECT_MISUSE(sh_filter_create(nullptr, nullptr), SH_ERROR_INVALID_ARGUMENT, "out");
   const float v[3] = {0, 0, 9.81f};
   sh_quat q;
@@ -414,7 +418,7 @@ TEST(Misuse, StructSizeOfEveryVersionedStruct) {
     sh_tracker_desc_init(&d);
     d.struct_size = 8;
     sh_tracker* t = nullptr;
-    SH_EXPECT_MISUSE(sh_tracker_create(&d, &t), SH_ERROR_STRUCT_SIZE, "expected 40");
+    SH_EXPECT_MISUSE(sh_tracker_create(&d, &t), SH_ERROR_STRUCT_SIZE, "expected at least 40");
   }
   {
     // A newer caller's larger descriptor: the unknown tail is ignored.

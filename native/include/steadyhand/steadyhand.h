@@ -18,8 +18,13 @@
  *     be called concurrently with each other (serialise them, e.g. on the engine's main
  *     thread); they may run concurrently with the "any thread" reads.
  *   - Boundary structs that may grow start with `uint32_t struct_size`, which the caller sets to
- *     sizeof(the struct it was compiled with) (the *_init functions do it). The library reads
- *     and writes only that many bytes. Layouts are pinned by docs/abi.md and tests.
+ *     sizeof(the struct it was compiled with) (the *_init macros do it). Structs grow only by
+ *     appending fields. The library accepts any struct_size from the struct's first released
+ *     layout (its minimum, docs/abi.md) up: it reads an input struct for at most struct_size
+ *     bytes, a missing tail (an older caller) taken as the defaults and an unknown tail (a
+ *     newer caller) ignored; it writes at most struct_size bytes of an output struct and sets
+ *     struct_size to the bytes written. Below the minimum: SH_ERROR_STRUCT_SIZE, no effect.
+ *     Layouts are pinned by docs/abi.md and tests.
  *   - Handles (sh_tracker*, sh_filter*) are checked by every call, where detectable. Detected:
  *     NULL, a pointer that sh_tracker_create / sh_filter_create did not return (or a handle of
  *     the other kind), and a destroyed handle: SH_ERROR_INVALID_HANDLE, the message saying
@@ -345,11 +350,24 @@ typedef struct sh_tracker_desc {
 } sh_tracker_desc;
 
 /**
- * Fills a descriptor with defaults: struct_size, SH_API_VERSION, SH_CONVENTION_RIGHT_HANDED_Y_UP,
- * SH_FILTER_MODE_IMPROVED (the best-measured mode, bench/RESULTS.md), SH_LOG_WARNING, no callback.
+ * Fills the first struct_size bytes of a descriptor with defaults: struct_size, SH_API_VERSION,
+ * SH_CONVENTION_RIGHT_HANDED_Y_UP, SH_FILTER_MODE_IMPROVED (the best-measured mode,
+ * bench/RESULTS.md), SH_LOG_WARNING, no callback. Call it through the sh_tracker_desc_init
+ * macro, which passes sizeof the caller's struct.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_STRUCT_SIZE (below the minimum; nothing
+ *         written). @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_desc_init_sized(sh_tracker_desc* desc, uint32_t struct_size);
+
+/**
+ * The 0.1 form, for bindings that cannot use the macro: fills the struct's first released
+ * layout (40 bytes, whatever the library's size), so it is safe with a struct of any version.
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc);
+/** sh_tracker_desc_init(&desc): the defaults, for the struct as the caller was compiled. */
+#define sh_tracker_desc_init(desc) \
+  sh_tracker_desc_init_sized((desc), (uint32_t)sizeof(*(desc)))
 
 /**
  * Creates a tracker in state STOPPED with no sources.
@@ -482,10 +500,12 @@ typedef struct sh_channel_info {
 
 /**
  * Lists channels (two-call idiom): writes min(capacity, count) entries and the total count.
- * Each out entry's struct_size must be set by the caller (or 0 to mean the current size).
+ * The array's stride is out_channels[0].struct_size (0 = this library's size); every other
+ * entry's struct_size must be the same or 0.
  * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL count, or NULL array with
- *         capacity > 0), SH_ERROR_STRUCT_SIZE (one of the first min(capacity, count) entries
- *         has a non-zero struct_size that is too small; nothing is written),
+ *         capacity > 0), SH_ERROR_STRUCT_SIZE (the stride is below the minimum or not a
+ *         multiple of 4, or one of the first min(capacity, count) entries has another non-zero
+ *         struct_size; nothing is written),
  *         SH_ERROR_SIZE_INSUFFICIENT (capacity < count; count and the first capacity entries
  *         written).
  * @thread_safety any thread (may briefly lock the registry). @since 0.1
@@ -612,7 +632,9 @@ typedef enum sh_event_type {
   SH_EVENT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_event_type;
 
-/** One event. 40 bytes; layout pinned (docs/abi.md). */
+/** One event. A fixed 40-byte record (layout pinned, docs/abi.md) with no struct_size, and it will not grow: a new kind
+ *  of event is a new sh_event_type carried in these fields (its details, if more, read by a
+ *  query function of its own), so callers of every version copy the same 40 bytes. */
 typedef struct sh_event {
   sh_event_type type;
   sh_hand hand;               /**< flex and calibration events */
@@ -826,10 +848,23 @@ typedef struct sh_filter_state {
 } sh_filter_state;
 
 /**
- * Fills params with the defaults (documented in docs/filter.md; mode IMPROVED, earth frame ENU).
+ * Fills the first struct_size bytes of params with the defaults (documented in
+ * docs/filter.md; mode IMPROVED, earth frame ENU). Call it through the sh_filter_params_init
+ * macro, which passes sizeof the caller's struct.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_STRUCT_SIZE (below the minimum; nothing
+ *         written). @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params, uint32_t struct_size);
+
+/**
+ * The 0.1 form, for bindings that cannot use the macro: fills the struct's first released
+ * layout (96 bytes, whatever the library's size), so it is safe with a struct of any version.
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL). @thread_safety any thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params);
+/** sh_filter_params_init(&params): the defaults, for the struct as the caller was compiled. */
+#define sh_filter_params_init(params) \
+  sh_filter_params_init_sized((params), (uint32_t)sizeof(*(params)))
 
 /**
  * Creates a filter. @param params NULL = defaults; read during the call only.

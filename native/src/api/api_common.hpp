@@ -9,6 +9,7 @@
 
 #include "api/filter_params_map.hpp"
 #include "api/handle_registry.hpp"
+#include "api/struct_versions.hpp"
 #include "core/error.hpp"
 #include "core/raw_enum.hpp"
 #include "core/tracker.hpp"
@@ -74,41 +75,6 @@ bool is_live(const sh_filter* f) noexcept;
 template <typename T>
 void require(const T* p, const char* what) {
   if (!p) throw Error(SH_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
-}
-
-/// Copies a versioned input struct: at least `min_size` bytes, unknown tail ignored,
-/// missing tail zero. Throws SH_ERROR_STRUCT_SIZE.
-template <typename T>
-T read_versioned(const T* in, const char* what) {
-  require(in, what);
-  uint32_t size = in->struct_size;
-  if (size < sizeof(T)) {
-    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " + std::to_string(size) +
-                                          ", expected " + std::to_string(sizeof(T)));
-  }
-  T out;
-  std::memcpy(&out, in, sizeof(T));
-  return out;
-}
-
-/// Throws Error(SH_ERROR_STRUCT_SIZE) unless the caller's struct_size covers this layout
-/// (checked before any work, so a bad call has no effect).
-template <typename T>
-void check_struct_size(const T& s, const char* what) {
-  if (s.struct_size < sizeof(T)) {
-    throw Error(SH_ERROR_STRUCT_SIZE, std::string(what) + "->struct_size is " +
-                                          std::to_string(s.struct_size) + ", expected " +
-                                          std::to_string(sizeof(T)));
-  }
-}
-
-/// Writes a versioned output struct into the caller's, honouring its struct_size.
-template <typename T>
-void write_versioned(T* out, const T& value, const char* what) {
-  require(out, what);
-  check_struct_size(*out, what);
-  std::memcpy(out, &value, sizeof(T));
-  out->struct_size = sizeof(T);
 }
 
 /// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the caller's enum is in range. By reference

@@ -9,6 +9,10 @@ using steadyhand::Error;
 using steadyhand::OrientationFilter;
 using namespace steadyhand::api;
 
+// The public macros pass the caller's sizeof; here the 0.1 symbols themselves are defined.
+#undef sh_tracker_desc_init
+#undef sh_filter_params_init
+
 namespace {
 Eigen::Vector3d vec(const float v[3]) { return Eigen::Vector3d(v[0], v[1], v[2]); }
 bool finite3(const float v[3]) {
@@ -18,12 +22,16 @@ bool finite3(const float v[3]) {
 
 extern "C" {
 
-SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params) {
+SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params, uint32_t struct_size) {
   return guard([&] {
-    require(params, "params");
-    *params = steadyhand::default_abi_filter_params();
+    init_versioned(params, struct_size, steadyhand::default_abi_filter_params(), "params");
     return SH_OK;
   });
+}
+
+// The symbol of 0.1-style callers and bindings without the macro: the first released layout.
+SH_API sh_result SH_CALL sh_filter_params_init(sh_filter_params* params) {
+  return sh_filter_params_init_sized(params, min_struct_size<sh_filter_params>());
 }
 
 SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_filter** out) {
@@ -31,7 +39,8 @@ SH_API sh_result SH_CALL sh_filter_create(const sh_filter_params* params, sh_fil
   return guard([&] {
     require(out, "out");
     sh_filter_params p =
-        params ? read_versioned(params, "params") : steadyhand::default_abi_filter_params();
+        params ? read_versioned(params, "params", steadyhand::default_abi_filter_params())
+               : steadyhand::default_abi_filter_params();
     auto f = std::make_unique<sh_filter>(p);
     if (!HandleRegistry::insert(f.get(), HandleKind::kFilter)) {
       throw Error(SH_ERROR_LIMIT, "too many live trackers and filters (at most " +
@@ -93,7 +102,7 @@ SH_API sh_result SH_CALL sh_filter_get_params(const sh_filter* filter, sh_filter
 SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter_params* params) {
   return guard([&] {
     auto& f = filter_of(filter);
-    sh_filter_params p = read_versioned(params, "params");
+    sh_filter_params p = read_versioned(params, "params", steadyhand::default_abi_filter_params());
     f.set_params(steadyhand::filter_params_from_abi(p));  // validates first: nothing changes on error
     filter->abi = p;
     filter->abi.struct_size = sizeof(sh_filter_params);

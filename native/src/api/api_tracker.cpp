@@ -9,26 +9,43 @@
 using steadyhand::Error;
 using namespace steadyhand::api;
 
+// The public macros pass the caller's sizeof; here the 0.1 symbols themselves are defined.
+#undef sh_tracker_desc_init
+#undef sh_filter_params_init
+
+namespace {
+
+sh_tracker_desc default_tracker_desc() {
+  sh_tracker_desc d{};
+  d.struct_size = sizeof(sh_tracker_desc);
+  d.api_version = SH_API_VERSION;
+  d.convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
+  d.filter_mode = SH_FILTER_MODE_IMPROVED;
+  d.log_level = SH_LOG_WARNING;
+  return d;
+}
+
+}  // namespace
+
 extern "C" {
 
-SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc) {
+SH_API sh_result SH_CALL sh_tracker_desc_init_sized(sh_tracker_desc* desc, uint32_t struct_size) {
   return guard([&] {
-    require(desc, "desc");
-    *desc = sh_tracker_desc{};
-    desc->struct_size = sizeof(sh_tracker_desc);
-    desc->api_version = SH_API_VERSION;
-    desc->convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
-    desc->filter_mode = SH_FILTER_MODE_IMPROVED;
-    desc->log_level = SH_LOG_WARNING;
+    init_versioned(desc, struct_size, default_tracker_desc(), "desc");
     return SH_OK;
   });
+}
+
+// The symbol of 0.1-style callers and bindings without the macro: the first released layout.
+SH_API sh_result SH_CALL sh_tracker_desc_init(sh_tracker_desc* desc) {
+  return sh_tracker_desc_init_sized(desc, min_struct_size<sh_tracker_desc>());
 }
 
 SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_tracker** out) {
   if (out) *out = nullptr;
   return guard([&] {
     require(out, "out_tracker");
-    sh_tracker_desc d = read_versioned(desc, "desc");
+    sh_tracker_desc d = read_versioned(desc, "desc", default_tracker_desc());
     uint32_t major = SH_API_VERSION_MAJOR(d.api_version);
     uint32_t minor = SH_API_VERSION_MINOR(d.api_version);
     if (major != SH_VERSION_MAJOR || minor > SH_VERSION_MINOR) {
@@ -163,19 +180,34 @@ SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker
     if (capacity > 0) require(out, "out_channels");
     auto list = t.channels();
     size_t n = std::min<size_t>(capacity, list.size());
-    // Every entry's struct_size is checked before anything is written.
-    for (size_t i = 0; i < n; ++i) {
-      if (out[i].struct_size != 0 && out[i].struct_size < sizeof(sh_channel_info)) {
+    // The array's stride is the caller's struct size: the first entry's struct_size (0 = this
+    // library's), which every entry must repeat (or leave 0). Checked before anything is
+    // written.
+    uint32_t stride = n > 0 && out[0].struct_size != 0 ? out[0].struct_size
+                                                       : static_cast<uint32_t>(sizeof(sh_channel_info));
+    check_size_value<sh_channel_info>(stride, "out_channels[0]");
+    if (stride % alignof(sh_channel_info) != 0) {
+      throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[0]->struct_size " + std::to_string(stride) +
+                                            " is not a multiple of " +
+                                            std::to_string(alignof(sh_channel_info)));
+    }
+    auto* base = reinterpret_cast<unsigned char*>(out);
+    auto entry = [&](size_t i) {
+      return reinterpret_cast<sh_channel_info*>(base + i * static_cast<size_t>(stride));
+    };
+    for (size_t i = 1; i < n; ++i) {
+      uint32_t s = entry(i)->struct_size;
+      if (s != 0 && s != stride) {
         throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[" + std::to_string(i) +
-                                              "]->struct_size is " +
-                                              std::to_string(out[i].struct_size) + ", expected " +
-                                              std::to_string(sizeof(sh_channel_info)) + " (or 0)");
+                                              "]->struct_size is " + std::to_string(s) +
+                                              ", expected " + std::to_string(stride) +
+                                              " like out_channels[0] (or 0)");
       }
     }
     *out_count = static_cast<uint32_t>(list.size());
     for (size_t i = 0; i < n; ++i) {
-      if (out[i].struct_size == 0) out[i].struct_size = sizeof(sh_channel_info);
-      write_versioned(&out[i], list[i], "out_channels[i]");
+      entry(i)->struct_size = stride;
+      write_versioned(entry(i), list[i], "out_channels[i]");
     }
     if (capacity < list.size()) {
       throw Error(SH_ERROR_SIZE_INSUFFICIENT, "capacity " + std::to_string(capacity) + " < " +
@@ -410,8 +442,7 @@ SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* track
 SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker, const sh_filter_params* params) {
   return guard([&] {
     auto& t = tracker_of(tracker);
-    sh_filter_params p = read_versioned(params, "params");
-    p.struct_size = sizeof(sh_filter_params);
+    sh_filter_params p = read_versioned(params, "params", steadyhand::default_abi_filter_params());
     t.set_filter_params(p);
     return SH_OK;
   });

@@ -37,9 +37,12 @@ const FloatField kFloats[] = {
     {"improved_still_gain_boost", &sh_filter_params::improved_still_gain_boost},
 };
 // Every float of sh_filter_params must be recorded (replay re-creates the filter from them):
-// the struct is 4 leading 32-bit fields and then floats only.
+// the struct is 4 leading 32-bit fields and then floats only. (Not in the ABI test's build
+// from a "future" header, tests/abi, whose appended fields no release has.)
+#ifndef SH_ABI_FUTURE
 static_assert(sizeof(kFloats) / sizeof(kFloats[0]) == (sizeof(sh_filter_params) - 16) / sizeof(float),
               "a field of sh_filter_params is missing from the recording's filter parameters");
+#endif
 const char* kModes[] = {"off", "paper", "improved"};
 const char* kKinds[] = {"imu", "position", "rigid_body"};
 const char* kConventions[] = {"yup", "unity", "enu"};

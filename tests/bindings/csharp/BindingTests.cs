@@ -3,7 +3,7 @@
 // Test* is a test; it prints PASS/FAIL per test and ends with "N passed, N failed".
 //
 // Usage: mono csharp_binding_tests.exe --abi tests/api/abi_layout.h
-//            --header native/include/steadyhand/steadyhand.h --version 0.1.0 [--only NAME]
+//            --header native/include/steadyhand/steadyhand.h --version 0.2.0 [--only NAME]
 using System;
 using System.Collections.Generic;
 using System.Globalization;
@@ -297,6 +297,19 @@ public static class BindingTests
         TrackerDesc desc;
         Check.Equal(Result.Ok, NativeMethods.sh_tracker_desc_init(out desc), "sh_tracker_desc_init");
         Check.Equal(CorrectionMode.Improved, desc.FilterMode, "sh_tracker_desc_init's mode");
+        // The sized init the binding uses: the struct as the binding declares it.
+        uint descSize = (uint)Marshal.SizeOf(typeof(TrackerDesc));
+        Check.Equal(Result.Ok, NativeMethods.sh_tracker_desc_init_sized(out desc, descSize),
+                    "sh_tracker_desc_init_sized");
+        Check.Equal(descSize, desc.StructSize, "sized init: struct_size is the binding's size");
+        Check.Equal(CorrectionMode.Improved, desc.FilterMode, "sized init's mode");
+        Check.Equal(Result.ErrorStructSize, NativeMethods.sh_tracker_desc_init_sized(out desc, 8),
+                    "sized init below the first released layout");
+        FilterParams fp;
+        uint paramsSize = (uint)Marshal.SizeOf(typeof(FilterParams));
+        Check.Equal(Result.Ok, NativeMethods.sh_filter_params_init_sized(out fp, paramsSize),
+                    "sh_filter_params_init_sized");
+        Check.Equal(paramsSize, fp.StructSize, "sized params init: struct_size");
         Check.Equal(CorrectionMode.Improved, Tracker.DefaultFilterParams().Mode,
                     "sh_filter_params_init's mode");
         using (var t = new Tracker())

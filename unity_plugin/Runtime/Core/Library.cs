@@ -36,9 +36,9 @@ namespace Steadyhand
     public static class Library
     {
         /// <summary>The version of this binding (= package.json, = the CMake project version).</summary>
-        public const string BindingVersion = "0.1.0";
+        public const string BindingVersion = "0.2.0";
         public const int BindingVersionMajor = 0;
-        public const int BindingVersionMinor = 1;
+        public const int BindingVersionMinor = 2;
 
         /// <summary>SH_MAKE_API_VERSION(major, minor).</summary>
         public static uint MakeApiVersion(int major, int minor)
@@ -58,7 +58,7 @@ namespace Steadyhand
             get { return NativeMethods.sh_get_api_version(); }
         }
 
-        /// <summary>sh_get_version_string() of the loaded library ("0.1.0").</summary>
+        /// <summary>sh_get_version_string() of the loaded library ("0.2.0").</summary>
         public static string NativeVersion
         {
             get { return Utf8.FromPtr(NativeMethods.sh_get_version_string()); }

@@ -125,7 +125,9 @@ namespace Steadyhand
             if (options == null)
                 throw new ArgumentNullException("options");
             TrackerDesc desc;
-            Library.Check(NativeMethods.sh_tracker_desc_init(out desc), "sh_tracker_desc_init");
+            Library.Check(NativeMethods.sh_tracker_desc_init_sized(
+                              out desc, (uint)Marshal.SizeOf(typeof(TrackerDesc))),
+                          "sh_tracker_desc_init_sized");
             // The binding's own API version: the library refuses a binding it cannot serve.
             desc.ApiVersion = Library.BindingApiVersion;
             desc.Convention = options.Convention;
@@ -544,7 +546,9 @@ namespace Steadyhand
         public static FilterParams DefaultFilterParams()
         {
             FilterParams p;
-            Library.Check(NativeMethods.sh_filter_params_init(out p), "sh_filter_params_init");
+            Library.Check(NativeMethods.sh_filter_params_init_sized(
+                              out p, (uint)Marshal.SizeOf(typeof(FilterParams))),
+                          "sh_filter_params_init_sized");
             return p;
         }
 

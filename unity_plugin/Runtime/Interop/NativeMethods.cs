@@ -55,6 +55,10 @@ namespace Steadyhand.Interop
 
         // Tracker lifecycle ----------------------------------------------------------------------
 
+        // The sized init: fills the struct as this binding declares it (struct_size rules).
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_desc_init_sized")]
+        internal static extern Result sh_tracker_desc_init_sized(out TrackerDesc desc, uint structSize);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_desc_init")]
         internal static extern Result sh_tracker_desc_init(out TrackerDesc desc);
 
@@ -203,6 +207,9 @@ namespace Steadyhand.Interop
                                                                    ref FilterParams p);
 
         // Standalone filter (not wrapped; offline use goes through the C API directly) -----------
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_params_init_sized")]
+        internal static extern Result sh_filter_params_init_sized(out FilterParams p, uint structSize);
 
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_params_init")]
         internal static extern Result sh_filter_params_init(out FilterParams p);

@@ -76,7 +76,7 @@
 		<method name="get_version" qualifiers="const">
 			<return type="String" />
 			<description>
-				The native library's version, e.g. [code]"0.1.0"[/code].
+				The native library's version, e.g. [code]"0.2.0"[/code].
 			</description>
 		</method>
 		<method name="is_running" qualifiers="const">

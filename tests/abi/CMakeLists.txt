@@ -1,0 +1,87 @@
+# Struct versioning, both ways (issue 15; steadyhand.h "struct_size", docs/abi.md "Growing a
+# struct"): a "future" copy of the header with two fields appended to every growable struct,
+# a library built from it, and one caller compiled against each header, each run against both
+# libraries. Linux plain builds only (the caller loads the library with dlopen; under the
+# sanitizers an uninstrumented caller cannot load an instrumented library).
+if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux" OR NOT STEADYHAND_SANITIZE STREQUAL "")
+  message(STATUS "steadyhand: ABI version test off (Linux plain builds only)")
+  return()
+endif()
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+set(future_inc ${CMAKE_CURRENT_BINARY_DIR}/future/include)
+set(future_header ${future_inc}/steadyhand/steadyhand.h)
+add_custom_command(
+  OUTPUT ${future_header}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${future_inc}/steadyhand
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/make_future_header.py
+          ${PROJECT_SOURCE_DIR}/native/include/steadyhand/steadyhand.h ${future_header}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/make_future_header.py
+          ${PROJECT_SOURCE_DIR}/native/include/steadyhand/steadyhand.h
+  COMMENT "ABI test: the future header")
+add_custom_target(steadyhand_abi_future_header DEPENDS ${future_header})
+
+# The library's own sources, compiled once more with the future header in front.
+set(sources "")
+foreach(tgt steadyhand_core steadyhand_api_obj)
+  get_target_property(srcs ${tgt} SOURCES)
+  get_target_property(dir ${tgt} SOURCE_DIR)
+  foreach(s IN LISTS srcs)
+    if(NOT IS_ABSOLUTE "${s}")
+      set(s "${dir}/${s}")
+    endif()
+    list(APPEND sources "${s}")
+  endforeach()
+endforeach()
+get_target_property(core_defs steadyhand_core COMPILE_DEFINITIONS)
+get_target_property(core_incs steadyhand_core INCLUDE_DIRECTORIES)
+get_target_property(core_libs steadyhand_core LINK_LIBRARIES)
+add_library(steadyhand_abi_future SHARED ${sources})
+add_dependencies(steadyhand_abi_future steadyhand_abi_future_header)
+target_include_directories(steadyhand_abi_future BEFORE PRIVATE ${future_inc})
+target_include_directories(steadyhand_abi_future PRIVATE ${core_incs})
+target_compile_definitions(steadyhand_abi_future PRIVATE ${core_defs} SH_BUILDING=1)
+target_link_libraries(steadyhand_abi_future PRIVATE ${core_libs} nlohmann_json::nlohmann_json)
+set_target_properties(steadyhand_abi_future PROPERTIES
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  # Only its layout matters here: build it quickly.
+  target_compile_options(steadyhand_abi_future PRIVATE -O0 -g0)
+endif()
+
+# One caller per header.
+add_executable(abi_caller_today abi_caller.c)
+target_include_directories(abi_caller_today PRIVATE
+  ${PROJECT_SOURCE_DIR}/native/include ${PROJECT_BINARY_DIR}/generated/include)
+add_executable(abi_caller_future abi_caller.c)
+add_dependencies(abi_caller_future steadyhand_abi_future_header)
+target_include_directories(abi_caller_future BEFORE PRIVATE ${future_inc})
+target_include_directories(abi_caller_future PRIVATE ${PROJECT_BINARY_DIR}/generated/include)
+foreach(c abi_caller_today abi_caller_future)
+  set_target_properties(${c} PROPERTIES C_STANDARD 99 C_EXTENSIONS OFF)
+  target_compile_definitions(${c} PRIVATE _POSIX_C_SOURCE=200809L)
+  target_compile_options(${c} PRIVATE -Wall -Wextra -Werror)
+  target_link_libraries(${c} PRIVATE ${CMAKE_DL_LIBS})
+endforeach()
+
+foreach(caller today future)
+  foreach(lib today future)
+    if(lib STREQUAL "today")
+      set(path $<TARGET_FILE:steadyhand>)
+    else()
+      set(path $<TARGET_FILE:steadyhand_abi_future>)
+    endif()
+    add_test(NAME abi_versions.${caller}_caller_${lib}_library
+             COMMAND abi_caller_${caller} ${path} ${caller}-caller/${lib}-library)
+    set_tests_properties(abi_versions.${caller}_caller_${lib}_library PROPERTIES
+      LABELS robustness TIMEOUT 60)
+  endforeach()
+endforeach()
+
+# The generator itself: it must grow every growable struct, or the test above proves less.
+add_test(NAME abi_versions.future_header_grows_every_struct
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/make_future_header.py
+                 ${PROJECT_SOURCE_DIR}/native/include/steadyhand/steadyhand.h
+                 ${CMAKE_CURRENT_BINARY_DIR}/future_check.h)
+set_tests_properties(abi_versions.future_header_grows_every_struct PROPERTIES
+  LABELS robustness PASS_REGULAR_EXPRESSION "grew sh_tracker_desc, sh_channel_info, sh_channel_state, sh_source_status, sh_filter_params, sh_filter_state, sh_recording_status")
