@@ -67,6 +67,13 @@ target_include_directories(steadyhand PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(steadyhand PRIVATE steadyhand_core)
+# Only the C API leaves the shared library (exports.map): the static parts linked into it (the
+# core, the drivers, their C++ and template symbols) stay inside. A Windows DLL exports only
+# SH_API anyway.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  target_link_options(steadyhand PRIVATE "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map")
+  set_property(TARGET steadyhand APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+endif()
 set_target_properties(steadyhand PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

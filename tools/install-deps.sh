@@ -12,7 +12,7 @@ apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   ca-certificates g++ cmake ninja-build pkg-config make \
   libgtest-dev googletest libbenchmark-dev \
   libeigen3-dev nlohmann-json3-dev libserialport-dev zlib1g-dev \
-  socat iproute2 util-linux procps \
+  socat iproute2 util-linux procps binutils abigail-tools \
   clang-14 libclang-rt-14-dev \
   mono-mcs mono-runtime python3 python3-venv \
   libglfw3-dev libgl-dev libegl-dev libopengl-dev mesa-utils xvfb xauth libimgui-dev libstb-dev

@@ -42,12 +42,17 @@ target_include_directories(steadyhand_abi_future BEFORE PRIVATE ${future_inc})
 target_include_directories(steadyhand_abi_future PRIVATE ${core_incs})
 target_compile_definitions(steadyhand_abi_future PRIVATE ${core_defs} SH_BUILDING=1)
 target_link_libraries(steadyhand_abi_future PRIVATE ${core_libs} nlohmann_json::nlohmann_json)
+# The same file and SONAME as the real library, in a folder of its own: only the layouts differ.
 set_target_properties(steadyhand_abi_future PROPERTIES
-  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+  OUTPUT_NAME steadyhand LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/future/lib
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
-  # Only its layout matters here: build it quickly.
-  target_compile_options(steadyhand_abi_future PRIVATE -O0 -g0)
+  # Only its layout matters here (and its debug information, for abidiff): build it quickly.
+  target_compile_options(steadyhand_abi_future PRIVATE -O0)
 endif()
+target_link_options(steadyhand_abi_future PRIVATE
+  "LINKER:--version-script=${PROJECT_SOURCE_DIR}/native/exports.map")
 
 # One caller per header.
 add_executable(abi_caller_today abi_caller.c)
@@ -85,3 +90,18 @@ add_test(NAME abi_versions.future_header_grows_every_struct
                  ${CMAKE_CURRENT_BINARY_DIR}/future_check.h)
 set_tests_properties(abi_versions.future_header_grows_every_struct PROPERTIES
   LABELS robustness PASS_REGULAR_EXPRESSION "grew sh_tracker_desc, sh_channel_info, sh_channel_state, sh_source_status, sh_filter_params, sh_filter_state, sh_recording_status")
+
+# The exports and the ABI baseline (docs/abi.md "ABI check").
+set(header_dir ${PROJECT_SOURCE_DIR}/native/include/steadyhand)
+set(baseline ${PROJECT_SOURCE_DIR}/native/abi/steadyhand-${PROJECT_VERSION}.abi)
+add_test(NAME abi_check.exports_are_the_c_api
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py exports
+                 $<TARGET_FILE:steadyhand> ${header_dir}/steadyhand.h)
+add_test(NAME abi_check.matches_the_baseline
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py baseline
+                 $<TARGET_FILE:steadyhand> ${header_dir} ${baseline})
+add_test(NAME abi_check.reports_a_grown_struct
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py detects
+                 $<TARGET_FILE:steadyhand_abi_future> ${future_inc}/steadyhand ${baseline})
+set_tests_properties(abi_check.exports_are_the_c_api abi_check.matches_the_baseline
+                     abi_check.reports_a_grown_struct PROPERTIES LABELS robustness TIMEOUT 120)
