@@ -140,4 +140,20 @@ volatile int* install_interrupt_flag() {
   return &g_interrupted;
 }
 
+bool replay_max_to_step(std::string& uri) {
+  if (uri.rfind("replay:", 0) != 0) return false;
+  size_t q = uri.find('?');
+  if (q == std::string::npos) return false;
+  // The key as a whole query item: "speed=max" after '?' or '&', ending at '&' or the end.
+  for (size_t at = uri.find("speed=max", q); at != std::string::npos; at = uri.find("speed=max", at + 1)) {
+    char before = uri[at - 1];
+    size_t end = at + 9;
+    if ((before == '?' || before == '&') && (end == uri.size() || uri[end] == '&' || uri[end] == '#')) {
+      uri.replace(at, 9, "speed=step");
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace steadyhand::cli

@@ -43,6 +43,10 @@ bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,
 /// True when every source has finished or failed (nothing more will come).
 bool all_sources_ended(sh_tracker* tracker, const std::vector<sh_source_id>& ids);
 
+/// A replay URI at speed=max becomes speed=step: the command then steps the recording itself
+/// (sh_tracker_step_source), so that no sample is lost between two reads. True if rewritten.
+bool replay_max_to_step(std::string& uri);
+
 /// Installs SIGINT/SIGTERM handlers that set a flag; returns the flag.
 volatile int* install_interrupt_flag();
 

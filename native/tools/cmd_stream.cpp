@@ -1,5 +1,6 @@
 // `steadyhand stream URI...`: live poses of every segment, printed as they update.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -19,6 +20,8 @@ const char* kUsage =
     "  --convention C    yup (default) | unity | enu\n"
     "  --mode M          improved (the library default) | paper | off\n"
     "  --measured        print only the measured segments, the wrist and the index distal\n"
+    "  A replay: URI at speed=max is stepped sample by sample (speed=step): every recorded pose\n"
+    "  is seen, printed at most --rate times per second of recorded time, with that time.\n"
     "                    (default: all 26 segments of each active hand)\n"
     "  Flags column: O orientation valid, P position valid, T orientation tracked,\n"
     "  t position tracked, I inferred, S stale.\n";
@@ -55,10 +58,19 @@ int cmd_stream(int argc, char** argv) {
   sh_tracker* t = nullptr;
   sh_result r = sh_tracker_create(&desc, &t);
   if (SH_FAILED(r)) return report(r, "sh_tracker_create");
+  // Replays at speed=max are stepped here, sample by sample: every recorded pose is printed
+  // (at most --rate per second of recorded time), none lost to the polling.
+  std::vector<std::string> uris = a.positional;
+  std::vector<bool> is_stepped;
+  for (auto& u : uris) is_stepped.push_back(replay_max_to_step(u));
   std::vector<sh_source_id> sources;
-  if (!add_sources(t, a.positional, sources)) {
+  if (!add_sources(t, uris, sources)) {
     sh_tracker_destroy(t);
     return 1;
+  }
+  std::vector<sh_source_id> stepped;
+  for (size_t i = 0; i < sources.size() && i < is_stepped.size(); ++i) {
+    if (is_stepped[i]) stepped.push_back(sources[i]);
   }
   r = sh_tracker_start(t);
   if (SH_FAILED(r)) {
@@ -73,8 +85,32 @@ int cmd_stream(int argc, char** argv) {
   uint64_t last_seq[SH_HAND_COUNT][SH_SEGMENT_COUNT] = {};
   auto start = std::chrono::steady_clock::now();
   auto period = std::chrono::duration<double>(1.0 / rate);
+  // Stepped replays: time is the recording's (from its first pose), printed every 1/rate s.
+  int64_t first_ns = -1;
+  double next_print_s = 0;
+  bool stepping = !stepped.empty();
   while (!*stop) {
     double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stepping) {
+      uint32_t pushed = 0;
+      for (sh_source_id id : stepped) {
+        uint32_t n = 0;
+        if (SH_SUCCEEDED(sh_tracker_step_source(t, id, 1, &n))) pushed += n;
+      }
+      if (pushed == 0) stepping = false;  // every stepped recording has finished
+      sh_hand_pose hp;
+      int64_t now_ns = -1;
+      for (int h = 0; h < SH_HAND_COUNT && now_ns < 0; ++h) {
+        if (SH_SUCCEEDED(sh_tracker_get_hand_pose(t, static_cast<sh_hand>(h), &hp)) &&
+            (hp.flags & SH_HAND_ACTIVE)) {
+          now_ns = hp.timestamp_ns;
+        }
+      }
+      if (now_ns >= 0 && first_ns < 0) first_ns = now_ns;
+      elapsed = now_ns >= 0 ? static_cast<double>(now_ns - first_ns) * 1e-9 : 0.0;
+      if (stepping && elapsed + 1e-9 < next_print_s) continue;
+      next_print_s = (std::floor(elapsed * rate + 1e-9) + 1.0) / rate;
+    }
     if (duration > 0 && elapsed >= duration) break;
     sh_event e;
     while (sh_tracker_poll_event(t, &e) == SH_OK) {
@@ -102,7 +138,7 @@ int cmd_stream(int argc, char** argv) {
     }
     std::fflush(stdout);
     if (all_sources_ended(t, sources)) break;
-    std::this_thread::sleep_for(period);
+    if (!stepping) std::this_thread::sleep_for(period);
   }
   for (sh_source_id id : sources) {
     sh_source_status st;

@@ -191,3 +191,52 @@ TEST(StaticTestCli, BadArgumentsAndSourcesAreClearErrors) {
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("colour"), std::string::npos) << r.out;
 }
+
+// The documented offline path (issue 15): record, then `static-test --replay` and `stream` on
+// the recording at speed=max. Both step the recording sample by sample, so nothing is lost to
+// the polling: every row has data, and the stream prints the whole recording, not its end.
+TEST(StaticTestCli, ReplayedRecordingGivesEveryRowAndTheWholeStream) {
+  ASSERT_FALSE(cli().empty()) << "STEADYHAND_CLI not set";
+  TempDir dir("static-replay");
+  std::string rec = dir.path() + "/s.rec";
+  ProcessResult r = run_process(shell_quote(cli()) + " record " +
+                                shell_quote("sim:?motion=static&realtime=0&duration_s=8") +
+                                " -o " + shell_quote(rec) + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  r = run_process(shell_quote(cli()) + " static-test --replay " + shell_quote(rec) +
+                  " --minutes 0.05 -o " + shell_quote(dir.path()) + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out.find("no data"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("no IMU sample"), std::string::npos) << r.out;
+  auto rows = read_csv(dir.path() + "/static_test.csv");
+  std::map<std::string, int> per_series;
+  for (size_t i = 1; i < rows.size(); ++i) {
+    if (rows[i].size() >= 3) ++per_series[rows[i][1] + "/" + rows[i][2]];
+  }
+  EXPECT_EQ(per_series.size(), 9u) << r.out;  // 3 segments x OFF, PAPER, IMPROVED
+  // The stream: --rate 10 over 8 s of recorded time, 3 measured IMU segments: about 80 rows
+  // each (a polling reader at speed=max saw one).
+  r = run_process(shell_quote(cli()) + " stream --measured " +
+                  shell_quote("replay:" + rec + "?speed=max") + " 2>&1");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  std::istringstream lines(r.out);
+  std::string line;
+  int palm = 0;
+  double last_t = -1;
+  bool ordered = true;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream f(line);
+    double t;
+    std::string hand, segment;
+    f >> t >> hand >> segment;
+    if (segment != "palm") continue;
+    ++palm;
+    ordered = ordered && t >= last_t;
+    last_t = t;
+  }
+  EXPECT_GE(palm, 75) << r.out.substr(0, 2000);
+  EXPECT_LE(palm, 85);
+  EXPECT_TRUE(ordered);
+  EXPECT_GT(last_t, 7.5);  // the recording's own time, to its end
+}

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <csignal>
 #include <thread>
 
@@ -260,4 +261,140 @@ TEST(RecordReplay, WriteFailureStopsTheRecordingAndKeepsWhatWasWritten) {
                                  -1);
   std::printf("file-size limit %llu bytes: %zu intact records kept in %zu bytes\n",
               static_cast<unsigned long long>(kLimit), all.records.size(), size);
+}
+
+// Pull-based replay (speed=step): the consumer drives the recording sample by sample through
+// the public API, and sees every recorded sample's pose, in order, the same on every run.
+namespace {
+struct Stepped {
+  std::vector<std::array<float, 4>> palm;  ///< the palm orientation after each palm sample
+  std::vector<int64_t> palm_ns;            ///< and its time stamp
+  std::vector<std::array<float, 3>> palm_gyro, palm_bias;  ///< its raw rate, the filter's bias
+  uint64_t samples = 0;                    ///< samples pushed by all steps
+  bool finished_event = false;
+  sh_source_state state = SH_SOURCE_STOPPED;
+};
+
+Stepped step_through(const std::string& file) {
+  Stepped out;
+  sh_tracker_desc desc;
+  sh_tracker_desc_init(&desc);
+  desc.filter_mode = SH_FILTER_MODE_PAPER;
+  sh_tracker* t = nullptr;
+  EXPECT_EQ(sh_tracker_create(&desc, &t), SH_OK);
+  sh_source_id src = SH_INVALID_ID;
+  EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + file + "?speed=step").c_str(), &src), SH_OK)
+      << sh_get_last_error_message();
+  EXPECT_EQ(sh_tracker_start(t), SH_OK);
+  sh_channel_state cs{};
+  cs.struct_size = sizeof(cs);
+  // Nothing moves until stepped.
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  {
+    sh_source_status ss;
+    ss.struct_size = sizeof(ss);
+    EXPECT_EQ(sh_tracker_get_source_status(t, src, &ss), SH_OK);
+    EXPECT_EQ(ss.packets, 0u);
+  }
+  uint64_t palm_samples = 0;
+  for (;;) {
+    uint32_t n = 99;
+    EXPECT_EQ(sh_tracker_step_source(t, src, 1, &n), SH_OK) << sh_get_last_error_message();
+    if (n == 0) break;
+    out.samples += n;
+    // The palm's channel is the first IMU (channel of the palm binding).
+    std::vector<sh_channel_info> ch(8);
+    for (auto& c : ch) c.struct_size = sizeof(c);
+    uint32_t count = 0;
+    sh_tracker_enumerate_channels(t, 8, &count, ch.data());
+    for (uint32_t i = 0; i < count; ++i) {
+      if (ch[i].segment != SH_SEGMENT_PALM) continue;
+      EXPECT_EQ(sh_tracker_get_channel_state(t, ch[i].id, &cs), SH_OK);
+      if (cs.samples != palm_samples) {  // this step was a palm sample: one more, exactly
+        EXPECT_EQ(cs.samples, palm_samples + 1);
+        palm_samples = cs.samples;
+        out.palm.push_back({cs.orientation.x, cs.orientation.y, cs.orientation.z, cs.orientation.w});
+        out.palm_ns.push_back(cs.timestamp_ns);
+        out.palm_gyro.push_back({cs.gyro_rad_s.x, cs.gyro_rad_s.y, cs.gyro_rad_s.z});
+        out.palm_bias.push_back({cs.gyro_bias_rad_s.x, cs.gyro_bias_rad_s.y, cs.gyro_bias_rad_s.z});
+      }
+    }
+  }
+  uint32_t n = 99;
+  EXPECT_EQ(sh_tracker_step_source(t, src, 10, &n), SH_OK);
+  EXPECT_EQ(n, 0u);  // finished: stepping further pushes nothing
+  sh_event e;
+  while (sh_tracker_poll_event(t, &e) == SH_OK) {
+    out.finished_event = out.finished_event || e.type == SH_EVENT_SOURCE_FINISHED;
+  }
+  sh_source_status ss;
+  ss.struct_size = sizeof(ss);
+  EXPECT_EQ(sh_tracker_get_source_status(t, src, &ss), SH_OK);
+  out.state = ss.state;
+  EXPECT_EQ(ss.packets, out.samples);
+  sh_tracker_destroy(t);
+  return out;
+}
+}  // namespace
+
+TEST(RecordReplay, SteppedReplayShowsEveryRecordedSampleInOrderOnEveryRun) {
+  TempDir dir;
+  std::string file = dir.file("stepped.shrec");
+  sh_recording_status st{};
+  Capture live = run_captured({"sim:?realtime=0&duration_s=2&motion=demo&seed=5"},
+                              SH_FILTER_MODE_PAPER, file, nullptr, &st);
+  ASSERT_EQ(st.samples, 201u * 4u);
+  Stepped a = step_through(file);
+  EXPECT_EQ(a.samples, st.samples);  // nothing skipped
+  EXPECT_TRUE(a.finished_event);
+  EXPECT_EQ(a.state, SH_SOURCE_FINISHED);
+  // Every palm sample, as the live run published it: its time, raw rate and the filter's
+  // bias estimate after it (bit for bit).
+  const std::vector<ChannelSnapshot>* palm = nullptr;
+  for (const auto& [name, v] : live.channels) {
+    if (name.find("imu0") != std::string::npos || name == "palm") palm = &v;
+  }
+  ASSERT_NE(palm, nullptr);
+  ASSERT_EQ(a.palm.size(), palm->size());
+  for (size_t i = 0; i < a.palm.size(); ++i) {
+    const ChannelSnapshot& s = (*palm)[i];
+    ASSERT_EQ(a.palm_ns[i], s.timestamp_ns) << "palm sample " << i;
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(a.palm_gyro[i][static_cast<size_t>(k)], s.gyro[k]) << "palm sample " << i;
+      ASSERT_EQ(a.palm_bias[i][static_cast<size_t>(k)], s.bias[k]) << "palm sample " << i;
+    }
+  }
+  // The same on a second run.
+  Stepped b = step_through(file);
+  EXPECT_EQ(b.samples, a.samples);
+  EXPECT_EQ(b.palm, a.palm);
+  EXPECT_EQ(b.palm_ns, a.palm_ns);
+  EXPECT_EQ(b.palm_bias, a.palm_bias);
+  // The filter moved: the orientations along the run are not all one.
+  EXPECT_NE(a.palm.front(), a.palm.back());
+}
+
+TEST(RecordReplay, SteppingIsRefusedWhereItDoesNotApply) {
+  TempDir dir;
+  std::string file = dir.file("short.shrec");
+  run_captured({"sim:?realtime=0&duration_s=0.3&motion=flex"}, SH_FILTER_MODE_PAPER, file);
+  sh_tracker_desc desc;
+  sh_tracker_desc_init(&desc);
+  sh_tracker* t = nullptr;
+  ASSERT_EQ(sh_tracker_create(&desc, &t), SH_OK);
+  sh_source_id stepped = SH_INVALID_ID, paced = SH_INVALID_ID;
+  ASSERT_EQ(sh_tracker_add_source(t, ("replay:" + file + "?speed=step").c_str(), &stepped), SH_OK);
+  ASSERT_EQ(sh_tracker_add_source(t, ("replay:" + file + "?speed=max").c_str(), &paced), SH_OK);
+  uint32_t n = 7;
+  EXPECT_EQ(sh_tracker_step_source(t, stepped, 1, &n), SH_ERROR_INVALID_STATE);  // stopped
+  EXPECT_EQ(n, 0u);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  EXPECT_EQ(sh_tracker_step_source(t, paced, 1, &n), SH_ERROR_UNSUPPORTED);
+  EXPECT_NE(std::string(sh_get_last_error_message()).find("speed=step"), std::string::npos);
+  EXPECT_EQ(sh_tracker_step_source(t, 12345, 1, &n), SH_ERROR_NOT_FOUND);
+  EXPECT_EQ(sh_tracker_step_source(nullptr, stepped, 1, &n), SH_ERROR_INVALID_HANDLE);
+  EXPECT_EQ(sh_tracker_step_source(t, stepped, 5, nullptr), SH_OK);  // count not wanted
+  EXPECT_EQ(sh_tracker_step_source(t, stepped, 1000000, &n), SH_OK);
+  EXPECT_EQ(n, 31u * 4u - 5u);  // the rest of the recording
+  sh_tracker_destroy(t);
 }

@@ -160,6 +160,7 @@ bool StaticTest::poll() {
     double since_first = static_cast<double>(st.timestamp_ns - tr.first_ns) * 1e-9;
     double t = static_cast<double>(st.timestamp_ns - t0_ns_[k]) * 1e-9;
     elapsed_k_[k] = std::max(elapsed_k_[k], t);
+    tr.last_t = t;
     if (k == 0) elapsed_s_ = elapsed_k_[0];
     if (since_first + 1e-9 < tr.next_t || t > options_.duration_s + 1e-6) continue;
     tr.next_t = (std::floor(since_first / options_.record_period_s + 1e-9) + 1.0) *
@@ -181,10 +182,19 @@ bool StaticTest::poll() {
                                   : std::numeric_limits<double>::quiet_NaN());
     }
   }
-  if (have_t0_[0] && elapsed_k_[0] >= options_.duration_s &&
-      (!second_ || (have_t0_[1] && elapsed_k_[1] >= options_.duration_s))) {
-    done_ = true;
-  }
+  // Done when each tracker has run the duration and each of its channels has too: channels
+  // arrive one after another (a stepped replay gives one sample per poll), so the first to
+  // reach the end must not end the test for the others. A channel more than a second behind
+  // its tracker (stalled) does not hold the test.
+  auto tracker_done = [&](int k) {
+    if (!have_t0_[k] || elapsed_k_[k] < options_.duration_s) return false;
+    for (const Tracked& tr : tracked_) {
+      if ((tr.tracker == primary_ ? 0 : 1) != k || !tr.started) continue;
+      if (tr.last_t + 1e-6 < options_.duration_s && tr.last_t + 1.0 > elapsed_k_[k]) return false;
+    }
+    return true;
+  };
+  if (tracker_done(0) && (!second_ || tracker_done(1))) done_ = true;
   if (!sources_.empty()) {
     bool all_over = true;
     for (const auto& [tracker, id] : sources_) {
@@ -382,7 +392,9 @@ bool StaticTestSession::open(const std::vector<std::string>& uris, bool with_imp
       return false;
     }
     for (const auto& u : uris) {
-      r = sh_tracker_add_source(trackers_[k], u.c_str(), nullptr);
+      sh_source_id id = SH_INVALID_ID;
+      r = sh_tracker_add_source(trackers_[k], u.c_str(), &id);
+      if (SH_SUCCEEDED(r)) stepped_.emplace_back(trackers_[k], id);  // probed after start
       if (SH_FAILED(r)) {
         if (error)
           *error =
@@ -398,9 +410,25 @@ bool StaticTestSession::open(const std::vector<std::string>& uris, bool with_imp
       return false;
     }
   }
+  // Keep the stepped sources: stepping by 0 samples succeeds only on them.
+  std::vector<std::pair<sh_tracker*, sh_source_id>> stepped;
+  for (const auto& [t, id] : stepped_) {
+    uint32_t n = 0;
+    if (sh_tracker_step_source(t, id, 0, &n) == SH_OK) stepped.emplace_back(t, id);
+  }
+  stepped_ = stepped;
   test_ = std::make_unique<StaticTest>(trackers_[0], SH_FILTER_MODE_PAPER, trackers_[1],
                                        SH_FILTER_MODE_IMPROVED, options);
   return true;
+}
+
+bool StaticTestSession::step() {
+  bool any = false;
+  for (const auto& [t, id] : stepped_) {
+    uint32_t n = 0;
+    if (SH_SUCCEEDED(sh_tracker_step_source(t, id, 1, &n)) && n > 0) any = true;
+  }
+  return any;
 }
 
 }  // namespace steadyhand::experiments

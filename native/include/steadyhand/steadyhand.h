@@ -44,6 +44,7 @@
  *   bind_channel                  |   yes   |   yes
  *   start                         |   yes   |   SH_ERROR_INVALID_STATE
  *   stop                          |   SH_ERROR_INVALID_STATE | yes
+ *   step_source                   |   SH_ERROR_INVALID_STATE | yes
  *   pose, state and status reads  |   yes (last values, flagged stale) | yes
  *   calibrate_flat_hand           |   SH_ERROR_INVALID_STATE | yes
  *   align_heading_to_rigid_body   |   SH_ERROR_INVALID_STATE | yes
@@ -429,6 +430,24 @@ SH_API sh_result SH_CALL sh_tracker_start(sh_tracker* tracker);
  * @thread_safety configuration. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker);
+
+/**
+ * Steps a stepped source — a recording added as "replay:FILE?speed=step", which has no thread
+ * of its own and does nothing until stepped — by up to max_samples samples, on the calling
+ * thread. Each sample goes through the same filters, pose store, events and recorder as a
+ * live one, before the call returns: step by 1 and read the poses and events to see every
+ * recorded sample, in the same order with the same results on every run. Records between
+ * samples (channels, calibration) take effect on the way.
+ * @param out_samples receives the number of samples pushed (may be NULL): fewer than
+ *        max_samples only at the recording's end, 0 once it has finished (the source is then
+ *        SH_SOURCE_FINISHED and SH_EVENT_SOURCE_FINISHED was queued).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_STATE (tracker not running),
+ *         SH_ERROR_NOT_FOUND (no such source), SH_ERROR_UNSUPPORTED (the source is not a
+ *         stepped one), SH_ERROR_IO / SH_ERROR_FORMAT (the file failed; the source is FAILED).
+ * @thread_safety configuration. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_step_source(sh_tracker* tracker, sh_source_id source,
+                                                uint32_t max_samples, uint32_t* out_samples);
 
 /** @return 1 if the tracker is RUNNING, 0 if STOPPED or the handle is not live (NULL, never
  *  created, destroyed).

@@ -127,6 +127,16 @@ SH_API sh_result SH_CALL sh_tracker_stop(sh_tracker* tracker) {
   });
 }
 
+SH_API sh_result SH_CALL sh_tracker_step_source(sh_tracker* tracker, sh_source_id source,
+                                                uint32_t max_samples, uint32_t* out_samples) {
+  if (out_samples) *out_samples = 0;
+  return guard([&] {
+    uint32_t n = tracker_of(tracker).step_source(source, max_samples);
+    if (out_samples) *out_samples = n;
+    return SH_OK;
+  });
+}
+
 SH_API int SH_CALL sh_tracker_is_running(const sh_tracker* tracker) {
   if (!is_live(tracker)) return 0;
   return tracker->impl.running() ? 1 : 0;

@@ -121,6 +121,18 @@ class Driver {
   virtual void run(SourceContext& ctx) = 0;
   /// True if the driver calls set_source_time (its clock is not the host monotonic clock).
   virtual bool has_own_clock() const { return false; }
+
+  /// A stepped source (replay with speed=step): the core starts no thread for it; the
+  /// consumer advances it with Tracker::step_source, which calls step() on its own thread.
+  virtual bool stepped() const { return false; }
+  /// Stepped sources only: pushes up to `max_samples` samples (and the records between them),
+  /// then returns how many it pushed; fewer than asked only at the source's end. The first
+  /// call opens the source. Exceptions as for run().
+  virtual uint32_t step(SourceContext& ctx, uint32_t max_samples) {
+    (void)ctx;
+    (void)max_samples;
+    return 0;
+  }
 };
 
 /// Creates the driver for a parsed URI. Validates every option (UriOptions::finish) and

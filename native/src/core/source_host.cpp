@@ -25,6 +25,7 @@ void SourceHost::start() {
     std::lock_guard<std::mutex> lock(status_mu_);
     state_ = SH_SOURCE_CONNECTING;
   }
+  if (driver_->stepped()) return;  // the consumer runs it (step)
   thread_ = std::thread([this] { thread_main(); });
   // Named (before start returns) so that users and tests can tell steadyhand's threads
   // apart: "sh-src<id>".
@@ -58,6 +59,22 @@ void SourceHost::thread_main() {
     set_state(SH_SOURCE_FAILED, std::string("internal error: ") + e.what());
   } catch (...) {
     set_state(SH_SOURCE_FAILED, "internal error: unknown exception");
+  }
+}
+
+uint32_t SourceHost::step(uint32_t max_samples) {
+  {
+    std::lock_guard<std::mutex> lock(status_mu_);
+    if (state_ == SH_SOURCE_FINISHED || state_ == SH_SOURCE_FAILED) return 0;
+  }
+  try {
+    return driver_->step(*this, max_samples);
+  } catch (const Error& e) {
+    set_state(SH_SOURCE_FAILED, e.what());
+    throw;
+  } catch (const std::exception& e) {
+    set_state(SH_SOURCE_FAILED, std::string("internal error: ") + e.what());
+    throw Error(SH_ERROR_INTERNAL, std::string("internal error: ") + e.what());
   }
 }
 

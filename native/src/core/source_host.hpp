@@ -29,8 +29,12 @@ class SourceHost final : public SourceContext {
   const std::vector<int>& slots() const { return slots_; }
 
   void declare();
-  void start();
+  void start();  ///< starts the driver's thread (none for a stepped source)
   void stop();  ///< joins the thread; idempotent
+  bool stepped() const { return driver_->stepped(); }
+  /// A stepped source, started: pushes up to max_samples samples on the calling thread
+  /// (Driver::step); returns how many. A driver failure sets SH_SOURCE_FAILED and rethrows.
+  uint32_t step(uint32_t max_samples);
   void fill_status(sh_source_status& out) const;
 
   // SourceContext

@@ -195,6 +195,21 @@ void Tracker::stop() {
   running_.store(false, std::memory_order_release);
 }
 
+uint32_t Tracker::step_source(sh_source_id id, uint32_t max_samples) {
+  if (!running()) throw Error(SH_ERROR_INVALID_STATE, "the tracker is not running");
+  SourceHost* host = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(registry_mu_);
+    host = find_source(id);
+  }
+  if (!host) throw Error(SH_ERROR_NOT_FOUND, "no source with id " + std::to_string(id));
+  if (!host->stepped()) {
+    throw Error(SH_ERROR_UNSUPPORTED, "source " + std::to_string(id) + " (" + host->uri() +
+                                          ") is not stepped: only replay:FILE?speed=step is");
+  }
+  return host->step(max_samples);
+}
+
 int64_t Tracker::source_now_ns(int source_index) const {
   if (source_index < 0 || source_index >= SH_MAX_SOURCES) return monotonic_ns();
   const SourceClock& c = clocks_[static_cast<size_t>(source_index)];

@@ -78,6 +78,9 @@ class Tracker {
   void start();
   void stop();
   bool running() const { return running_.load(std::memory_order_acquire); }
+  /// Steps a stepped source (replay speed=step) by up to max_samples samples on the calling
+  /// thread; returns how many were pushed (0 once it has finished). Running tracker only.
+  uint32_t step_source(sh_source_id id, uint32_t max_samples);
   void bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segment);
   void calibrate_flat_hand(sh_hand hand, bool set_heading);
   void align_heading_to_rigid_body(sh_hand hand);

@@ -23,9 +23,9 @@ const char* kStaticUsage =
     "  DIR/static_test.png (quaternion components, as the paper's Figs. 11 and 12).\n"
     "  URI...            sources (default: the simulated glove lying still, in simulated time:\n"
     "                    sim:?motion=static&realtime=0&duration_s=<minutes*60>)\n"
-    "  --replay FILE     a recording instead: replay:FILE?speed=max&filter=tracker (as fast as\n"
-    "                    possible, re-filtered in each mode; give replay: URIs filter=tracker "
-    "too)\n"
+    "  --replay FILE     a recording instead: replay:FILE?speed=step&filter=tracker (stepped\n"
+    "                    sample by sample as fast as possible, re-filtered in each mode; give\n"
+    "                    replay: URIs filter=tracker too; their speed=max is stepped as well)\n"
     "  --minutes M       length of the test (default 5)\n"
     "  --period S        one row per segment and mode every S seconds (default 1)\n"
     "  -o DIR, --out DIR output directory (default .; created if missing)\n"
@@ -64,6 +64,7 @@ int cmd_static_test(int argc, char** argv) {
     return 2;
   }
   std::vector<std::string> uris = a.positional;
+  for (auto& u : uris) replay_max_to_step(u);  // stepped: no sample is missed
   if (a.has("replay")) {
     // As fast as possible, filtered in each tracker's own mode (not the recorded one), so
     // that OFF, PAPER and IMPROVED are compared on the same samples.
@@ -77,7 +78,7 @@ int cmd_static_test(int argc, char** argv) {
         enc += ch;
       }
     }
-    uris.push_back("replay:" + enc + "?speed=max&filter=tracker");
+    uris.push_back("replay:" + enc + "?speed=step&filter=tracker");
   }
   char buf[128];
   if (uris.empty()) {
@@ -110,8 +111,9 @@ int cmd_static_test(int argc, char** argv) {
       std::printf("# %.0f / %.0f s\n", test.elapsed_s(), opt.duration_s);
       std::fflush(stdout);
     }
-    // Simulated and replayed data arrive faster than real time: poll often.
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    // A stepped replay moves one sample per poll (none is missed); simulated data arrive
+    // faster than real time: poll often.
+    if (!session.step()) std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   if (*stop)
     std::printf("# interrupted after %.1f s; writing what was recorded\n", test.elapsed_s());

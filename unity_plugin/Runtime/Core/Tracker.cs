@@ -265,6 +265,19 @@ namespace Steadyhand
             Library.Check(NativeMethods.sh_tracker_stop(H), "sh_tracker_stop");
         }
 
+        /// <summary>
+        /// Steps a stepped recording ("replay:FILE?speed=step") by up to maxSamples samples
+        /// (sh_tracker_step_source); returns how many were pushed, 0 once it has finished.
+        /// Read poses and events between steps to see every recorded sample.
+        /// </summary>
+        public uint StepSource(uint sourceId, uint maxSamples)
+        {
+            uint n;
+            Library.Check(NativeMethods.sh_tracker_step_source(H, sourceId, maxSamples, out n),
+                          "sh_tracker_step_source");
+            return n;
+        }
+
         public bool IsRunning
         {
             get { return !_handle.IsClosed && NativeMethods.sh_tracker_is_running(_handle) == 1; }

@@ -81,6 +81,10 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_stop")]
         internal static extern Result sh_tracker_stop(TrackerHandle tracker);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_step_source")]
+        internal static extern Result sh_tracker_step_source(TrackerHandle tracker, uint source,
+                                                             uint maxSamples, out uint samples);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_is_running")]
         internal static extern int sh_tracker_is_running(TrackerHandle tracker);
 

@@ -68,6 +68,7 @@ class StaticTest {
     bool started = false;
     int64_t first_ns = 0;
     double next_t = 0;
+    double last_t = 0;  ///< time of its last sample seen, s since its tracker's first
     bool have_ref[2] = {false, false};
     std::array<float, 4> ref[2];
   };
@@ -104,9 +105,13 @@ class StaticTestSession {
             const StaticTestOptions& options, std::string* error);
   StaticTest* test() { return test_.get(); }
   bool has_improved() const { return trackers_[1] != nullptr; }
+  /// Steps every stepped source (replay:FILE?speed=step) of each tracker by one sample, so
+  /// that the next StaticTest::poll sees it; false when there is none left to step.
+  bool step();
 
  private:
   sh_tracker* trackers_[2] = {nullptr, nullptr};
+  std::vector<std::pair<sh_tracker*, sh_source_id>> stepped_;
   std::unique_ptr<StaticTest> test_;
 };
 

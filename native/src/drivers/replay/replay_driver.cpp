@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ using nlohmann::json;
 struct Options {
   std::string path;
   double speed = 1.0;  ///< 0 = as fast as possible
+  bool stepped = false;  ///< speed=step: the consumer steps it (Driver::step)
   bool tracker_filter = false;
   int mode = -1;       ///< override of the recorded mode, -1 none
   bool calibration = true;
@@ -138,59 +140,107 @@ class ReplayDriver final : public Driver {
     if (opt_.calibration && has_heading_) ctx.set_heading_alignment(heading_);
   }
 
+  bool stepped() const override { return opt_.stepped; }
+
   void run(SourceContext& ctx) override {
+    open(ctx);
+    bool first = true;
+    int64_t t0 = 0, wall0 = 0;
+    while (!ctx.stop_requested()) {
+      int64_t t = 0;
+      Next n = next(ctx, t);
+      if (n == Next::End) break;
+      if (n == Next::Sample && !pace(ctx, t, first, t0, wall0)) return;
+      if (n == Next::Sample) deliver(ctx);
+    }
+    if (ctx.stop_requested()) return;
+    finish(ctx);
+  }
+
+  uint32_t step(SourceContext& ctx, uint32_t max_samples) override {
+    if (!opened_) open(ctx);
+    uint32_t pushed = 0;
+    while (pushed < max_samples && !ended_) {
+      int64_t t = 0;
+      Next n = next(ctx, t);
+      if (n == Next::End) {
+        finish(ctx);
+        break;
+      }
+      if (n == Next::Sample) {
+        deliver(ctx);
+        ++pushed;
+      }
+    }
+    return pushed;
+  }
+
+ private:
+  enum class Next { Sample, Other, End };
+
+  void open(SourceContext& ctx) {
     std::string lib = session_.contains("library_version") && session_["library_version"].is_string()
                           ? session_["library_version"].get<std::string>()
                           : "?";
     ctx.set_identity("replay of " + opt_.path, "recording format 1, recorded by steadyhand " + lib);
-    record::Reader r(opt_.path);
+    reader_ = std::make_unique<record::Reader>(opt_.path);
+    opened_ = true;
     ctx.set_state(SH_SOURCE_CONNECTED);
+  }
+
+  /// Reads the next record. A sample is decoded into pending_ (delivered by deliver(), after
+  /// the pacing); other records take effect here. t: the sample's arrival time.
+  Next next(SourceContext& ctx, int64_t& t) {
     record::Record rec;
-    size_t issues_seen = 0;
-    bool first = true;
-    int64_t t0 = 0, wall0 = 0, t_max = 0;
-    while (!ctx.stop_requested()) {
-      if (!r.next(rec)) break;
-      report_issues(ctx, r, issues_seen);
-      switch (rec.type) {
-        case record::kImu: {
-          record::ImuRecord s;
-          bool ok = record::decode_imu(rec.payload.data(), rec.payload.size(), s);
-          int ch = sample_channel(ctx, ok, s.channel, rec);
-          if (ch < 0) break;
-          if (!pace(ctx, s.arrival_ns, first, t0, wall0)) return;
-          ctx.set_source_time(s.arrival_ns);
-          ctx.push_imu(ch, s.sample);
-          t_max = std::max({t_max, s.arrival_ns, s.sample.time_ns});
-          ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
-          break;
-        }
-        case record::kPosition: {
-          record::PositionRecord s;
-          bool ok = record::decode_position(rec.payload.data(), rec.payload.size(), s);
-          int ch = sample_channel(ctx, ok, s.channel, rec);
-          if (ch < 0) break;
-          if (!pace(ctx, s.arrival_ns, first, t0, wall0)) return;
-          ctx.set_source_time(s.arrival_ns);
-          ctx.push_position(ch, s.sample);
-          t_max = std::max({t_max, s.arrival_ns, s.sample.time_ns});
-          ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
-          break;
-        }
-        case record::kChannel: channel_record(ctx, rec); break;
-        case record::kCalibration:
-          if (rec.offset > head_end_) calibration_record(ctx, rec);
-          break;
-        default: break;  // session, source, end, and types of later minor versions
+    if (!reader_->next(rec)) return Next::End;
+    report_issues(ctx, *reader_, issues_seen_);
+    switch (rec.type) {
+      case record::kImu: {
+        record::ImuRecord s;
+        bool ok = record::decode_imu(rec.payload.data(), rec.payload.size(), s);
+        int ch = sample_channel(ctx, ok, s.channel, rec);
+        if (ch < 0) return Next::Other;
+        pending_ = Pending{true, ch, s.arrival_ns, s.sample, {}};
+        t = s.arrival_ns;
+        t_max_ = std::max({t_max_, s.arrival_ns, s.sample.time_ns});
+        return Next::Sample;
       }
+      case record::kPosition: {
+        record::PositionRecord s;
+        bool ok = record::decode_position(rec.payload.data(), rec.payload.size(), s);
+        int ch = sample_channel(ctx, ok, s.channel, rec);
+        if (ch < 0) return Next::Other;
+        pending_ = Pending{false, ch, s.arrival_ns, {}, s.sample};
+        t = s.arrival_ns;
+        t_max_ = std::max({t_max_, s.arrival_ns, s.sample.time_ns});
+        return Next::Sample;
+      }
+      case record::kChannel: channel_record(ctx, rec); break;
+      case record::kCalibration:
+        if (rec.offset > head_end_) calibration_record(ctx, rec);
+        break;
+      default: break;  // session, source, end, and types of later minor versions
     }
-    report_issues(ctx, r, issues_seen);
-    if (ctx.stop_requested()) return;
-    if (t_max > 0) ctx.set_source_time(t_max);
+    return Next::Other;
+  }
+
+  void deliver(SourceContext& ctx) {
+    ctx.set_source_time(pending_.arrival_ns);
+    if (pending_.imu) {
+      ctx.push_imu(pending_.channel, pending_.imu_sample);
+    } else {
+      ctx.push_position(pending_.channel, pending_.position_sample);
+    }
+    ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
+  }
+
+  void finish(SourceContext& ctx) {
+    report_issues(ctx, *reader_, issues_seen_);
+    if (t_max_ > 0) ctx.set_source_time(t_max_);
+    ended_ = true;
     ctx.set_state(SH_SOURCE_FINISHED);
   }
 
- private:
   /// Waits until the sample's turn; false if stop was requested.
   bool pace(SourceContext& ctx, int64_t t, bool& first, int64_t& t0, int64_t& wall0) {
     if (opt_.speed <= 0) return true;
@@ -281,6 +331,19 @@ class ReplayDriver final : public Driver {
   std::map<uint32_t, std::string> serials_;
   double heading_ = 0;
   bool has_heading_ = false;
+  // The stream (run() or step()).
+  struct Pending {
+    bool imu = true;
+    int channel = -1;
+    int64_t arrival_ns = 0;
+    ImuSample imu_sample;
+    PositionSample position_sample;
+  };
+  std::unique_ptr<record::Reader> reader_;
+  bool opened_ = false, ended_ = false;
+  size_t issues_seen_ = 0;
+  int64_t t_max_ = 0;
+  Pending pending_;
 };
 
 }  // namespace
@@ -295,11 +358,15 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
   std::string speed = q.get_string("speed", "1");
   if (speed == "max") {
     o.speed = 0;
+  } else if (speed == "step") {
+    o.speed = 0;
+    o.stepped = true;
   } else {
     char* end = nullptr;
     o.speed = std::strtod(speed.c_str(), &end);
     if (end == speed.c_str() || *end != '\0' || !std::isfinite(o.speed) || o.speed < 0.01 || o.speed > 1000) {
-      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': speed must be 'max' or a number in [0.01, 1000]");
+      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
+                                    "': speed must be 'max', 'step' or a number in [0.01, 1000]");
     }
   }
   o.tracker_filter = q.get_choice("filter", 0, {"recorded", "tracker"}) == 1;
