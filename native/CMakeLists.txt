@@ -31,7 +31,6 @@ target_include_directories(steadyhand_core PUBLIC
   ${PROJECT_BINARY_DIR}/generated/include)
 target_link_libraries(steadyhand_core PUBLIC Eigen3::Eigen Threads::Threads
                                       PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(steadyhand_core PUBLIC SH_STATIC_INTERNAL=1)
 steadyhand_warnings(steadyhand_core)
 
 # Optional drivers add their sources to steadyhand_core from their own folders.

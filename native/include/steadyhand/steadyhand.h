@@ -148,6 +148,8 @@ typedef enum sh_result {
   SH_ERROR_IO = -14,
   /** A file or packet has malformed content. */
   SH_ERROR_FORMAT = -15,
+  /** Reserved: no call of this version returns it (a source that stops answering is
+   *  SH_SOURCE_DISCONNECTED, and reconnects). */
   SH_ERROR_TIMEOUT = -16,
   /** There are no data yet (the filter has not initialised, nothing bound, no sample). */
   SH_ERROR_NOT_READY = -17,
@@ -399,11 +401,12 @@ SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker);
  * when this returns if the source knows them up front (sim, replay), otherwise they appear
  * when the device is identified.
  * @param out_source  receives the source id (SH_INVALID_ID on failure); may be NULL.
- * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_UNKNOWN_SCHEME,
- *         SH_ERROR_URI (names the key or part), SH_ERROR_LIMIT (more than SH_MAX_SOURCES, or
- *         than SH_MAX_CHANNELS channels), SH_ERROR_UNSUPPORTED (the scheme's driver is not
- *         built in), SH_ERROR_IO / SH_ERROR_FORMAT (replay: the file cannot be read / is not
- *         a recording this library reads). A failed call adds nothing.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_UNKNOWN_SCHEME
+ *         (a scheme this build does not know, its driver not built in included: the message
+ *         lists the known ones), SH_ERROR_URI (names the key or part), SH_ERROR_LIMIT (more
+ *         than SH_MAX_SOURCES, or than SH_MAX_CHANNELS channels), SH_ERROR_IO /
+ *         SH_ERROR_FORMAT (replay: the file cannot be read / is not a recording this library
+ *         reads). A failed call adds nothing.
  * @thread_safety configuration. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_add_source(sh_tracker* tracker, const char* uri,

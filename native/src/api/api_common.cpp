@@ -18,8 +18,6 @@ sh_result fail(sh_result code, const std::string& message) {
   return code;
 }
 
-void clear_error() {}
-
 steadyhand::Tracker& tracker_of(sh_tracker* t) {
   if (!t) throw Error(SH_ERROR_INVALID_HANDLE, "tracker is NULL");
   if (!HandleRegistry::contains(t, HandleKind::kTracker)) {

@@ -40,15 +40,13 @@ namespace steadyhand::api {
 
 /// Records the message for this thread and returns the code.
 sh_result fail(sh_result code, const std::string& message);
-void clear_error();
 const char* last_error_message();
 
 template <typename F>
 sh_result guard(F&& body) noexcept {
   try {
-    sh_result r = body();
-    if (r >= 0) clear_error();
-    return r;
+    // A success leaves the last failure's message (steadyhand.h: valid until the next failure).
+    return body();
   } catch (const Error& e) {
     return fail(e.code(), e.what());
   } catch (const std::bad_alloc&) {

@@ -114,9 +114,4 @@ bool HandleRegistry::contains(const void* handle, HandleKind kind) noexcept {
   return false;
 }
 
-size_t HandleRegistry::live() noexcept {
-  std::lock_guard<std::mutex> lock(g_table.mu);
-  return g_table.live;
-}
-
 }  // namespace steadyhand::api

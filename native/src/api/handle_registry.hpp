@@ -34,8 +34,6 @@ class HandleRegistry {
   static bool remove(const void* handle, HandleKind kind) noexcept;
   /// Lock-free: whether the handle is live. Never dereferences it.
   static bool contains(const void* handle, HandleKind kind) noexcept;
-  /// Live handles of both kinds (tests, messages).
-  static size_t live() noexcept;
 };
 
 }  // namespace steadyhand::api

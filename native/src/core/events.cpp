@@ -5,10 +5,7 @@ namespace steadyhand {
 void EventQueue::push(sh_event event) {
   std::lock_guard<std::mutex> lock(mu_);
   event.sequence = next_sequence_++;
-  if (queue_.size() >= kCapacity) {
-    queue_.pop_front();
-    ++dropped_;
-  }
+  if (queue_.size() >= kCapacity) queue_.pop_front();
   queue_.push_back(event);
 }
 
@@ -18,11 +15,6 @@ bool EventQueue::pop(sh_event& out) {
   out = queue_.front();
   queue_.pop_front();
   return true;
-}
-
-uint64_t EventQueue::dropped() const {
-  std::lock_guard<std::mutex> lock(mu_);
-  return dropped_;
 }
 
 }  // namespace steadyhand

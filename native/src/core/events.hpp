@@ -15,14 +15,12 @@ class EventQueue {
   /// Any thread. Sets sequence.
   void push(sh_event event);
   /// Any thread. False if empty.
-  bool pop(sh_event& out);
-  uint64_t dropped() const;
+  bool pop(sh_event& out);  ///< a dropped event shows as a gap in sequence
 
  private:
   mutable std::mutex mu_;
   std::deque<sh_event> queue_;
   uint64_t next_sequence_ = 1;
-  uint64_t dropped_ = 0;
 };
 
 }  // namespace steadyhand

@@ -31,7 +31,7 @@ class YostDriver final : public Driver {
     if (cfg_.data == DataKind::Raw) {
       for (int i = 0; i < 3; ++i) scale_[i] = static_cast<float>(cfg_.raw_scale[static_cast<size_t>(i)]);
     }
-    scale_[0] *= 1.0f;
+    // scale_[0]: the gyro is in rad/s already.
     scale_[1] *= static_cast<float>(kStandardGravity * cfg_.accel_sign);
     scale_[2] *= static_cast<float>(kMicroteslaPerGauss);
   }
