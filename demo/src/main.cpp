@@ -316,22 +316,8 @@ void plot_lines(const char* label, const std::vector<std::vector<float>>& series
 }
 
 const char* state_name(sh_source_state s) {
-  switch (s) {
-    case SH_SOURCE_STOPPED:
-      return "stopped";
-    case SH_SOURCE_CONNECTING:
-      return "connecting";
-    case SH_SOURCE_CONNECTED:
-      return "connected";
-    case SH_SOURCE_DISCONNECTED:
-      return "disconnected";
-    case SH_SOURCE_FAILED:
-      return "FAILED";
-    case SH_SOURCE_FINISHED:
-      return "finished";
-    default:
-      return "?";
-  }
+  const char* name = sh_source_state_name(s);
+  return name ? name : "?";
 }
 
 bool make_dir(const std::string& d) {

@@ -348,12 +348,11 @@ bool read_pose(Tracker& t, int64_t hand, int64_t segment, sh_pose& pose, const c
 }
 
 void status_dictionary(const sh_source_status& s, Dictionary& d) {
-  static const char* const kStates[] = {"stopped",      "connecting", "connected",
-                                        "disconnected", "failed",     "finished"};
   d.set("id", int_value(s.id));
   d.set("uri", string_value(s.uri));
   d.set("state", int_value(s.state));
-  d.set("state_name", string_value(static_cast<uint32_t>(s.state) < 6 ? kStates[s.state] : "unknown"));
+  const char* state_name = sh_source_state_name(s.state);
+  d.set("state_name", string_value(state_name ? state_name : "unknown"));
   d.set("connected", bool_value(s.state == SH_SOURCE_CONNECTED));
   d.set("channel_count", int_value(s.channel_count));
   d.set("sample_rate_hz", float_value(s.sample_rate_hz));

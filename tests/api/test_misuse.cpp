@@ -1098,3 +1098,19 @@ TEST(Misuse, ErrorsComeFromTheCallingThread) {
   EXPECT_NE(std::string(sh_get_last_error_message()).find("colour"), std::string::npos);
   sh_tracker_destroy(t);
 }
+
+// One spelling of the source states, for the bindings, the demo and the tools.
+TEST(Names, SourceStatesHaveOneLowercaseNameAndOutOfRangeIsNull) {
+  const char* expected[] = {"stopped", "connecting", "connected", "disconnected", "failed",
+                            "finished"};
+  for (int s = 0; s < 6; ++s) {
+    const char* n = sh_source_state_name(static_cast<sh_source_state>(s));
+    ASSERT_NE(n, nullptr) << s;
+    EXPECT_STREQ(n, expected[s]);
+  }
+  for (int32_t bad : {int32_t{-1}, int32_t{6}, int32_t{1000}, int32_t{0x7FFFFFFF}}) {
+    sh_source_state s;
+    std::memcpy(&s, &bad, sizeof s);
+    EXPECT_EQ(sh_source_state_name(s), nullptr) << bad;
+  }
+}

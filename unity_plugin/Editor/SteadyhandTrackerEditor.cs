@@ -9,9 +9,6 @@ namespace Steadyhand.Editor
     [CustomEditor(typeof(SteadyhandTracker))]
     internal sealed class SteadyhandTrackerEditor : UnityEditor.Editor
     {
-        private static readonly string[] StateNames =
-            { "stopped", "connecting", "connected", "disconnected", "failed", "finished" };
-
         public override bool RequiresConstantRepaint()
         {
             return Application.isPlaying;
@@ -51,10 +48,9 @@ namespace Steadyhand.Editor
                 SourceStatus s;
                 if (!tracker.TryGetSourceStatus(id, out s))
                     continue;
-                int state = (int)s.State;
                 EditorGUILayout.LabelField(s.GetUri(), EditorStyles.miniBoldLabel);
                 EditorGUI.indentLevel++;
-                EditorGUILayout.LabelField("state", state >= 0 && state < StateNames.Length ? StateNames[state] : state.ToString());
+                EditorGUILayout.LabelField("state", Library.SourceStateName(s.State));
                 EditorGUILayout.LabelField("rate", string.Format("{0:F1} Hz per channel, {1} channels", s.SampleRateHz, s.ChannelCount));
                 EditorGUILayout.LabelField("packets / errors", string.Format("{0} / {1} (checksum {2}, dropped frames {3}, reconnects {4})",
                                                                              s.Packets, s.Errors, s.ChecksumErrors, s.DroppedFrames, s.Reconnects));

@@ -607,6 +607,13 @@ typedef enum sh_source_state {
   SH_SOURCE_STATE_MAX_ENUM = 0x7FFFFFFF
 } sh_source_state;
 
+/**
+ * @return the lowercase name of a source state ("connected"), or NULL if out of range: the
+ *         one spelling the bindings, the demo and the tools show.
+ * @pointer_lifetime static. @thread_safety any thread. @since 0.2
+ */
+SH_API const char* SH_CALL sh_source_state_name(sh_source_state state);
+
 /** Health of a source. Strings are NUL-terminated and truncated to fit. */
 typedef struct sh_source_status {
   uint32_t struct_size;

@@ -44,6 +44,10 @@ SH_API const char* SH_CALL sh_segment_name(sh_segment segment) {
   return steadyhand::segment_name(segment);
 }
 
+SH_API const char* SH_CALL sh_source_state_name(sh_source_state state) {
+  return steadyhand::source_state_name(steadyhand::raw_enum(state));
+}
+
 SH_API sh_result SH_CALL sh_segment_from_name(const char* name, sh_segment* out) {
   return guard([&] {
     require(name, "name");

@@ -26,4 +26,11 @@ int segment_from_name(const char* name) {
   return -1;
 }
 
+const char* source_state_name(int state) {
+  static const char* const kNames[] = {"stopped",      "connecting", "connected",
+                                       "disconnected", "failed",     "finished"};
+  return state >= 0 && state < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[state]
+                                                                               : nullptr;
+}
+
 }  // namespace steadyhand

@@ -484,6 +484,8 @@ public static class BindingTests
             Check.Equal(0, t.Sources.Count, "failed sources are not listed");
             Check.Throws<ArgumentOutOfRangeException>(() => Library.SegmentName((Segment)99), "segment name");
             Check.Equal("index_proximal", Library.SegmentName(Segment.IndexProximal), "segment name");
+            Check.Equal("connected", Library.SourceStateName(SourceState.Connected), "source state name");
+            Check.Equal("99", Library.SourceStateName((SourceState)99), "unknown source state");
             Segment seg;
             Check.True(Library.TryParseSegment("little_tip", out seg) && seg == Segment.LittleTip, "parse name");
             Check.True(!Library.TryParseSegment("pinky", out seg), "unknown name");

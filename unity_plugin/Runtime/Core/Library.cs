@@ -106,6 +106,13 @@ namespace Steadyhand
             return s;
         }
 
+        /// <summary>The lowercase name of a source state ("connected"); the number if unknown.</summary>
+        public static string SourceStateName(SourceState state)
+        {
+            string s = Utf8.FromPtr(NativeMethods.sh_source_state_name(state));
+            return s ?? ((int)state).ToString();
+        }
+
         /// <summary>Looks a segment up by its lowercase name.</summary>
         public static bool TryParseSegment(string name, out Segment segment)
         {

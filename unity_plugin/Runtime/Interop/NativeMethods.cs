@@ -44,6 +44,9 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_segment_name")]
         internal static extern IntPtr sh_segment_name(Segment segment);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_source_state_name")]
+        internal static extern IntPtr sh_source_state_name(SourceState state);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_segment_from_name")]
         internal static extern Result sh_segment_from_name(byte[] name, out Segment segment);
 
