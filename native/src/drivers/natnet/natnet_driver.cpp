@@ -461,9 +461,10 @@ void NatNetDriver::run(SourceContext& ctx) {
     data_.close();
     if (o == Outcome::Stopped) break;
     connected_ = false;
-    ctx.set_error(reason, true);
+    // Counted as an error; set_state records it as last_error and logs it, once.
+    ctx.counters().errors.fetch_add(1, std::memory_order_relaxed);
     ctx.set_state(SH_SOURCE_DISCONNECTED, reason);
-    ctx.log(SH_LOG_INFO, reason + "; retrying in " + std::to_string(backoff_s).substr(0, 4) + " s");
+    ctx.log(SH_LOG_INFO, "natnet: retrying in " + std::to_string(backoff_s).substr(0, 4) + " s");
     if (ctx.wait_for_stop(std::chrono::nanoseconds(static_cast<int64_t>(backoff_s * 1e9)))) break;
     backoff_s = std::min(backoff_s * 2, 2.0);
   }

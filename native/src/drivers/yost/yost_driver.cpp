@@ -68,14 +68,14 @@ class YostDriver final : public Driver {
         outcome = stream(ctx, *t, dev);
         if (outcome.empty()) return;  // stop requested
         lost = true;
-        ctx.set_state(SH_SOURCE_DISCONNECTED, outcome);
-        ctx.log(SH_LOG_WARNING, "yost: " + outcome);
+        ctx.set_state(SH_SOURCE_DISCONNECTED, "yost: " + outcome);  // logs it (once)
         last_reason = outcome;
       } catch (const ProtocolError& e) {
         if (e.kind() == ProtocolError::Kind::Stopped) return;
         if (e.kind() == ProtocolError::Kind::Unsupported) {
-          ctx.set_state(SH_SOURCE_FAILED, std::string(e.what()) + " (" + cfg_.port + ")");
-          ctx.log(SH_LOG_ERROR, std::string("yost: ") + e.what());
+          // set_state records and logs the reason (once).
+          ctx.set_state(SH_SOURCE_FAILED,
+                        std::string("yost: ") + e.what() + " (" + cfg_.port + ")");
           return;
         }
         report(ctx, std::string("connect to ") + cfg_.port + " failed: " + e.what(), true,
@@ -92,9 +92,9 @@ class YostDriver final : public Driver {
 
  private:
   void report(SourceContext& ctx, const std::string& msg, bool count, std::string& last) {
-    bool repeat = msg == last;
-    ctx.set_error(msg, count && !repeat);
-    if (!repeat) ctx.log(SH_LOG_WARNING, "yost: " + msg);
+    // Once per distinct reason: set_error records, counts and logs it (a retry that fails the
+    // same way again is neither counted nor logged again).
+    if (msg != last) ctx.set_error(msg, count);
     last = msg;
   }
 
