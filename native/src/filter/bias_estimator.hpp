@@ -51,10 +51,6 @@ class BiasEstimator {
   bool still() const { return run_s_ + 1e-9 >= p_.window_s; }
   /// Adds a correction to the estimate (bias estimation in motion).
   void adjust(const Eigen::Vector3d& delta_rad_s) { bias_ += delta_rad_s; }
-  /// The bias's rate of change the estimate follows now (zero when none is known).
-  Eigen::Vector3d drift_rad_s2() const {
-    return drift_left_s_ > 0 ? drift_ : Eigen::Vector3d::Zero();
-  }
 
   /// Means of the current still run (for initialisation); false when there is none.
   bool run_means(Eigen::Vector3d* accel, Eigen::Vector3d* mag, bool* has_mag) const;
