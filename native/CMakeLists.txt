@@ -17,6 +17,7 @@ add_library(steadyhand_core STATIC
   src/filter/orientation_filter.cpp
   src/filter/paper_equations.cpp
   src/filter/bias_estimator.cpp
+  src/filter/gap_bridge.cpp
   src/filter/conventions.cpp
   src/api/filter_params_map.cpp  # the ABI filter parameters, mapped (used by core and the shims)
   src/skeleton/hand_model.cpp
@@ -96,6 +97,6 @@ endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(src/drivers/sim/glove_model.cpp src/drivers/sim/stress_motions.cpp
                               src/filter/orientation_filter.cpp src/filter/bias_estimator.cpp
-                              src/filter/paper_equations.cpp
+                              src/filter/paper_equations.cpp src/filter/gap_bridge.cpp
                               PROPERTIES COMPILE_OPTIONS "-O2")
 endif()

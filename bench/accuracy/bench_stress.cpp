@@ -1,5 +1,5 @@
 // The filter stress suite as a benchmark (docs/filter.md "Stress suite"): every scenario of
-// tests/common/stress_harness.hpp, the open ones included, at 50, 100, 286 and 800 Hz and
+// tests/common/stress_harness.hpp at 50, 100, 286 and 800 Hz and
 // seeds 1-2, through sh_filter_* (IMPROVED, the defaults unless --set), each of the glove's
 // three IMUs; prints the worst case per scenario against the bounds. --export DIR also
 // writes each run's samples (palm IMU) so the Python half can run VQF on the same data:
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   StressBounds bounds;
   nlohmann::json j = nlohmann::json::object();
   int failed_scenarios = 0;
-  for (const StressScenario& s : stress_scenarios(true)) {
+  for (const StressScenario& s : stress_scenarios()) {
     StressOutcome worst;
     worst.initialised = true;
     bool all_within = true;

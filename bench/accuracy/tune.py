@@ -6,8 +6,7 @@ suite plus all eight trials, and only if both held-out folds are at or below VQF
 
 For every candidate of a small grid (the parameters the trials showed to matter; each range
 spans the physically sensible values, see docs/filter.md): the stress suite must hold
-(steadyhand_bench_stress, scenarios in CTest only; the open ones are reported, not required),
-then the candidate's mean total RMSE over a fold's trials is its score. Writes folds.json:
+(steadyhand_bench_stress: every scenario, as CTest requires them), then the candidate's mean total RMSE over a fold's trials is its score. Writes folds.json:
 the folds, the grid, and the parameters chosen on A, on B and on all trials.
     tune.py --data DIR --bench-dir BUILD/bench/accuracy --out bench/accuracy/folds.json
 """
@@ -30,7 +29,6 @@ GRID = {  # name: values (s)
     "improved_bias_tau_s": [1, 10],
     "improved_acc_lowpass_tau_s": [1.5, 3.0],
 }
-OPEN = {"bias_drift_2dps", "gaps_50_200ms"}  # not yet met by any candidate: reported only
 
 
 def load_truth(data, names):
@@ -67,7 +65,7 @@ def main():
             subprocess.run([os.path.join(a.bench_dir, "steadyhand_bench_stress"), "--json", sj] + sets_of(cand),
                            check=True, stdout=subprocess.DEVNULL)
             stress = json.load(open(sj))
-            stress_ok = all(v["within"] for k, v in stress.items() if k not in OPEN)
+            stress_ok = all(v["within"] for v in stress.values())
             subprocess.run([os.path.join(a.bench_dir, "steadyhand_bench_accuracy"), "--data", a.data, "--out", tmp,
                             "--no-sim"] + sets_of(cand), check=True, stdout=subprocess.DEVNULL)
             rmse = {}
@@ -76,7 +74,7 @@ def main():
                 ref, valid = truth[n]
                 rmse[n] = errors(q[valid], ref[valid])[0]
             rows.append({"params": cand, "stress_ok": stress_ok, "rmse": rmse,
-                         "open_heading_deg": {k: stress[k]["heading_deg"] for k in OPEN if k in stress}})
+                         "stress_failed": sorted(k for k, v in stress.items() if not v["within"])})
             print(cand, "stress", "ok" if stress_ok else "FAIL",
                   "A %.2f B %.2f" % tuple(np.mean([rmse[n] for n in FOLDS[f]]) for f in "AB"), flush=True)
     ok = [r for r in rows if r["stress_ok"]]
@@ -85,7 +83,7 @@ def main():
         return 1
     def best(trials):
         return min(ok, key=lambda r: np.mean([r["rmse"][n] for n in trials]))["params"]
-    out = {"folds": FOLDS, "grid": GRID, "open_scenarios": sorted(OPEN),
+    out = {"folds": FOLDS, "grid": GRID,
            "chosen_on_A": best(FOLDS["A"]), "chosen_on_B": best(FOLDS["B"]), "chosen_on_all": best(names),
            "candidates": rows}
     json.dump(out, open(a.out, "w"), indent=1)

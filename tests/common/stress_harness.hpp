@@ -43,10 +43,8 @@ struct StressBounds {
   double heading_recovered_deg = 3.0, heading_recover_s = 10.0;
 };
 
-/// The stress suite (the same list for every rate and seed). `all` adds the scenarios the
-/// filter does not meet yet (docs/filter.md "Stress suite: open"): the sample gaps, run by
-/// the benchmark, not by CTest, until they hold.
-inline std::vector<StressScenario> stress_scenarios(bool all = false) {
+/// The stress suite (the same list for every rate and seed).
+inline std::vector<StressScenario> stress_scenarios() {
   using M = sim::Motion;
   std::vector<StressScenario> s;
   s.push_back({"shake", M::Shake, 40.0, {}});
@@ -100,7 +98,7 @@ inline std::vector<StressScenario> stress_scenarios(bool all = false) {
   StressScenario gaps{"gaps_50_200ms", M::FastRotation, 40.0, {}};
   gaps.gaps = true;
   gaps.uri_keys = "motion=fast_rotation&gaps=1";
-  if (all) s.push_back(gaps);
+  s.push_back(gaps);
   return s;
 }
 

@@ -2,6 +2,7 @@ steadyhand_gtest(unit_tests
   SOURCES
     test_uri.cpp
     test_filter_equations.cpp
+    test_gap_bridge.cpp
     test_conventions.cpp
     test_skeleton.cpp
     test_seqlock.cpp

@@ -14,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include "filter/bias_estimator.hpp"
+#include "filter/gap_bridge.hpp"
 #include "filter/conventions.hpp"
 #include "filter/filter_params.hpp"
 #include "filter/paper_equations.hpp"
@@ -164,6 +165,19 @@ class BasicOrientationFilter {
   double corr_dt_s_ = 0;
   Eigen::Quaterniond q_corr_prev_ = Eigen::Quaterniond::Identity();  ///< q_corr before this sample
   double dt_usual_s_ = 0;  ///< the usual time step (slow low-pass; gaps are found against it)
+  /// Sample gaps (docs/filter.md "Sample gaps"): the rate's slope before a gap and, once the
+  /// samples after it give the slope there, the gap re-integrated along the Hermite cubic.
+  RateSlope slope_;
+  struct PendingGap {
+    bool active = false;
+    Eigen::Quaterniond q_before = Eigen::Quaterniond::Identity();   ///< q_ins before the gap
+    Eigen::Quaterniond trapezoid = Eigen::Quaterniond::Identity();  ///< applied over it (body)
+    /// The rate and slope before it, the rate after it.
+    Eigen::Vector3d w0 = Eigen::Vector3d::Zero(), m0 = Eigen::Vector3d::Zero(),
+                    w1 = Eigen::Vector3d::Zero();
+    double gap_s = 0;
+    double since_s = 0;  ///< time since the gap's end
+  } gap_;
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
   double shock_s_ = 0;          ///< time the tilt correction has been held for shocks
   double mag_rejected_s_ = 0;

@@ -180,6 +180,8 @@ void BasicOrientationFilter<F>::improved_start(const Eigen::Vector3d& accel) {
   acc_lp1_ = acc_lp2_ = q_ins_ * accel;
   w_prev_ = Eigen::Vector3d::Zero();
   dt_usual_s_ = 0;
+  slope_ = RateSlope();
+  gap_ = PendingGap();
   shock_s_ = mag_rejected_s_ = corr_dt_s_ = 0;
   double n = m_int_.norm();
   mag_home_norm_ = mag_ref_norm_ = mag_cand_norm_ = n;
@@ -202,17 +204,42 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   // and, slowly, from the corrections during motion.
   if (!improved_ready_) improved_start(accel);
   const auto& p = params_;
-  // A gap in the samples (a step far above the usual one) leaves the gyro's orientation
-  // uncertain: the gains restart their start-up ramp, so the estimate re-converges quickly.
-  // (Restarting the low-pass at the current sample was measured worse: in fast motion one
-  // sample is no estimate of gravity.)
-  if (dt_usual_s_ > 0 && dt_s > 4.0 * dt_usual_s_) improved_time_s_ = 0;
+  // A gap in the samples (a step far above the usual one): the trapezoid of its two ends
+  // stands in for the rotation inside it until the samples after it give the rate's slope
+  // there; then the gap is re-integrated along the cubic matching the rate and its slope at
+  // both ends, and q_ins takes the difference (docs/filter.md "Sample gaps").
+  bool gap = dt_usual_s_ > 0 && dt_s > 4.0 * dt_usual_s_;
   dt_usual_s_ = dt_usual_s_ > 0 ? dt_usual_s_ + 0.01 * (std::min(dt_s, 2.0 * dt_usual_s_) - dt_usual_s_)
                                 : dt_s;
   // The gyro samples the rate at the sample instants: the rotation over the step is the
   // trapezoid of the last two (the rectangle of the newest alone lags by half a step, an
   // error that rectifies with linear acceleration in the same rhythm, as in shaking).
+  Eigen::Quaterniond q_before = q_ins_;
   q_ins_ = filter_detail::integrate_body(q_ins_, 0.5 * (w_prev_ + w_b), dt_s);
+  if (gap) {
+    improved_time_s_ = 0;
+    gap_.active = slope_.valid();
+    if (gap_.active) {
+      gap_.q_before = q_before;
+      gap_.trapezoid = q_before.conjugate() * q_ins_;
+      gap_.w0 = w_prev_;
+      gap_.m0 = slope_.slope_latest();
+      gap_.w1 = w_b;
+      gap_.gap_s = dt_s;
+      gap_.since_s = 0;
+    }
+    slope_.restart(w_b);
+  } else {
+    slope_.add(w_b, dt_s);
+    if (gap_.active && slope_.valid()) {
+      Eigen::Quaterniond h = hermite_gap_rotation(gap_.w0, gap_.m0, gap_.w1, slope_.slope_oldest(),
+                                                  gap_.gap_s);
+      Eigen::Quaterniond c = gap_.q_before * h * gap_.trapezoid.conjugate() *
+                             gap_.q_before.conjugate();
+      q_ins_ = filter_detail::renormalised(c * q_ins_);
+      gap_.active = false;
+    }
+  }
   w_prev_ = w_b;
   q_corr_prev_ = q_corr_;  // q_corr_prev_ (x) q_ins_: this sample's prediction (read lazily)
 
