@@ -5,26 +5,31 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand_version.h.in
 
 # Internal C++ library. Tests link it directly to reach internals; users link `steadyhand`.
 add_library(steadyhand_core STATIC
-  src/core/clock.cpp
-  src/core/uri.cpp
-  src/core/names.cpp
-  src/core/driver_registry.cpp
-  src/core/tracker.cpp
-  src/core/source_host.cpp
-  src/core/events.cpp
-  src/core/log.cpp
-  src/core/calibration_file.cpp
+  # base: errors, clocks, the seqlock, logging, URIs, names, the driver interface
+  src/base/clock.cpp
+  src/base/uri.cpp
+  src/base/names.cpp
+  src/base/log.cpp
+  # filter (and the ABI's filter parameters, mapped), skeleton
   src/filter/orientation_filter.cpp
   src/filter/paper_equations.cpp
   src/filter/bias_estimator.cpp
   src/filter/gap_bridge.cpp
   src/filter/conventions.cpp
-  src/api/filter_params_map.cpp  # the ABI filter parameters, mapped (used by core and the shims)
+  src/filter/filter_params_map.cpp
   src/skeleton/hand_model.cpp
   src/skeleton/flexion.cpp
+  # drivers: the scheme table and the simulator (the others from their folders below)
+  src/drivers/driver_registry.cpp
   src/drivers/sim/glove_model.cpp
   src/drivers/sim/stress_motions.cpp
   src/drivers/sim/sim_driver.cpp
+  # core: the tracker and its parts
+  src/core/tracker.cpp
+  src/core/tracker_record.cpp
+  src/core/source_host.cpp
+  src/core/events.cpp
+  src/core/calibration_file.cpp
 )
 target_include_directories(steadyhand_core PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -34,15 +39,14 @@ target_link_libraries(steadyhand_core PUBLIC Eigen3::Eigen Threads::Threads
                                       PRIVATE nlohmann_json::nlohmann_json)
 steadyhand_warnings(steadyhand_core)
 
-# Optional drivers add their sources to steadyhand_core from their own folders.
-foreach(drv yost natnet replay)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/drivers/${drv}/CMakeLists.txt)
-    add_subdirectory(src/drivers/${drv})
-  endif()
-endforeach()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/record/CMakeLists.txt)
-  add_subdirectory(src/record)
+# The drivers add their sources to steadyhand_core from their own folders (the optional ones
+# under their STEADYHAND_WITH_* option); the recording format and the replay driver always.
+add_subdirectory(src/drivers/yost)  # its codec always (tests, fuzzing); the driver if WITH_YOST
+if(STEADYHAND_WITH_NATNET)
+  add_subdirectory(src/drivers/natnet)
 endif()
+add_subdirectory(src/drivers/replay)
+add_subdirectory(src/record)
 
 # The C shims, compiled once and used by the shared library and by an in-tree static library
 # (the command-line tool and internal tests link that one, so they share one copy of the core).
@@ -82,11 +86,32 @@ set_target_properties(steadyhand PROPERTIES
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
 target_link_libraries(steadyhand_static PUBLIC steadyhand_core)
 
-install(TARGETS steadyhand EXPORT steadyhandTargets
-        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+# The SDK: the shared library, its header and a CMake package (find_package(steadyhand CONFIG))
+# and a pkg-config file, all in the install component `sdk` (tests/package builds a consumer
+# against it).
+include(CMakePackageConfigHelpers)
+install(TARGETS steadyhand EXPORT steadyhandTargets COMPONENT sdk
+        LIBRARY DESTINATION lib ARCHIVE DESTINATION lib RUNTIME DESTINATION bin
+        INCLUDES DESTINATION include)
 install(FILES include/steadyhand/steadyhand.h
               ${PROJECT_BINARY_DIR}/generated/include/steadyhand/steadyhand_version.h
-        DESTINATION include/steadyhand)
+        DESTINATION include/steadyhand COMPONENT sdk)
+install(EXPORT steadyhandTargets NAMESPACE steadyhand:: DESTINATION lib/cmake/steadyhand
+        COMPONENT sdk)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhandConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/generated/steadyhandConfig.cmake INSTALL_DESTINATION lib/cmake/steadyhand)
+# 0.x: a minor release may change the ABI (docs/abi.md), so only the same minor matches.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/generated/steadyhandConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/generated/steadyhandConfig.cmake
+              ${PROJECT_BINARY_DIR}/generated/steadyhandConfigVersion.cmake
+        DESTINATION lib/cmake/steadyhand COMPONENT sdk)
+# pkg-config: the prefix is found from the file's own place (${pcfiledir}), so it follows
+# --prefix and DESTDIR.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand.pc.in
+               ${PROJECT_BINARY_DIR}/generated/steadyhand.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/generated/steadyhand.pc DESTINATION lib/pkgconfig
+        COMPONENT sdk)
 
 if(STEADYHAND_BUILD_TOOLS)
   add_subdirectory(tools)

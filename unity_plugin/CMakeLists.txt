@@ -29,7 +29,7 @@ set_target_properties(steadyhand_unity PROPERTIES
 set(_unity_libs $<TARGET_FILE:steadyhand_unity>)
 set(_serial_file "")
 set(_serial_name "")
-if(STEADYHAND_WITH_SERIAL AND SERIALPORT_LINK_LIBRARIES)
+if(STEADYHAND_WITH_YOST AND SERIALPORT_LINK_LIBRARIES)
   list(GET SERIALPORT_LINK_LIBRARIES 0 _serial_link)
   get_filename_component(_serial_file "${_serial_link}" REALPATH)
   # libsteadyhand's DT_NEEDED is libserialport's SONAME: libserialport.so.<major>.

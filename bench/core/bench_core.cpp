@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "drivers/sim/glove_model.hpp"
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
 

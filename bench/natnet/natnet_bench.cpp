@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/clock.hpp"
+#include "base/clock.hpp"
 #include "drivers/natnet/natnet_parser.hpp"
 #include "natnet/natnet_emulator.hpp"
 #include "natnet/natnet_server_encoder.hpp"

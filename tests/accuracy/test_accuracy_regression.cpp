@@ -15,7 +15,7 @@
 
 #include "accuracy_eval.hpp"
 #include "broad_trial.hpp"
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/sim_harness.hpp"
 

@@ -1,9 +1,6 @@
 # Engine-binding tests: each engine's folder decides what it can run here.
-foreach(part csharp godot)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(csharp)
+add_subdirectory(godot)
 
 # One default everywhere: no binding, demo or CLI code chooses a filter mode by itself (the
 # library's default is used unless the user asks); the self-test plants violations in a copy.

@@ -7,7 +7,7 @@
 
 #include "common/orientation_metrics.hpp"
 #include "drivers/sim/glove_model.hpp"
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 
 namespace steadyhand::testing {

@@ -2,7 +2,7 @@
 # the simulated participant's cube task, the live static test. The demo renders with EGL
 # surfaceless (no X server needed); one test also runs it in a hidden GLFW window under
 # xvfb-run when that is installed. Only built with -DSTEADYHAND_BUILD_DEMO=ON.
-if(NOT STEADYHAND_BUILD_DEMO OR NOT EXISTS ${PROJECT_SOURCE_DIR}/demo/CMakeLists.txt)
+if(NOT STEADYHAND_BUILD_DEMO)
   return()
 endif()
 include(${PROJECT_SOURCE_DIR}/demo/demo_deps.cmake)

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/stress_harness.hpp"
 #include "steadyhand/steadyhand.h"

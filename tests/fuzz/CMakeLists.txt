@@ -8,10 +8,10 @@ set(STEADYHAND_FUZZ_SECONDS 45 CACHE STRING "Seconds each fuzz target runs in CT
 # name  library  minimum executions in the CTest run
 set(fuzz_targets
   "yost_decoder|steadyhand_yost_codec|50000"
-  "natnet_parser|steadyhand_natnet_proto|100000"
-  "uri|steadyhand_core|20000")
-if(EXISTS ${PROJECT_SOURCE_DIR}/native/src/record/reader.hpp)
-  list(APPEND fuzz_targets "recording_reader|steadyhand_core|5000")
+  "uri|steadyhand_core|20000"
+  "recording_reader|steadyhand_core|5000")
+if(STEADYHAND_WITH_NATNET)
+  list(APPEND fuzz_targets "natnet_parser|steadyhand_natnet_proto|100000")
 endif()
 
 foreach(entry ${fuzz_targets})
@@ -19,9 +19,6 @@ foreach(entry ${fuzz_targets})
   list(GET parts 0 name)
   list(GET parts 1 lib)
   list(GET parts 2 min_execs)
-  if(NOT TARGET ${lib})
-    continue()
-  endif()
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
   if(STEADYHAND_FUZZ)

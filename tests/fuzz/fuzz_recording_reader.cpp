@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "record/reader.hpp"
 
 using namespace steadyhand;

@@ -7,8 +7,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "core/driver.hpp"
-#include "core/error.hpp"
+#include "base/error.hpp"
+#include "drivers/driver_registry.hpp"
 
 using namespace steadyhand;
 

@@ -4,7 +4,7 @@
 // crash (this test runs under ASan+UBSan in CI). Future versions are refused by name.
 #include <gtest/gtest.h>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "record/crc32c.hpp"
 #include "record/format.hpp"
 #include "record/reader.hpp"

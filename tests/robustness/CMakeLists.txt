@@ -1,6 +1,6 @@
 # Faults across drivers while a recording runs (the hardening issue): the Yost emulator on
 # pseudo-terminals and the NatNet emulator on 127.0.0.1 feed one recording tracker.
-if(TARGET steadyhand_yost_emulator AND TARGET steadyhand_natnet_glove_scene)
+if(STEADYHAND_WITH_YOST AND STEADYHAND_WITH_NATNET)
   steadyhand_gtest(faults_while_recording_test
     SOURCES test_faults_while_recording.cpp
     LIBS steadyhand_static steadyhand_yost_emulator steadyhand_natnet_glove_scene

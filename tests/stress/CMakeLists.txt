@@ -1,6 +1,6 @@
 # Stress: pose readers at high rate on several threads while sources are added, started,
 # stopped, unplugged (the Yost emulator) and removed; then the tracker is destroyed.
-if(TARGET steadyhand_yost_emulator)
+if(STEADYHAND_WITH_YOST)
   steadyhand_gtest(stress_tests
     SOURCES test_stress.cpp
     LIBS steadyhand_static steadyhand_yost_emulator

@@ -3,9 +3,9 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "filter/conventions.hpp"
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 
 using namespace steadyhand;

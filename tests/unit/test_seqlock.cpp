@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/seqlock.hpp"
+#include "base/seqlock.hpp"
 
 using steadyhand::LatestValue;
 

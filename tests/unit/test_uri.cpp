@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "core/error.hpp"
-#include "core/uri.hpp"
+#include "base/error.hpp"
+#include "base/uri.hpp"
 
 using namespace steadyhand;
 

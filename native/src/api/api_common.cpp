@@ -1,6 +1,6 @@
 #include "api/api_common.hpp"
 
-#include "core/clock.hpp"
+#include "base/clock.hpp"
 
 namespace steadyhand::api {
 namespace {

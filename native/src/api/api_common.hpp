@@ -7,11 +7,11 @@
 #include <new>
 #include <string>
 
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 #include "api/handle_registry.hpp"
 #include "api/struct_versions.hpp"
-#include "core/error.hpp"
-#include "core/raw_enum.hpp"
+#include "base/error.hpp"
+#include "base/raw_enum.hpp"
 #include "core/tracker.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
@@ -76,7 +76,7 @@ void require(const T* p, const char* what) {
 }
 
 /// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the caller's enum is in range. By reference
-/// and read as integers (core/raw_enum.hpp): an out-of-range value is never loaded as the enum.
+/// and read as integers (base/raw_enum.hpp): an out-of-range value is never loaded as the enum.
 void check_hand(const sh_hand& hand);
 void check_segment(const sh_segment& segment);
 

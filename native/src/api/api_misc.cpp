@@ -2,7 +2,7 @@
 #include <cstring>
 
 #include "api/api_common.hpp"
-#include "core/names.hpp"
+#include "base/names.hpp"
 
 using steadyhand::Error;
 using namespace steadyhand::api;

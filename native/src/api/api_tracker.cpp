@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "api/api_common.hpp"
-#include "core/clock.hpp"
+#include "base/clock.hpp"
 #include "filter/conventions.hpp"
 
 using steadyhand::Error;

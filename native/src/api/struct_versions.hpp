@@ -9,7 +9,7 @@
 #include <cstring>
 #include <string>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "steadyhand/steadyhand.h"
 
 namespace steadyhand::api {

@@ -4,8 +4,8 @@
 
 #include <pthread.h>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
 #include "core/tracker.hpp"
 
 namespace steadyhand {

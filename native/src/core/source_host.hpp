@@ -10,7 +10,7 @@
 #include <thread>
 #include <vector>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 
 namespace steadyhand {
 

@@ -1,17 +1,15 @@
 #include "core/tracker.hpp"
 
-// The one edge from core to api: the ABI filter parameters are mapped where they are
-// validated (issue 15 moves this behind the layers it defines).
-#include "api/filter_params_map.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
 #include "core/source_host.hpp"
+#include "drivers/driver_registry.hpp"
 #include "filter/conventions.hpp"
+#include "filter/filter_params_map.hpp"
 
 namespace steadyhand {
 namespace {

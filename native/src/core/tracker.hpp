@@ -13,10 +13,10 @@
 
 #include <Eigen/Geometry>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 #include "core/events.hpp"
-#include "core/log.hpp"
-#include "core/seqlock.hpp"
+#include "base/log.hpp"
+#include "base/seqlock.hpp"
 #include "filter/orientation_filter.hpp"
 #include "record/recorder.hpp"
 #include "skeleton/flexion.hpp"
@@ -100,7 +100,7 @@ class Tracker {
   void set_filter_params(const sh_filter_params& params);
   sh_filter_params filter_params() const;
 
-  // --- recording (record/tracker_record.cpp; docs/recording.md) ---
+  // --- recording (core/tracker_record.cpp; docs/recording.md) ---
   void start_recording(const std::string& path, const std::string& metadata_json);
   void stop_recording();
   void recording_status(sh_recording_status& out) const { recorder_.status(out); }
@@ -169,7 +169,7 @@ class Tracker {
   void emit_calibration_done(sh_hand hand);
   void apply_pending_calibration(int slot);
   void unbind_slot_locked(int slot);
-  // Recording (record/tracker_record.cpp).
+  // Recording (core/tracker_record.cpp).
   std::string session_json() const;
   std::string channel_json_locked(int slot) const;
   std::string source_json_locked(const SourceHost& host) const;

@@ -1,6 +1,6 @@
 // The filter's own parameters (docs/filter.md explains each): what OrientationFilter reads,
 // in its own names and double precision. The C ABI's sh_filter_params is mapped onto this in
-// api/filter_params_map.cpp, where it is also validated; the filter itself never sees it.
+// filter/filter_params_map.cpp, where it is also validated; the filter itself never sees it.
 #pragma once
 
 #include "filter/bias_estimator.hpp"

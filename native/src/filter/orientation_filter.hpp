@@ -35,7 +35,7 @@ template <bool kFaultInjection>
 class BasicOrientationFilter {
  public:
   /// Parameters as the filter reads them (filter_params.hpp; the ABI struct is mapped and
-  /// validated in api/filter_params_map.hpp). The defaults are the documented ones.
+  /// validated in filter/filter_params_map.hpp). The defaults are the documented ones.
   explicit BasicOrientationFilter(const FilterParams& params = FilterParams{});
 
   const FilterParams& params() const { return params_; }

@@ -4,7 +4,6 @@ target_sources(steadyhand_core PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/crc32c.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/format.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/meta.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/tracker_record.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/recorder.cpp
 )

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 
 namespace steadyhand::record {
 

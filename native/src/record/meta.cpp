@@ -2,8 +2,8 @@
 
 #include <cstring>
 
-#include "api/filter_params_map.hpp"
-#include "core/error.hpp"
+#include "filter/filter_params_map.hpp"
+#include "base/error.hpp"
 #include "filter/conventions.hpp"
 #include "filter/orientation_filter.hpp"
 

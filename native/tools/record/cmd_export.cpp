@@ -12,7 +12,7 @@
 
 #include "cli_args.hpp"
 #include "commands.hpp"
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "record/reader.hpp"
 
 namespace steadyhand::cli {

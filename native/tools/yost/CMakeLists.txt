@@ -1,6 +1,6 @@
 # The Yost 3-Space emulator (a library for in-process tests) and the CLI commands list,
 # probe and emulate yost (issue 3).
-if(NOT STEADYHAND_WITH_SERIAL)
+if(NOT STEADYHAND_WITH_YOST)
   return()
 endif()
 

@@ -25,8 +25,8 @@
 #include <thread>
 
 #include "common/robustness_log.hpp"
-#include "core/clock.hpp"
-#include "core/error.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
 #include "drivers/natnet/natnet_driver.hpp"
 #include "drivers/natnet/natnet_test_util.hpp"
 #include "drivers/natnet/natnet_udp.hpp"

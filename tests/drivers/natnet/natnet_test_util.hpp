@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 #include "drivers/natnet/natnet_golden.hpp"
 
 namespace natnet_test {

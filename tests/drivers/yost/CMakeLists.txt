@@ -5,7 +5,7 @@ steadyhand_gtest(yost_codec_tests
   LABELS yost
   TIMEOUT 60)
 
-if(STEADYHAND_WITH_SERIAL AND TARGET steadyhand_yost_emulator)
+if(STEADYHAND_WITH_YOST)
   # pty_shim.c: the test-only ioctl interposer that lets libserialport open a pty
   # (PLATFORM.md §2). It lives in these executables only, never in the library.
   steadyhand_gtest(yost_e2e_tests

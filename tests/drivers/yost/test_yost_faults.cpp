@@ -9,8 +9,8 @@
 #include <string>
 
 #include "common/robustness_log.hpp"
-#include "core/error.hpp"
-#include "core/uri.hpp"
+#include "base/error.hpp"
+#include "base/uri.hpp"
 #include "drivers/yost/yost_driver.hpp"
 #include "yost_rig.hpp"
 

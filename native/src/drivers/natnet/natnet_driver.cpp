@@ -8,8 +8,8 @@
 #include <cstring>
 #include <vector>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
 #include "drivers/natnet/natnet_client_encoder.hpp"
 #include "drivers/natnet/natnet_clock.hpp"
 #include "drivers/natnet/natnet_parser.hpp"

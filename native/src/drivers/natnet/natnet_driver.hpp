@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 
 namespace steadyhand::natnet {
 

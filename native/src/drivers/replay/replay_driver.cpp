@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
-#include "core/names.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
+#include "base/names.hpp"
 #include "record/meta.hpp"
 #include "record/reader.hpp"
 

@@ -5,7 +5,7 @@
 
 #include <memory>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 
 namespace steadyhand::replay {
 

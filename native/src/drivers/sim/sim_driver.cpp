@@ -3,9 +3,9 @@
 #include <cmath>
 #include <string>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
-#include "core/names.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
+#include "base/names.hpp"
 
 namespace steadyhand::sim {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 #include "drivers/sim/glove_model.hpp"
 #include "drivers/sim/sample_clock.hpp"
 

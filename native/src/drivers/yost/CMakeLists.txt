@@ -1,4 +1,4 @@
-# Yost Labs 3-Space 2.x driver (issue 3). Included by native/CMakeLists.txt when this file exists.
+# Yost Labs 3-Space 2.x driver (issue 3).
 
 # The pure protocol codec: bytes in, typed values out; no I/O, Eigen only. Tests and the
 # benchmark link it directly.
@@ -10,7 +10,7 @@ target_include_directories(steadyhand_yost_codec PUBLIC ${PROJECT_SOURCE_DIR}/na
 target_link_libraries(steadyhand_yost_codec PUBLIC Eigen3::Eigen)
 steadyhand_warnings(steadyhand_yost_codec)
 
-if(NOT STEADYHAND_WITH_SERIAL)
+if(NOT STEADYHAND_WITH_YOST)
   return()
 endif()
 

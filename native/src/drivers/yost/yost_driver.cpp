@@ -3,9 +3,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/clock.hpp"
-#include "core/error.hpp"
-#include "core/names.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
+#include "base/names.hpp"
 #include "drivers/yost/clock_mapper.hpp"
 #include "drivers/yost/codec.hpp"
 #include "drivers/yost/device.hpp"

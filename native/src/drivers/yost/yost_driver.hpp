@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "core/driver.hpp"
+#include "base/driver.hpp"
 #include "drivers/yost/transport.hpp"
 
 namespace steadyhand::yost {

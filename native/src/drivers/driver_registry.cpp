@@ -1,7 +1,7 @@
 // The table of source schemes compiled into this build.
 #include <cstring>
 
-#include "core/driver.hpp"
+#include "drivers/driver_registry.hpp"
 #include "drivers/sim/sim_driver.hpp"
 #ifdef SH_WITH_YOST
 #include "drivers/yost/yost_driver.hpp"

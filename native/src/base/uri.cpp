@@ -1,11 +1,11 @@
-#include "core/uri.hpp"
+#include "base/uri.hpp"
 
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace steadyhand {
 namespace {

@@ -6,10 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "api/filter_params_map.hpp"
-#include "core/clock.hpp"
-#include "core/error.hpp"
-#include "core/names.hpp"
+#include "filter/filter_params_map.hpp"
+#include "base/clock.hpp"
+#include "base/error.hpp"
+#include "base/names.hpp"
 #include "core/source_host.hpp"
 #include "core/tracker.hpp"
 #include "record/meta.hpp"

@@ -1,10 +1,10 @@
-#include "api/filter_params_map.hpp"
+#include "filter/filter_params_map.hpp"
 
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
-#include "core/raw_enum.hpp"
+#include "base/error.hpp"
+#include "base/raw_enum.hpp"
 #include "filter/conventions.hpp"
 
 namespace steadyhand {

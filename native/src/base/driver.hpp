@@ -12,7 +12,7 @@
 
 #include <Eigen/Geometry>
 
-#include "core/uri.hpp"
+#include "base/uri.hpp"
 #include "steadyhand/steadyhand.h"
 
 namespace steadyhand {
@@ -138,10 +138,5 @@ class Driver {
 /// Creates the driver for a parsed URI. Validates every option (UriOptions::finish) and
 /// throws Error(SH_ERROR_URI) / Error(SH_ERROR_UNSUPPORTED) naming the problem.
 using DriverFactory = std::unique_ptr<Driver> (*)(const Uri& uri);
-
-/// The factory for a scheme, or nullptr. Table in core/driver_registry.cpp.
-DriverFactory find_driver_factory(const std::string& scheme);
-/// Every scheme compiled in, for messages ("known: sim, yost, natnet").
-std::string known_schemes();
 
 }  // namespace steadyhand

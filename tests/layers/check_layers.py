@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""The layering of native/src, checked (docs/architecture.md "Layers"): every #include "x/..."
+of a source file must name its own layer or one the picture lets it use. A driver may use only
+itself among the drivers (the scheme table, drivers/driver_registry.*, uses them all).
+
+    check_layers.py check SRC_DIR      exit 1 and one line per forbidden include
+    check_layers.py self-test SRC_DIR  a copy passes; the copy with a forbidden include fails
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+# layer: the layers it may include (besides itself and the public header, steadyhand/).
+ALLOWED = {
+    "base": set(),
+    "filter": {"base"},
+    "skeleton": {"base"},
+    "record": {"base", "filter"},
+    "drivers": {"base", "record"},
+    "core": {"base", "filter", "skeleton", "record", "drivers"},
+    "api": {"base", "filter", "skeleton", "record", "drivers", "core"},
+}
+INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
+SOURCES = (".h", ".hpp", ".c", ".cpp")
+
+
+def unit_of(rel):
+    """(layer, driver or None) of a path relative to SRC_DIR, e.g. drivers/yost/codec.cpp."""
+    parts = rel.split("/")
+    driver = parts[1] if parts[0] == "drivers" and len(parts) > 2 else None
+    return parts[0], driver
+
+
+def violations(src):
+    out = []
+    for root, _, files in os.walk(src):
+        for name in sorted(files):
+            if not name.endswith(SOURCES):
+                continue
+            path = os.path.join(root, name)
+            rel = os.path.relpath(path, src).replace(os.sep, "/")
+            layer, driver = unit_of(rel)
+            if layer not in ALLOWED:
+                out.append(f"{rel}: in no layer (add its folder to check_layers.py)")
+                continue
+            text = open(path, encoding="utf-8").read()
+            for m in INCLUDE.finditer(text):
+                inc = m.group(1)
+                line = text.count("\n", 0, m.start()) + 1
+                if "/" not in inc or inc.startswith("steadyhand/"):
+                    continue  # the same folder, or the public header
+                to_layer, to_driver = unit_of(inc)
+                if to_layer == layer:
+                    registry = rel.startswith("drivers/driver_registry.")
+                    if layer == "drivers" and to_driver and driver != to_driver and not registry:
+                        out.append(f"{rel}:{line}: includes {inc}: a driver may not use another")
+                    continue
+                if to_layer not in ALLOWED[layer]:
+                    out.append(f"{rel}:{line}: includes {inc}: layer {layer} may not use "
+                               f"{to_layer} (it may use: {', '.join(sorted(ALLOWED[layer])) or 'none'})")
+    return out
+
+
+def main():
+    if len(sys.argv) != 3 or sys.argv[1] not in ("check", "self-test"):
+        print(__doc__, file=sys.stderr)
+        return 2
+    src = sys.argv[2]
+    if sys.argv[1] == "check":
+        bad = violations(src)
+        for b in bad:
+            print(b)
+        print(f"layers: {len(bad)} forbidden include(s)" if bad else "layers: every include allowed")
+        return 1 if bad else 0
+    # self-test: the check itself, on copies, through its command line.
+    with tempfile.TemporaryDirectory() as tmp:
+        copy = os.path.join(tmp, "src")
+        shutil.copytree(src, copy)
+        me = [sys.executable, os.path.abspath(__file__), "check", copy]
+        clean = subprocess.run(me, capture_output=True, text=True)
+        if clean.returncode != 0:
+            print("self-test: the unmodified copy fails:\n" + clean.stdout)
+            return 1
+        cases = [("filter/paper_equations.cpp", '#include "core/tracker.hpp"', "layer filter may not use core"),
+                 ("record/format.cpp", '#include "drivers/sim/sim_driver.hpp"', "layer record may not use drivers"),
+                 ("drivers/yost/codec.cpp", '#include "drivers/natnet/natnet_parser.hpp"',
+                  "a driver may not use another")]
+        for rel, line, expect in cases:
+            path = os.path.join(copy, rel)
+            original = open(path, encoding="utf-8").read()
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(line + "\n" + original)
+            r = subprocess.run(me, capture_output=True, text=True)
+            with open(path, "w", encoding="utf-8") as f:
+                f.write(original)
+            if r.returncode != 1 or f"{rel}:1:" not in r.stdout or expect not in r.stdout:
+                print(f"self-test: {line} in {rel} was not reported as '{expect}':\n{r.stdout}")
+                return 1
+            print(f"self-test: {line} in {rel} reported: {r.stdout.splitlines()[0]}")
+    print("self-test: passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
