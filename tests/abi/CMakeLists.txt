@@ -97,11 +97,19 @@ set(baseline ${PROJECT_SOURCE_DIR}/native/abi/steadyhand-${PROJECT_VERSION}.abi)
 add_test(NAME abi_check.exports_are_the_c_api
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py exports
                  $<TARGET_FILE:steadyhand> ${header_dir}/steadyhand.h)
+set_tests_properties(abi_check.exports_are_the_c_api PROPERTIES LABELS robustness TIMEOUT 120)
+# abidiff compares types only from debug information: without it (Release, MinSizeRel) it sees
+# the symbols alone and would pass any layout change, so the two checks need a -g build.
+if(NOT CMAKE_BUILD_TYPE MATCHES "^(Debug|RelWithDebInfo)$")
+  message(STATUS "steadyhand: the abidiff checks need debug information (Debug or "
+                 "RelWithDebInfo); off in this ${CMAKE_BUILD_TYPE} build")
+  return()
+endif()
 add_test(NAME abi_check.matches_the_baseline
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py baseline
                  $<TARGET_FILE:steadyhand> ${header_dir} ${baseline})
 add_test(NAME abi_check.reports_a_grown_struct
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_abi.py detects
                  $<TARGET_FILE:steadyhand_abi_future> ${future_inc}/steadyhand ${baseline})
-set_tests_properties(abi_check.exports_are_the_c_api abi_check.matches_the_baseline
-                     abi_check.reports_a_grown_struct PROPERTIES LABELS robustness TIMEOUT 120)
+set_tests_properties(abi_check.matches_the_baseline abi_check.reports_a_grown_struct
+                     PROPERTIES LABELS robustness TIMEOUT 120)

@@ -29,6 +29,13 @@ file(MAKE_DIRECTORY "${plugins}")
 file(COPY_FILE "${STEADYHAND_LIB}" "${plugins}/libsteadyhand.so")
 if(SERIAL_LIB)
   file(COPY_FILE "${SERIAL_LIB}" "${plugins}/${SERIAL_NAME}")
+else()
+  # A build without the Yost driver (STEADYHAND_WITH_YOST=OFF) ships no libserialport: no
+  # importer settings for it either.
+  file(GLOB serial_metas "${plugins}/libserialport*.meta")
+  if(serial_metas)
+    file(REMOVE ${serial_metas})
+  endif()
 endif()
 
 get_filename_component(out_dir "${TARBALL}" DIRECTORY)

@@ -526,7 +526,7 @@ public static class BindingTests
             string err;
             if (!t.TryAddSource(uri, out id, out err))
             {
-                if (err.StartsWith("SH_ERROR_UNSUPPORTED", StringComparison.Ordinal))
+                if (err.StartsWith("SH_ERROR_UNKNOWN_SCHEME", StringComparison.Ordinal))  // STEADYHAND_WITH_YOST=OFF
                     throw new SkipException("this build has no yost driver: " + err);
                 throw new Exception(err);
             }
