@@ -1,52 +1,73 @@
-# The native library: internal static library (everything but the C shims) + the shared C ABI.
+# The native library: one static library per layer (everything but the C shims) + the shared C ABI.
 
 configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand_version.h.in
                ${PROJECT_BINARY_DIR}/generated/include/steadyhand/steadyhand_version.h @ONLY)
 
-# Internal C++ library. Tests link it directly to reach internals; users link `steadyhand`.
-add_library(steadyhand_core STATIC
-  # base: errors, clocks, the seqlock, logging, URIs, names, the driver interface
-  src/base/clock.cpp
-  src/base/uri.cpp
-  src/base/names.cpp
-  src/base/log.cpp
-  # filter (and the ABI's filter parameters, mapped), skeleton
-  src/filter/orientation_filter.cpp
-  src/filter/paper_equations.cpp
-  src/filter/bias_estimator.cpp
-  src/filter/gap_bridge.cpp
-  src/filter/conventions.cpp
-  src/filter/filter_params_map.cpp
-  src/skeleton/hand_model.cpp
-  src/skeleton/flexion.cpp
-  # drivers: the scheme table and the simulator (the others from their folders below)
-  src/drivers/driver_registry.cpp
-  src/drivers/sim/glove_model.cpp
-  src/drivers/sim/stress_motions.cpp
-  src/drivers/sim/sim_driver.cpp
-  # core: the tracker and its parts
-  src/core/tracker.cpp
-  src/core/tracker_record.cpp
-  src/core/source_host.cpp
-  src/core/events.cpp
-  src/core/calibration_file.cpp
-)
-target_include_directories(steadyhand_core PUBLIC
+# One static library per layer (docs/architecture.md "Layers"), linked only along the edges
+# the picture allows; tests/layers checks them and the includes. Tests link steadyhand_core (every layer
+# below the API) to reach internals; users link `steadyhand`.
+function(steadyhand_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;USES" ${ARGN})
+  add_library(${name} STATIC ${L_SOURCES})
+  target_link_libraries(${name} PUBLIC ${L_USES})
+  steadyhand_warnings(${name})
+  set_property(GLOBAL APPEND PROPERTY STEADYHAND_LAYER_TARGETS ${name})
+endfunction()
+
+# base: errors, clocks, the seqlock, logging, URIs, names, the driver interface. Every layer's
+# headers are found from native/src ("layer/file.hpp") and the public header's folder.
+steadyhand_layer(steadyhand_base
+  SOURCES src/base/clock.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
+  USES Eigen3::Eigen Threads::Threads)
+target_include_directories(steadyhand_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${PROJECT_BINARY_DIR}/generated/include)
-target_link_libraries(steadyhand_core PUBLIC Eigen3::Eigen Threads::Threads
-                                      PRIVATE nlohmann_json::nlohmann_json)
-steadyhand_warnings(steadyhand_core)
 
-# The drivers add their sources to steadyhand_core from their own folders (the optional ones
-# under their STEADYHAND_WITH_* option); the recording format and the replay driver always.
+# filter: the orientation filter, its parameters and their mapping from the ABI's.
+steadyhand_layer(steadyhand_filter
+  SOURCES src/filter/orientation_filter.cpp src/filter/paper_equations.cpp
+          src/filter/bias_estimator.cpp src/filter/gap_bridge.cpp src/filter/conventions.cpp
+          src/filter/filter_params_map.cpp
+  USES steadyhand_base)
+
+# skeleton: the hand model, the distal coupling, flexion events.
+steadyhand_layer(steadyhand_skeleton
+  SOURCES src/skeleton/hand_model.cpp src/skeleton/flexion.cpp
+  USES steadyhand_base)
+
+# record: the recording format, reader and writer thread (native/src/record).
+steadyhand_layer(steadyhand_record USES steadyhand_base steadyhand_filter nlohmann_json::nlohmann_json)
+add_subdirectory(src/record)
+
+# drivers: the scheme table and the simulator here; the others from their folders, the optional
+# ones under their STEADYHAND_WITH_* option.
+steadyhand_layer(steadyhand_drivers
+  SOURCES src/drivers/driver_registry.cpp src/drivers/sim/glove_model.cpp
+          src/drivers/sim/stress_motions.cpp src/drivers/sim/sim_driver.cpp
+  USES steadyhand_base steadyhand_record)
 add_subdirectory(src/drivers/yost)  # its codec always (tests, fuzzing); the driver if WITH_YOST
 if(STEADYHAND_WITH_NATNET)
   add_subdirectory(src/drivers/natnet)
 endif()
 add_subdirectory(src/drivers/replay)
-add_subdirectory(src/record)
+
+# core: the tracker and its parts.
+steadyhand_layer(steadyhand_core
+  SOURCES src/core/tracker.cpp src/core/tracker_record.cpp src/core/source_host.cpp
+          src/core/events.cpp src/core/calibration_file.cpp
+  USES steadyhand_base steadyhand_filter steadyhand_skeleton steadyhand_record
+       steadyhand_drivers)
+target_link_libraries(steadyhand_core PRIVATE nlohmann_json::nlohmann_json)
+
+# Each layer's link edges, for tests/layers (the same picture as the includes): one line per
+# layer, "target: the libraries it links".
+get_property(layer_targets GLOBAL PROPERTY STEADYHAND_LAYER_TARGETS)
+set(layer_links "")
+foreach(t ${layer_targets})
+  string(APPEND layer_links "${t}: $<JOIN:$<TARGET_PROPERTY:${t},LINK_LIBRARIES>, >\n")
+endforeach()
+file(GENERATE OUTPUT ${PROJECT_BINARY_DIR}/generated/layer_links.txt CONTENT "${layer_links}")
 
 # The C shims, compiled once and used by the shared library and by an in-tree static library
 # (the command-line tool and internal tests link that one, so they share one copy of the core).

@@ -1,5 +1,6 @@
 # The layering of native/src (docs/architecture.md "Layers"): every include allowed by the
-# picture, and the check's own test (a forbidden include put into a copy must be reported).
+# picture, every link edge of the layer libraries too, and the checks' own tests (a forbidden
+# include put into a copy, a forbidden edge added to the list, must be reported).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layers.every_include_is_allowed
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py check
@@ -7,5 +8,12 @@ add_test(NAME layers.every_include_is_allowed
 add_test(NAME layers.a_forbidden_include_is_reported
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py self-test
                  ${PROJECT_SOURCE_DIR}/native/src)
+add_test(NAME layers.every_link_is_allowed
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py links
+                 ${PROJECT_BINARY_DIR}/generated/layer_links.txt)
+add_test(NAME layers.a_forbidden_link_is_reported
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py links-self-test
+                 ${PROJECT_BINARY_DIR}/generated/layer_links.txt)
 set_tests_properties(layers.every_include_is_allowed layers.a_forbidden_include_is_reported
+                     layers.every_link_is_allowed layers.a_forbidden_link_is_reported
                      PROPERTIES LABELS layers TIMEOUT 60)

@@ -5,6 +5,9 @@ itself among the drivers (the scheme table, drivers/driver_registry.*, uses them
 
     check_layers.py check SRC_DIR      exit 1 and one line per forbidden include
     check_layers.py self-test SRC_DIR  a copy passes; the copy with a forbidden include fails
+    check_layers.py links FILE         the layer libraries' link edges (native/CMakeLists.txt
+                                       writes FILE: "steadyhand_<layer>: libraries...")
+    check_layers.py links-self-test FILE
 """
 import os
 import re
@@ -64,11 +67,58 @@ def violations(src):
     return out
 
 
+# The internal libraries that are part of a layer without being its target.
+PART_OF = {"steadyhand_yost_codec": "drivers", "steadyhand_natnet_proto": "drivers"}
+
+
+def link_violations(text):
+    out, seen = [], set()
+    for line in text.splitlines():
+        if ":" not in line:
+            continue
+        target, libs = line.split(":", 1)
+        layer = target.strip().removeprefix("steadyhand_")
+        if layer not in ALLOWED:
+            out.append(f"{target}: not a layer library")
+            continue
+        seen.add(layer)
+        for lib in libs.split():
+            if lib.startswith("::@") or not lib.startswith("steadyhand_"):
+                continue  # CMake's directory markers; outside libraries
+            to = PART_OF.get(lib, lib.removeprefix("steadyhand_"))
+            if to not in ALLOWED:
+                out.append(f"{target} links {lib}: in no layer")
+            elif to != layer and to not in ALLOWED[layer]:
+                out.append(f"{target} links {lib}: layer {layer} may not use {to}")
+    for layer in sorted(set(ALLOWED) - seen - {"api"}):  # api: the shims' object library
+        out.append(f"no library for layer {layer}")
+    return out
+
+
 def main():
-    if len(sys.argv) != 3 or sys.argv[1] not in ("check", "self-test"):
+    if len(sys.argv) != 3 or sys.argv[1] not in ("check", "self-test", "links", "links-self-test"):
         print(__doc__, file=sys.stderr)
         return 2
     src = sys.argv[2]
+    if sys.argv[1].startswith("links"):
+        text = open(src, encoding="utf-8").read()
+        bad = link_violations(text)
+        if sys.argv[1] == "links":
+            for b in bad:
+                print(b)
+            print(f"layer links: {len(bad)} forbidden edge(s)" if bad else "layer links: every edge allowed")
+            return 1 if bad else 0
+        if bad:
+            print("links self-test: the file itself fails:\n" + "\n".join(bad))
+            return 1
+        wrong = text.replace("steadyhand_filter: ", "steadyhand_filter: steadyhand_core ", 1)
+        got = link_violations(wrong)
+        if wrong == text or not any("steadyhand_filter links steadyhand_core" in g for g in got):
+            print("links self-test: an edge from filter to core was not reported")
+            return 1
+        print("links self-test: " + got[0])
+        print("links self-test: passed")
+        return 0
     if sys.argv[1] == "check":
         bad = violations(src)
         for b in bad:

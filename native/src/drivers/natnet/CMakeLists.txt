@@ -1,6 +1,6 @@
 # NatNet (OptiTrack Motive) client. The pure protocol code (parser, client encoder, clock
 # alignment, UDP wrapper) is its own small library so it builds and tests without the core;
-# the driver itself joins steadyhand_core.
+# the driver itself joins the drivers layer (steadyhand_drivers).
 add_library(steadyhand_natnet_proto STATIC
   natnet_parser.cpp
   natnet_client_encoder.cpp
@@ -14,6 +14,6 @@ target_compile_definitions(steadyhand_natnet_proto PRIVATE
   SH_NATNET_APP_VERSION_PATCH=${PROJECT_VERSION_PATCH})
 steadyhand_warnings(steadyhand_natnet_proto)
 
-target_sources(steadyhand_core PRIVATE natnet_driver.cpp)
-target_link_libraries(steadyhand_core PUBLIC steadyhand_natnet_proto)
-target_compile_definitions(steadyhand_core PRIVATE SH_WITH_NATNET=1)
+target_sources(steadyhand_drivers PRIVATE natnet_driver.cpp)
+target_link_libraries(steadyhand_drivers PUBLIC steadyhand_natnet_proto)
+target_compile_definitions(steadyhand_drivers PRIVATE SH_WITH_NATNET=1)

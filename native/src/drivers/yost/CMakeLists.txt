@@ -15,11 +15,11 @@ if(NOT STEADYHAND_WITH_YOST)
 endif()
 
 # Transports, the command conversation and the driver live in the core library.
-target_sources(steadyhand_core PRIVATE
+target_sources(steadyhand_drivers PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_serialport.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_termios.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/yost_driver.cpp
 )
-target_link_libraries(steadyhand_core PUBLIC steadyhand_yost_codec PkgConfig::SERIALPORT)
-target_compile_definitions(steadyhand_core PRIVATE SH_WITH_YOST=1)
+target_link_libraries(steadyhand_drivers PUBLIC steadyhand_yost_codec PkgConfig::SERIALPORT)
+target_compile_definitions(steadyhand_drivers PRIVATE SH_WITH_YOST=1)
