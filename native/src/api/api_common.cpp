@@ -58,22 +58,6 @@ bool is_live(const sh_filter* f) noexcept {
   return HandleRegistry::contains(f, HandleKind::kFilter) && f->magic == sh_filter::kMagic;
 }
 
-void check_hand(const sh_hand& hand) {
-  int32_t v = raw_enum(hand);
-  if (v != SH_HAND_LEFT && v != SH_HAND_RIGHT) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT,
-                "hand " + std::to_string(v) + " is not SH_HAND_LEFT or SH_HAND_RIGHT");
-  }
-}
-
-void check_segment(const sh_segment& segment) {
-  int32_t v = raw_enum(segment);
-  if (v < 0 || v >= SH_SEGMENT_COUNT) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT,
-                "segment " + std::to_string(v) + " is out of range [0, 25]");
-  }
-}
-
 }  // namespace steadyhand::api
 
 extern "C" {

@@ -11,6 +11,7 @@
 #include "api/handle_registry.hpp"
 #include "api/struct_versions.hpp"
 #include "base/error.hpp"
+#include "base/names.hpp"
 #include "base/raw_enum.hpp"
 #include "core/tracker.hpp"
 #include "filter/orientation_filter.hpp"
@@ -75,9 +76,7 @@ void require(const T* p, const char* what) {
   if (!p) throw Error(SH_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
 }
 
-/// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the caller's enum is in range. By reference
-/// and read as integers (base/raw_enum.hpp): an out-of-range value is never loaded as the enum.
-void check_hand(const sh_hand& hand);
-void check_segment(const sh_segment& segment);
+using steadyhand::check_hand;  // base/names.hpp
+using steadyhand::check_segment;
 
 }  // namespace steadyhand::api

@@ -151,9 +151,7 @@ SH_API sh_result SH_CALL sh_tracker_get_segment_pose(const sh_tracker* tracker, 
     check_hand(hand);
     check_segment(segment);
     require(out_pose, "out_pose");
-    if (!t.segment_pose(hand, segment, *out_pose)) {
-      throw Error(SH_ERROR_INTERNAL, "pose store read did not settle");
-    }
+    t.segment_pose(hand, segment, *out_pose);
     return SH_OK;
   });
 }
@@ -164,7 +162,7 @@ SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_
     const auto& t = tracker_of(tracker);
     check_hand(hand);
     require(out_hand, "out_hand");
-    if (!t.hand_pose(hand, *out_hand)) throw Error(SH_ERROR_INTERNAL, "pose store read did not settle");
+    t.hand_pose(hand, *out_hand);
     return SH_OK;
   });
 }

@@ -3,6 +3,7 @@
 // samples, publishes the results to the pose store, keeps the status and the events.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -107,6 +108,25 @@ class SourceContext {
     (void)segment_to_sensor_xyzw;
   }
   virtual void set_heading_alignment(double yaw_rad) { (void)yaw_rad; }
+};
+
+/// The wait between reconnect attempts: starts at initial_s and doubles after every failed
+/// attempt up to max_s; reset() after a success (the one back-off of every driver).
+class ReconnectBackoff {
+ public:
+  ReconnectBackoff(double initial_s, double max_s) : initial_s_(initial_s), max_s_(max_s),
+                                                      delay_s_(initial_s) {}
+  double delay_s() const { return delay_s_; }
+  void reset() { delay_s_ = initial_s_; }
+  /// Waits the current delay, then doubles it. Returns true if a stop was requested meanwhile.
+  bool wait(SourceContext& ctx) {
+    bool stop = ctx.wait_for_stop(std::chrono::nanoseconds(static_cast<int64_t>(delay_s_ * 1e9)));
+    delay_s_ = std::min(delay_s_ * 2.0, max_s_);
+    return stop;
+  }
+
+ private:
+  double initial_s_, max_s_, delay_s_;
 };
 
 class Driver {

@@ -1,6 +1,10 @@
 #include "base/names.hpp"
 
 #include <cstring>
+#include <string>
+
+#include "base/error.hpp"
+#include "base/raw_enum.hpp"
 
 namespace steadyhand {
 namespace {
@@ -31,6 +35,22 @@ const char* source_state_name(int state) {
                                        "disconnected", "failed",     "finished"};
   return state >= 0 && state < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[state]
                                                                                : nullptr;
+}
+
+void check_hand(const sh_hand& hand) {
+  int32_t v = raw_enum(hand);
+  if (v != SH_HAND_LEFT && v != SH_HAND_RIGHT) {
+    throw Error(SH_ERROR_INVALID_ARGUMENT,
+                "hand " + std::to_string(v) + " is not SH_HAND_LEFT or SH_HAND_RIGHT");
+  }
+}
+
+void check_segment(const sh_segment& segment) {
+  int32_t v = raw_enum(segment);
+  if (v < 0 || v >= SH_SEGMENT_COUNT) {
+    throw Error(SH_ERROR_INVALID_ARGUMENT,
+                "segment " + std::to_string(v) + " is out of range [0, 25]");
+  }
 }
 
 }  // namespace steadyhand

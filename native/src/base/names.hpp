@@ -12,4 +12,10 @@ int segment_from_name(const char* name);
 /// Lowercase source state ("connected"), or nullptr when out of range.
 const char* source_state_name(int state);
 
+/// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the value is a hand / a segment. By reference
+/// and read as integers (base/raw_enum.hpp): an out-of-range value from a C caller is never
+/// loaded as the enum. The one check for the C shims and the tracker.
+void check_hand(const sh_hand& hand);
+void check_segment(const sh_segment& segment);
+
 }  // namespace steadyhand

@@ -10,9 +10,7 @@
 namespace steadyhand {
 namespace {
 
-[[noreturn]] void fail(const std::string& uri, const std::string& what) {
-  throw Error(SH_ERROR_URI, "bad source URI '" + uri + "': " + what);
-}
+[[noreturn]] void fail(const std::string& uri, const std::string& what) { throw_bad_uri(uri, what); }
 
 int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -223,6 +221,10 @@ void UriOptions::finish() const {
   for (const auto& [k, used] : used_) {
     if (!used) fail(uri_.text, "unknown key '" + k + "' for scheme '" + uri_.scheme + "'");
   }
+}
+
+void throw_bad_uri(const std::string& uri_text, const std::string& what) {
+  throw Error(SH_ERROR_URI, "bad source URI '" + uri_text + "': " + what);
 }
 
 }  // namespace steadyhand

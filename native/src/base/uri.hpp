@@ -24,6 +24,10 @@ struct Uri {
   static Uri parse(const std::string& text);
 };
 
+/// Throws Error(SH_ERROR_URI, "bad source URI 'TEXT': WHAT"): the one form of every URI error,
+/// from the parser, the option getters and the drivers.
+[[noreturn]] void throw_bad_uri(const std::string& uri_text, const std::string& what);
+
 /// Typed access to a URI's query with validation: every getter marks its key as known;
 /// finish() throws Error(SH_ERROR_URI) naming the first key nobody asked for.
 /// Bad values throw Error(SH_ERROR_URI) naming the key and the expected form.

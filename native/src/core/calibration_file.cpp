@@ -8,6 +8,7 @@
 
 #include "base/error.hpp"
 #include "base/names.hpp"
+#include "base/unit_quaternion.hpp"
 #include "core/tracker.hpp"
 
 namespace steadyhand {
@@ -92,7 +93,7 @@ void Tracker::load_calibration(const std::string& path) {
         v[i] = e["mounting_xyzw"][i].get<double>();
       }
       Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
-      if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-3) {
+      if (!is_unit_quaternion(q)) {
         bad("sensor '" + serial + "': mounting is not a unit quaternion");
       }
       mounts[serial] = q.normalized();

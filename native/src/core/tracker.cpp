@@ -6,6 +6,8 @@
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/names.hpp"
+#include "base/unit_quaternion.hpp"
 #include "core/source_host.hpp"
 #include "drivers/driver_registry.hpp"
 #include "filter/conventions.hpp"
@@ -46,16 +48,6 @@ Quaterniond heading_rotation(double yaw_rad) {
   return Quaterniond(Eigen::AngleAxisd(yaw_rad, Vector3d::UnitZ()));
 }
 
-void check_hand(sh_hand hand) {
-  if (hand != SH_HAND_LEFT && hand != SH_HAND_RIGHT) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT, "hand must be SH_HAND_LEFT (0) or SH_HAND_RIGHT (1)");
-  }
-}
-void check_segment(sh_segment segment) {
-  if (segment < 0 || segment >= SH_SEGMENT_COUNT) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT, "segment must be in [0, 25]");
-  }
-}
 
 sh_pose to_pose(const skeleton::JointPose& j, sh_convention convention) {
   sh_pose p{};
@@ -472,7 +464,7 @@ void Tracker::publish_position(int slot, const PositionSample& x) {
 
 void Tracker::update_flexion(sh_hand hand, int64_t t_ns) {
   sh_hand_pose pose;
-  if (!hand_pose(hand, pose)) return;
+  hand_pose(hand, pose);
   std::lock_guard<std::mutex> lock(flex_mu_);
   auto change = flex_[hand].update(pose.index_flexion_rad, flex_begin_rad_.load(), flex_end_rad_.load());
   flexed_[hand].store(flex_[hand].flexed(), std::memory_order_release);
@@ -568,7 +560,7 @@ void Tracker::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) con
   }
 }
 
-bool Tracker::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
+void Tracker::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
   skeleton::HandInput in;
   build_input(hand, in, truth);
   skeleton::HandOutput solved;
@@ -578,14 +570,12 @@ bool Tracker::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
   out.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
   out.flags = (solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u) |
               (flexed_[hand].load(std::memory_order_acquire) ? uint32_t{SH_HAND_INDEX_FLEXED} : 0u);
-  return true;
 }
 
-bool Tracker::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth) const {
+void Tracker::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth) const {
   sh_hand_pose hp;
-  bool ok = hand_pose(hand, hp, truth);
+  hand_pose(hand, hp, truth);
   out = hp.segments[segment];
-  return ok;
 }
 
 void Tracker::channel_state(sh_channel_id channel, sh_channel_state& out) const {
@@ -743,7 +733,7 @@ void Tracker::reset_calibration(sh_hand hand) {
 }
 
 void Tracker::set_mounting(sh_channel_id channel, const Quaterniond& q) {
-  if (!q.coeffs().allFinite() || std::abs(q.norm() - 1.0) > 1e-3) {
+  if (!is_unit_quaternion(q)) {
     throw Error(SH_ERROR_INVALID_ARGUMENT, "mounting must be a unit quaternion");
   }
   std::lock_guard<std::mutex> lock(registry_mu_);

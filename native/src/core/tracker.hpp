@@ -107,9 +107,10 @@ class Tracker {
   uint64_t recorded_samples(sh_source_id source) const;
 
   // --- reads (any thread) ---
-  /// Wait-free. Returns false if a seqlock read gave up (never in practice).
-  bool hand_pose(sh_hand hand, sh_hand_pose& out, bool truth = false) const;
-  bool segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const;
+  /// Wait-free and cannot fail: a channel whose snapshot is still being rewritten after the
+  /// seqlock's bounded retries counts as no data for this read.
+  void hand_pose(sh_hand hand, sh_hand_pose& out, bool truth = false) const;
+  void segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const;
   void channel_state(sh_channel_id channel, sh_channel_state& out) const;
   std::vector<sh_channel_info> channels() const;
   void source_status(sh_source_id source, sh_source_status& out) const;

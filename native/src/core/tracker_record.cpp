@@ -10,6 +10,7 @@
 #include "base/clock.hpp"
 #include "base/error.hpp"
 #include "base/names.hpp"
+#include "base/unit_quaternion.hpp"
 #include "core/source_host.hpp"
 #include "core/tracker.hpp"
 #include "record/meta.hpp"
@@ -219,7 +220,7 @@ void Tracker::record_position(int source_index, int slot, const PositionSample& 
 
 void Tracker::apply_recorded_mounting(int slot, const double q[4]) {
   Eigen::Quaterniond m(q[3], q[0], q[1], q[2]);
-  if (!m.coeffs().allFinite() || std::abs(m.norm() - 1.0) > 1e-3) return;  // validated by replay
+  if (!is_unit_quaternion(m)) return;  // validated by replay
   {
     std::lock_guard<std::mutex> lock(registry_mu_);
     ChannelConfig cfg;

@@ -19,7 +19,7 @@ namespace steadyhand::natnet {
 namespace {
 
 [[noreturn]] void uri_fail(const Uri& uri, const std::string& what) {
-  throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': " + what);
+  throw_bad_uri(uri.text, what);
 }
 
 bool all_digits(const std::string& s) {
@@ -433,7 +433,7 @@ Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
 }
 
 void NatNetDriver::run(SourceContext& ctx) {
-  double backoff_s = 0.25;
+  ReconnectBackoff backoff(0.25, 2.0);
   while (!ctx.stop_requested()) {
     ctx.set_state(SH_SOURCE_CONNECTING);
     Outcome o;
@@ -447,7 +447,7 @@ void NatNetDriver::run(SourceContext& ctx) {
       } else if (o == Outcome::Lost) {
         reason = "natnet: no frames from " + server_.to_string() + " for " +
                  std::to_string(opt_.timeout_s).substr(0, 4) + " s";
-        backoff_s = 0.25;  // it was working: retry promptly
+        backoff.reset();  // it was working: retry promptly
       }
     } catch (const Error&) {
       cmd_.close();
@@ -464,9 +464,9 @@ void NatNetDriver::run(SourceContext& ctx) {
     // Counted as an error; set_state records it as last_error and logs it, once.
     ctx.counters().errors.fetch_add(1, std::memory_order_relaxed);
     ctx.set_state(SH_SOURCE_DISCONNECTED, reason);
-    ctx.log(SH_LOG_INFO, "natnet: retrying in " + std::to_string(backoff_s).substr(0, 4) + " s");
-    if (ctx.wait_for_stop(std::chrono::nanoseconds(static_cast<int64_t>(backoff_s * 1e9)))) break;
-    backoff_s = std::min(backoff_s * 2, 2.0);
+    ctx.log(SH_LOG_INFO,
+            "natnet: retrying in " + std::to_string(backoff.delay_s()).substr(0, 4) + " s");
+    if (backoff.wait(ctx)) break;
   }
 }
 

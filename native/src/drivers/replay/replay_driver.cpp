@@ -12,6 +12,7 @@
 #include "base/clock.hpp"
 #include "base/error.hpp"
 #include "base/names.hpp"
+#include "base/unit_quaternion.hpp"
 #include "record/meta.hpp"
 #include "record/reader.hpp"
 
@@ -70,9 +71,10 @@ ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
       if (!m[i].is_number()) bad("\"mounting_xyzw\" needs 4 numbers");
       d.mounting_xyzw[i] = m[i].get<double>();
     }
-    double n = std::sqrt(d.mounting_xyzw[0] * d.mounting_xyzw[0] + d.mounting_xyzw[1] * d.mounting_xyzw[1] +
-                         d.mounting_xyzw[2] * d.mounting_xyzw[2] + d.mounting_xyzw[3] * d.mounting_xyzw[3]);
-    if (!std::isfinite(n) || std::abs(n - 1.0) > 1e-3) bad("\"mounting_xyzw\" is not a unit quaternion");
+    const double* q = d.mounting_xyzw;
+    if (!is_unit_quaternion(Eigen::Quaterniond(q[3], q[0], q[1], q[2]))) {
+      bad("\"mounting_xyzw\" is not a unit quaternion");
+    }
     d.has_mounting = true;
   }
   if (d.kind == SH_CHANNEL_IMU && !o.tracker_filter) {
@@ -352,7 +354,7 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
   Options o;
   o.path = uri.path;
   if (o.path.empty()) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': replay needs a file (replay:FILE)");
+    throw_bad_uri(uri.text, "replay needs a file (replay:FILE)");
   }
   UriOptions q(uri);
   std::string speed = q.get_string("speed", "1");
@@ -365,8 +367,8 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
     char* end = nullptr;
     o.speed = std::strtod(speed.c_str(), &end);
     if (end == speed.c_str() || *end != '\0' || !std::isfinite(o.speed) || o.speed < 0.01 || o.speed > 1000) {
-      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                    "': speed must be 'max', 'step' or a number in [0.01, 1000]");
+      throw_bad_uri(uri.text,
+                    "speed must be 'max', 'step' or a number in [0.01, 1000]");
     }
   }
   o.tracker_filter = q.get_choice("filter", 0, {"recorded", "tracker"}) == 1;
@@ -374,8 +376,8 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
   o.calibration = q.get_choice("calibration", 0, {"recorded", "none"}) == 0;
   q.finish();
   if (o.tracker_filter && o.mode >= 0) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                  "': mode= changes the recorded parameters; with filter=tracker set the "
+    throw_bad_uri(uri.text,
+                  "mode= changes the recorded parameters; with filter=tracker set the "
                                   "tracker's (sh_tracker_set_filter_params)");
   }
   return std::make_unique<ReplayDriver>(o);

@@ -103,7 +103,7 @@ class SimDriver final : public Driver {
 
 SimOptions parse_sim_options(const Uri& uri) {
   if (!uri.path.empty() && uri.path != "glove") {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': sim has one device, 'glove' (or nothing)");
+    throw_bad_uri(uri.text, "sim has one device, 'glove' (or nothing)");
   }
   UriOptions o(uri);
   SimOptions s;
@@ -152,12 +152,12 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.speed = o.get_double("speed", 0.0, 0.0, 1e6);
   o.finish();
   if (has_speed && s.realtime) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                  "': speed applies to realtime=0 (simulated time) only");
+    throw_bad_uri(uri.text,
+                  "speed applies to realtime=0 (simulated time) only");
   }
   if (!s.realtime && s.duration_s <= 0.0) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                  "': realtime=0 needs duration_s (it would never end)");
+    throw_bad_uri(uri.text,
+                  "realtime=0 needs duration_s (it would never end)");
   }
   return s;
 }

@@ -49,7 +49,7 @@ class YostDriver final : public Driver {
     ctx.set_state(SH_SOURCE_CONNECTING);
     bool lost = false;         // a connection was lost: next success is a reconnect
     std::string last_reason;   // avoid repeating the same error while retrying
-    double backoff_s = 0.1;
+    ReconnectBackoff backoff(0.1, cfg_.reconnect_max_s);
     while (!ctx.stop_requested()) {
       std::unique_ptr<Transport> t;
       std::string outcome;
@@ -64,7 +64,7 @@ class YostDriver final : public Driver {
         ctx.log(SH_LOG_INFO, "yost: streaming from " + cfg_.port + " (" + resolved + ", " +
                                  t->name() + ") at " + std::to_string(cfg_.rate_hz) + " Hz");
         last_reason.clear();
-        backoff_s = 0.1;
+        backoff.reset();
         outcome = stream(ctx, *t, dev);
         if (outcome.empty()) return;  // stop requested
         lost = true;
@@ -85,8 +85,7 @@ class YostDriver final : public Driver {
         report(ctx, e.what(), !e.gone(), last_reason);
       }
       if (t) t->close();
-      if (ctx.wait_for_stop(std::chrono::nanoseconds(seconds_to_ns(backoff_s)))) return;
-      backoff_s = std::min(backoff_s * 2.0, cfg_.reconnect_max_s);
+      if (backoff.wait(ctx)) return;
     }
   }
 
@@ -202,13 +201,13 @@ class YostDriver final : public Driver {
 YostConfig parse_yost_uri(const Uri& uri) {
   YostConfig c;
   if (uri.has_authority) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                  "': yost: takes a port path (yost:/dev/ttyACM0), not //host");
+    throw_bad_uri(uri.text,
+                  "yost: takes a port path (yost:/dev/ttyACM0), not //host");
   }
   c.port = uri.path;
   if (c.port.empty()) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                  "': missing port (e.g. yost:/dev/ttyACM0)");
+    throw_bad_uri(uri.text,
+                  "missing port (e.g. yost:/dev/ttyACM0)");
   }
   UriOptions o(uri);
   c.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
@@ -216,7 +215,7 @@ YostConfig parse_yost_uri(const Uri& uri) {
   if (!seg.empty() && seg != "none") {
     int found = segment_from_name(seg.c_str());
     if (found < 0) {
-      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': key 'segment': unknown segment '" +
+      throw_bad_uri(uri.text, "key 'segment': unknown segment '" +
                                     seg + "' (expected an OpenXR joint name such as palm, "
                                           "index_proximal, index_intermediate)");
     }
@@ -229,27 +228,27 @@ YostConfig parse_yost_uri(const Uri& uri) {
   bool ok = false;
   for (int b : kBauds) ok = ok || b == c.baud;
   if (!ok) {
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': key 'baud': " +
+    throw_bad_uri(uri.text, "key 'baud': " +
                                   std::to_string(c.baud) + " is not a 3-Space baud rate");
   }
   c.rate_hz = o.get_double("rate_hz", 200.0, 1.0, 1000.0);
   c.data = o.get_choice("data", 0, {"corrected", "raw"}) == 0 ? DataKind::Corrected : DataKind::Raw;
   if (c.data == DataKind::Raw) {
     if (!o.has("raw_scale")) {
-      throw Error(SH_ERROR_URI, "bad source URI '" + uri.text +
-                                    "': data=raw needs key 'raw_scale=GYRO,ACCEL,MAG' (rad/s, g "
+      throw_bad_uri(uri.text,
+                    "data=raw needs key 'raw_scale=GYRO,ACCEL,MAG' (rad/s, g "
                                     "and gauss per count; they depend on the sensor's ranges)");
     }
     auto v = o.get_doubles("raw_scale", {}, 3);
     for (size_t i = 0; i < 3; ++i) {
       if (!(v[i] > 0) || !std::isfinite(v[i])) {
-        throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': key 'raw_scale': values must be > 0");
+        throw_bad_uri(uri.text, "key 'raw_scale': values must be > 0");
       }
       c.raw_scale[i] = v[i];
     }
   } else if (o.has("raw_scale")) {
     (void)o.get_doubles("raw_scale", {1, 1, 1}, 3);
-    throw Error(SH_ERROR_URI, "bad source URI '" + uri.text + "': key 'raw_scale' needs data=raw");
+    throw_bad_uri(uri.text, "key 'raw_scale' needs data=raw");
   }
   c.transport = static_cast<TransportKind>(o.get_choice("transport", 0, {"auto", "serialport", "pty"}));
   c.accel_sign = o.get_choice("accel_up", 0, {"positive", "negative"}) == 0 ? 1.0 : -1.0;
