@@ -2,7 +2,12 @@
 steadyhand_gtest(api_tests
   SOURCES
     test_lifecycle.cpp
-    test_misuse.cpp
+    test_misuse_pointers.cpp
+    test_misuse_handles.cpp
+    test_misuse_versions.cpp
+    test_misuse_values.cpp
+    test_misuse_state.cpp
+    test_misuse_logging.cpp
     test_threads.cpp
     test_calibration.cpp
     test_standalone_filter.cpp

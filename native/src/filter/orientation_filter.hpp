@@ -175,8 +175,7 @@ class BasicOrientationFilter {
     /// The rate and slope before it, the rate after it.
     Eigen::Vector3d w0 = Eigen::Vector3d::Zero(), m0 = Eigen::Vector3d::Zero(),
                     w1 = Eigen::Vector3d::Zero();
-    double gap_s = 0;
-    double since_s = 0;  ///< time since the gap's end
+    double gap_s = 0;  ///< the gap's step (s)
   } gap_;
   double improved_time_s_ = 0;  ///< since IMPROVED started (gain start-up ramp)
   double shock_s_ = 0;          ///< time the tilt correction has been held for shocks

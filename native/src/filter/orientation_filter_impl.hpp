@@ -226,7 +226,6 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
       gap_.m0 = slope_.slope_latest();
       gap_.w1 = w_b;
       gap_.gap_s = dt_s;
-      gap_.since_s = 0;
     }
     slope_.restart(w_b);
   } else {
