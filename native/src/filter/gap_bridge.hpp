@@ -47,7 +47,8 @@ class RateSlope {
            w_[1] * ((2 * t - a - c) / ((b - a) * (b - c))) +
            w_[2] * ((2 * t - a - b) / ((c - a) * (c - b)));
   }
-  Eigen::Vector3d w_[3];
+  Eigen::Vector3d w_[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                          Eigen::Vector3d::Zero()};
   double t_[3] = {0, 0, 0};
   double t_s_ = 0;
   int n_ = 0;
