@@ -68,6 +68,126 @@ int usage_error(const std::string& msg) {
   return 2;
 }
 
+/// The server's configuration from the options; an empty string, or what is wrong.
+std::string parse_config(Args& a, natnet_emu::EmulatorConfig& c) {
+  c.bind_address = a.get("bind", "127.0.0.1");
+  long v = 0;
+  if (!parse_uint(a.get("port", "1510"), 0, 65535, v)) return "--port needs 0..65535";
+  c.command_port = static_cast<uint16_t>(v);
+  if (!parse_uint(a.get("data-port", "1511"), 0, 65535, v)) return "--data-port needs 0..65535";
+  c.data_port = static_cast<uint16_t>(v);
+  if (!parse_version(a.get("version", "4.1"), c.natnet_version)) return "--version needs X.Y";
+  if (a.has("app-version") && !parse_version(a.get("app-version", ""), c.app_version)) {
+    return "--app-version needs X.Y";
+  }
+  c.multicast = a.has("multicast");
+  c.group = a.get("group", c.group);
+  c.rate_hz = a.get_double("rate", 120);
+  if (!a.ok) return a.error;
+  c.rigid_body_name = a.get("rigid-body", "Hand");
+  if (!parse_uint(a.get("id", "1"), 0, 0x7fff, v)) return "--id needs 0..32767";
+  c.rigid_body_id = static_cast<int32_t>(v);
+  if (!parse_uint(a.get("markers", "1"), 0, 200, v)) return "--markers needs 0..200";
+  c.markers = static_cast<int>(v);
+  c.end_of_data = !a.has("no-eod");
+  c.precision_in_4_0 = a.has("precision-4-0");
+  if (a.has("fixed")) return "";
+
+  sim::GloveConfig g;
+  std::string motion = a.get("motion", "demo");
+  bool found = false;
+  for (int i = 0; i < 7; ++i) {
+    if (motion == sim::kMotionNames[i]) {
+      g.motion = static_cast<sim::Motion>(i);
+      found = true;
+    }
+  }
+  if (!found) return "unknown --motion '" + motion + "'";
+  std::string hand = a.get("hand", "right");
+  if (hand != "left" && hand != "right") return "--hand needs left or right";
+  g.hand = hand == "left" ? SH_HAND_LEFT : SH_HAND_RIGHT;
+  if (!parse_uint(a.get("seed", "1"), 0, 0x7fffffff, v)) return "--seed needs a number";
+  g.seed = static_cast<uint64_t>(v);
+  c.pose = natnet_emu::make_glove_pose(g);
+  return "";
+}
+
+/// One entry of the fault schedule: a bad datagram, or occlude / stop / restart.
+struct FaultStep {
+  std::string name;
+  bool is_packet;
+  natnet_emu::Fault fault;
+};
+
+/// The --fault list in order; an empty string, or what is wrong.
+std::string parse_faults(const Args& a, std::vector<FaultStep>& steps) {
+  for (const auto& [k, val] : a.options) {
+    if (k != "fault") continue;
+    FaultStep s{val, false, natnet_emu::Fault::Garbage};
+    if (natnet_emu::parse_fault(val, s.fault)) {
+      s.is_packet = true;
+    } else if (val != "occlude" && val != "stop" && val != "restart") {
+      return "unknown --fault '" + val + "'";
+    }
+    steps.push_back(s);
+  }
+  return "";
+}
+
+struct Schedule {
+  double duration_s, fault_period_s, fault_duration_s;
+  bool quiet;
+};
+
+/// Serves until Ctrl-C or the duration: the faults in turn, a status line every second.
+void serve(natnet_emu::Emulator& emu, const std::vector<FaultStep>& steps, const Schedule& sc) {
+  volatile int* interrupted = install_interrupt_flag();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  double next_fault = sc.fault_period_s, next_status = 1.0, fault_end = -1;
+  size_t step = 0;
+  std::string active;
+  while (!*interrupted && (sc.duration_s <= 0 || elapsed() < sc.duration_s)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const double t = elapsed();
+    if (fault_end >= 0 && t >= fault_end) {
+      if (active == "occlude") emu.set_occluded(false);
+      if (active == "stop") emu.set_streaming(true);
+      fault_end = -1;
+      active.clear();
+    }
+    if (!steps.empty() && t >= next_fault && fault_end < 0) {
+      const FaultStep& s = steps[step++ % steps.size()];
+      if (s.is_packet) {
+        emu.inject(s.fault);
+      } else if (s.name == "occlude") {
+        emu.set_occluded(true);
+        fault_end = t + sc.fault_duration_s;
+      } else if (s.name == "stop") {
+        emu.set_streaming(false);
+        fault_end = t + sc.fault_duration_s;
+      } else {
+        emu.restart(sc.fault_duration_s);
+      }
+      active = s.name;
+      if (!sc.quiet) std::printf("fault: %s\n", s.name.c_str());
+      next_fault = t + sc.fault_period_s;
+    }
+    if (!sc.quiet && t >= next_status) {
+      natnet_emu::EmulatorStats st = emu.stats();
+      std::printf("t=%.0f s frames %llu clients %zu connects %llu keep-alives %llu faults %llu\n", t,
+                  static_cast<unsigned long long>(st.frames_sent), st.clients,
+                  static_cast<unsigned long long>(st.connects),
+                  static_cast<unsigned long long>(st.keep_alives),
+                  static_cast<unsigned long long>(st.faults_sent));
+      std::fflush(stdout);
+      next_status += 1.0;
+    }
+  }
+}
+
 }  // namespace
 
 int cmd_emulate_natnet(int argc, char** argv) {
@@ -84,68 +204,18 @@ int cmd_emulate_natnet(int argc, char** argv) {
   if (!a.positional.empty()) return usage_error("unexpected argument '" + a.positional[0] + "'");
 
   natnet_emu::EmulatorConfig c;
-  c.bind_address = a.get("bind", "127.0.0.1");
-  long v = 0;
-  if (!parse_uint(a.get("port", "1510"), 0, 65535, v)) return usage_error("--port needs 0..65535");
-  c.command_port = static_cast<uint16_t>(v);
-  if (!parse_uint(a.get("data-port", "1511"), 0, 65535, v)) return usage_error("--data-port needs 0..65535");
-  c.data_port = static_cast<uint16_t>(v);
-  if (!parse_version(a.get("version", "4.1"), c.natnet_version)) return usage_error("--version needs X.Y");
-  if (a.has("app-version") && !parse_version(a.get("app-version", ""), c.app_version)) {
-    return usage_error("--app-version needs X.Y");
+  Schedule sc{};
+  sc.duration_s = a.get_double("duration", 0);
+  sc.fault_period_s = a.get_double("fault-period", 2);
+  sc.fault_duration_s = a.get_double("fault-duration", 1);
+  sc.quiet = a.has("quiet");
+  std::vector<FaultStep> steps;
+  std::string bad = parse_config(a, c);
+  if (bad.empty()) bad = parse_faults(a, steps);
+  if (!bad.empty()) return usage_error(bad);
+  if (!steps.empty() && !(sc.fault_period_s > 0.05)) {
+    return usage_error("--fault-period must be > 0.05 s");
   }
-  c.multicast = a.has("multicast");
-  c.group = a.get("group", c.group);
-  c.rate_hz = a.get_double("rate", 120);
-  const double duration = a.get_double("duration", 0);
-  const double fault_period = a.get_double("fault-period", 2);
-  const double fault_duration = a.get_double("fault-duration", 1);
-  if (!a.ok) return usage_error(a.error);
-  c.rigid_body_name = a.get("rigid-body", "Hand");
-  if (!parse_uint(a.get("id", "1"), 0, 0x7fff, v)) return usage_error("--id needs 0..32767");
-  c.rigid_body_id = static_cast<int32_t>(v);
-  if (!parse_uint(a.get("markers", "1"), 0, 200, v)) return usage_error("--markers needs 0..200");
-  c.markers = static_cast<int>(v);
-  c.end_of_data = !a.has("no-eod");
-  c.precision_in_4_0 = a.has("precision-4-0");
-
-  if (!a.has("fixed")) {
-    sim::GloveConfig g;
-    std::string motion = a.get("motion", "demo");
-    bool found = false;
-    for (int i = 0; i < 7; ++i) {
-      if (motion == sim::kMotionNames[i]) {
-        g.motion = static_cast<sim::Motion>(i);
-        found = true;
-      }
-    }
-    if (!found) return usage_error("unknown --motion '" + motion + "'");
-    std::string hand = a.get("hand", "right");
-    if (hand != "left" && hand != "right") return usage_error("--hand needs left or right");
-    g.hand = hand == "left" ? SH_HAND_LEFT : SH_HAND_RIGHT;
-    if (!parse_uint(a.get("seed", "1"), 0, 0x7fffffff, v)) return usage_error("--seed needs a number");
-    g.seed = static_cast<uint64_t>(v);
-    c.pose = natnet_emu::make_glove_pose(g);
-  }
-
-  // Fault schedule.
-  struct Step {
-    std::string name;
-    bool is_packet;
-    natnet_emu::Fault fault;
-  };
-  std::vector<Step> steps;
-  for (const auto& [k, val] : a.options) {
-    if (k != "fault") continue;
-    Step s{val, false, natnet_emu::Fault::Garbage};
-    if (natnet_emu::parse_fault(val, s.fault)) {
-      s.is_packet = true;
-    } else if (val != "occlude" && val != "stop" && val != "restart") {
-      return usage_error("unknown --fault '" + val + "'");
-    }
-    steps.push_back(s);
-  }
-  if (!steps.empty() && !(fault_period > 0.05)) return usage_error("--fault-period must be > 0.05 s");
 
   std::unique_ptr<natnet_emu::Emulator> emu;
   try {
@@ -162,52 +232,7 @@ int cmd_emulate_natnet(int argc, char** argv) {
               cfg.multicast ? ("multicast " + cfg.group).c_str() : "unicast", cfg.rate_hz);
   std::printf("client URI: natnet://%s:%u\n", cfg.bind_address.c_str(), emu->command_port());
   std::fflush(stdout);
-
-  volatile int* interrupted = install_interrupt_flag();
-  const auto t0 = std::chrono::steady_clock::now();
-  auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  double next_fault = fault_period, next_status = 1.0, fault_end = -1;
-  size_t step = 0;
-  std::string active;
-  while (!*interrupted && (duration <= 0 || elapsed() < duration)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    const double t = elapsed();
-    if (fault_end >= 0 && t >= fault_end) {
-      if (active == "occlude") emu->set_occluded(false);
-      if (active == "stop") emu->set_streaming(true);
-      fault_end = -1;
-      active.clear();
-    }
-    if (!steps.empty() && t >= next_fault && fault_end < 0) {
-      const Step& s = steps[step++ % steps.size()];
-      if (s.is_packet) {
-        emu->inject(s.fault);
-      } else if (s.name == "occlude") {
-        emu->set_occluded(true);
-        fault_end = t + fault_duration;
-      } else if (s.name == "stop") {
-        emu->set_streaming(false);
-        fault_end = t + fault_duration;
-      } else {
-        emu->restart(fault_duration);
-      }
-      active = s.name;
-      if (!a.has("quiet")) std::printf("fault: %s\n", s.name.c_str());
-      next_fault = t + fault_period;
-    }
-    if (!a.has("quiet") && t >= next_status) {
-      natnet_emu::EmulatorStats st = emu->stats();
-      std::printf("t=%.0f s frames %llu clients %zu connects %llu keep-alives %llu faults %llu\n", t,
-                  static_cast<unsigned long long>(st.frames_sent), st.clients,
-                  static_cast<unsigned long long>(st.connects),
-                  static_cast<unsigned long long>(st.keep_alives),
-                  static_cast<unsigned long long>(st.faults_sent));
-      std::fflush(stdout);
-      next_status += 1.0;
-    }
-  }
+  serve(*emu, steps, sc);
   emu->stop();
   return 0;
 }

@@ -33,7 +33,8 @@ constexpr int64_t kConnectRetryNs = 500 * kMs;
 constexpr int64_t kModelRetryNs = 1000 * kMs;
 constexpr int kReceiveBuffer = 4 << 20;
 
-enum class Outcome { Stopped, Lost, NoServer };
+/// How a connection attempt or session ended (Connected: step 1 reached the server).
+enum class Outcome { Connected, Stopped, Lost, NoServer };
 
 class NatNetDriver final : public Driver {
  public:
@@ -68,7 +69,16 @@ class NatNetDriver final : public Driver {
   void run(SourceContext& ctx) override;
 
  private:
+  /// One connection: the steps below in turn, until a stop, a timeout or a lost stream.
   Outcome session(SourceContext& ctx, uint32_t server_be);
+  /// Step 1: connect requests until the server's info arrives (NoServer after timeout_s).
+  Outcome await_server_info(SourceContext& ctx);
+  /// Step 2: the data path (unicast on the command socket, or a multicast group joined on
+  /// `iface`); returns how frames arrive, for the log.
+  std::string open_data_path(uint32_t iface);
+  /// Step 3: descriptions, then frames, keep-alives and description retries until a stop or
+  /// no frame for timeout_s (Lost).
+  Outcome receive_frames(SourceContext& ctx);
   void handle(SourceContext& ctx, const uint8_t* data, size_t size, int64_t now);
   void handle_frame(SourceContext& ctx, const Frame& f, int64_t now);
   void malformed(SourceContext& ctx, const std::string& what, int64_t now);
@@ -319,7 +329,22 @@ Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
   cmd_.set_receive_buffer(kReceiveBuffer);
   cmd_.bind(iface, 0);
 
-  // 1. connect -> server info.
+  Outcome o = await_server_info(ctx);
+  if (o != Outcome::Connected) return o;
+  require_supported_version();
+  ctx.set_identity(info_.app_name + " " + info_.app_version.to_string(),
+                   "NatNet " + info_.natnet_version.to_string());
+  if (ever_established_) ctx.counters().reconnects.fetch_add(1, std::memory_order_relaxed);
+  ever_established_ = true;
+
+  std::string route = open_data_path(iface);
+  ctx.log(SH_LOG_INFO, "natnet: " + info_.app_name + " " + info_.app_version.to_string() +
+                           " (NatNet " + info_.natnet_version.to_string() + ") at " +
+                           server_.to_string() + ", " + route);
+  return receive_frames(ctx);
+}
+
+Outcome NatNetDriver::await_server_info(SourceContext& ctx) {
   const int64_t t0 = monotonic_ns();
   int64_t last_connect = 0;
   const std::vector<uint8_t> connect = encode_connect(default_connect_request());
@@ -346,13 +371,10 @@ Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
       if (have_info_) break;
     }
   }
-  require_supported_version();
-  ctx.set_identity(info_.app_name + " " + info_.app_version.to_string(),
-                   "NatNet " + info_.natnet_version.to_string());
-  if (ever_established_) ctx.counters().reconnects.fetch_add(1, std::memory_order_relaxed);
-  ever_established_ = true;
+  return Outcome::Connected;
+}
 
-  // 2. data path.
+std::string NatNetDriver::open_data_path(uint32_t iface) {
   using M = NatNetOptions::Mode;
   multicast_ = opt_.mode == M::Multicast || (opt_.mode == M::Auto && info_.multicast);
   std::string route = "unicast";
@@ -379,11 +401,10 @@ Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
     route = "multicast " + ipv4_to_string(group) + ":" + std::to_string(port) + " on " +
             (iface ? ipv4_to_string(iface) : std::string("the default interface"));
   }
-  ctx.log(SH_LOG_INFO, "natnet: " + info_.app_name + " " + info_.app_version.to_string() +
-                           " (NatNet " + info_.natnet_version.to_string() + ") at " +
-                           server_.to_string() + ", " + route);
+  return route;
+}
 
-  // 3. descriptions, then frames.
+Outcome NatNetDriver::receive_frames(SourceContext& ctx) {
   send(ctx, encode_request_model_def());
   int64_t now = monotonic_ns();
   last_defs_request_ns_ = now;
