@@ -54,10 +54,11 @@ add_subdirectory(src/drivers/replay)
 
 # core: the tracker and its parts.
 steadyhand_layer(steadyhand_core
-  SOURCES src/core/tracker.cpp src/core/tracker_record.cpp src/core/source_host.cpp
-          src/core/events.cpp src/core/calibration_file.cpp
-  USES steadyhand_base steadyhand_filter steadyhand_skeleton steadyhand_record
-       steadyhand_drivers)
+  SOURCES src/core/tracker.cpp src/core/source_host.cpp src/core/channel_registry.cpp
+          src/core/sample_pipeline.cpp src/core/pose_reader.cpp src/core/optical_match.cpp
+          src/core/flex_state.cpp src/core/calibration.cpp src/core/calibration_file.cpp
+          src/core/tap_set.cpp src/core/tracker_config.cpp src/core/events.cpp
+  USES steadyhand_base steadyhand_filter steadyhand_skeleton steadyhand_drivers)
 target_link_libraries(steadyhand_core PRIVATE nlohmann_json::nlohmann_json)
 
 # Each layer's link edges, for tests/layers (the same picture as the includes): one line per
@@ -78,7 +79,7 @@ add_library(steadyhand_api_obj OBJECT
   src/api/api_filter.cpp
   src/api/api_misc.cpp
 )
-target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core)
+target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record)
 target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)
 set_target_properties(steadyhand_api_obj PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

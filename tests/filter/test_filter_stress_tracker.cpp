@@ -13,6 +13,7 @@
 
 #include "api/api_common.hpp"
 #include "common/stress_harness.hpp"
+#include "common/watch_tap.hpp"
 #include "core/tracker.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -44,7 +45,7 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
   std::map<sh_channel_id, StressScorer> scorers;
   std::map<sh_channel_id, int64_t> last_ns;
   Tracker& impl = t->impl;
-  impl.set_sample_observer([&](sh_channel_id id, const ChannelSnapshot& snap) {
+  WatchTap watch([&](sh_channel_id id, const ChannelSnapshot& snap) {
     std::lock_guard<std::mutex> lock(mu);
     auto it = scorers.try_emplace(id, s, end_s).first;
     double t_s = static_cast<double>(snap.timestamp_ns - 1'000'000'000) * 1e-9;  // sim time from 1 s
@@ -56,6 +57,7 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
     if (!(snap.flags & SH_CHANNEL_VALID)) return;
     it->second.add(t_s, orientation_error(quat(snap.q), quat(snap.q_truth)));
   });
+  impl.attach_tap(watch);
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   for (;;) {
@@ -67,7 +69,7 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_EQ(sh_tracker_stop(t), SH_OK);
-  impl.set_sample_observer(nullptr);
+  impl.detach_tap(watch);
   sh_tracker_destroy(t);
   ASSERT_EQ(scorers.size(), 3u) << "the glove's three IMU channels";
   StressBounds bounds;

@@ -23,7 +23,7 @@ ALLOWED = {
     "skeleton": {"base"},
     "record": {"base", "filter"},
     "drivers": {"base", "record"},
-    "core": {"base", "filter", "skeleton", "record", "drivers"},
+    "core": {"base", "filter", "skeleton", "drivers"},
     "api": {"base", "filter", "skeleton", "record", "drivers", "core"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
@@ -136,6 +136,7 @@ def main():
             return 1
         cases = [("filter/paper_equations.cpp", '#include "core/tracker.hpp"', "layer filter may not use core"),
                  ("record/format.cpp", '#include "drivers/sim/sim_driver.hpp"', "layer record may not use drivers"),
+                 ("core/tracker.cpp", '#include "record/recorder.hpp"', "layer core may not use record"),
                  ("drivers/yost/codec.cpp", '#include "drivers/natnet/natnet_parser.hpp"',
                   "a driver may not use another")]
         for rel, line, expect in cases:

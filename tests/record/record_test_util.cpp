@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/watch_tap.hpp"
+
 namespace steadyhand::testing {
 
 TempDir::TempDir() {
@@ -71,7 +73,7 @@ Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode, 
     EXPECT_EQ(sh_tracker_set_filter_params(t, params), SH_OK) << sh_get_last_error_message();
   }
   Tracker& impl = t->impl;
-  impl.set_sample_observer([&](sh_channel_id id, const ChannelSnapshot& s) {
+  WatchTap watch([&](sh_channel_id id, const ChannelSnapshot& s) {
     std::lock_guard<std::mutex> lock(mu);
     cap.channels[names.count(id) ? names[id] : "?"].push_back(s);
     if (id == palm) {
@@ -80,6 +82,7 @@ Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode, 
       cap.palm_poses.push_back(hp);
     }
   });
+  impl.attach_tap(watch);
   if (!record_path.empty()) {
     EXPECT_EQ(sh_tracker_start_recording(t, record_path.c_str(), "{\"subject\":\"T1\"}"), SH_OK)
         << sh_get_last_error_message();
@@ -110,7 +113,7 @@ Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode, 
       EXPECT_EQ(sh_tracker_get_recording_status(t, out_status), SH_OK);
     }
   }
-  impl.set_sample_observer(nullptr);
+  impl.detach_tap(watch);
   sh_tracker_destroy(t);
   return cap;
 }

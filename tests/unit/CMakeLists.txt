@@ -7,4 +7,5 @@ steadyhand_gtest(unit_tests
     test_skeleton.cpp
     test_seqlock.cpp
     test_glove_model.cpp
+    test_optical_match.cpp
   LIBS steadyhand_static)

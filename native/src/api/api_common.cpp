@@ -1,6 +1,23 @@
 #include "api/api_common.hpp"
 
 #include "base/clock.hpp"
+#include "core/events.hpp"
+
+sh_tracker::sh_tracker(const sh_tracker_desc& d)
+    : impl(d), recording([this](sh_result code, const std::string& message) {
+        sh_event e = steadyhand::make_event(SH_EVENT_RECORDING_ERROR, steadyhand::monotonic_ns());
+        e.result = code;
+        impl.post_event(e);
+        impl.logger().log(SH_LOG_ERROR, message);
+      }) {
+  impl.attach_tap(recording);
+}
+
+sh_tracker::~sh_tracker() {
+  impl.stop_sources();  // every sample pushed is queued ...
+  recording.stop();     // ... before the recording is closed
+  impl.detach_tap(recording);
+}
 
 namespace steadyhand::api {
 namespace {

@@ -14,14 +14,22 @@
 #include "base/names.hpp"
 #include "base/raw_enum.hpp"
 #include "core/tracker.hpp"
+#include "record/recording_tap.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
 
+/// A tracker and its recording, a tap attached for the tracker's lifetime. The recording is
+/// closed after every source has stopped (so every sample pushed is in it) and before the
+/// tracker it reports errors to is gone.
 struct sh_tracker {
   static constexpr uint64_t kMagic = 0x5348545241434B52ull;  // "SHTRACKR"
   uint64_t magic = kMagic;
   steadyhand::Tracker impl;
-  explicit sh_tracker(const sh_tracker_desc& d) : impl(d) {}
+  steadyhand::record::RecordingTap recording;
+  explicit sh_tracker(const sh_tracker_desc& d);
+  ~sh_tracker();
+  sh_tracker(const sh_tracker&) = delete;
+  sh_tracker& operator=(const sh_tracker&) = delete;
 };
 
 struct sh_filter {

@@ -411,14 +411,17 @@ SH_API sh_result SH_CALL sh_tracker_start_recording(sh_tracker* tracker, const c
     auto& t = tracker_of(tracker);
     require(path, "path");
     if (!*path) throw Error(SH_ERROR_INVALID_ARGUMENT, "path is empty");
-    t.start_recording(path, metadata_json ? metadata_json : "");
+    tracker->recording.open(path, metadata_json ? metadata_json : "");
+    t.describe([&](const steadyhand::TapState& state) { tracker->recording.begin(state); });
+    t.logger().log(SH_LOG_INFO, std::string("recording to '") + path + "'");
     return SH_OK;
   });
 }
 
 SH_API sh_result SH_CALL sh_tracker_stop_recording(sh_tracker* tracker) {
   return guard([&] {
-    tracker_of(tracker).stop_recording();
+    tracker_of(tracker);
+    tracker->recording.stop();
     return SH_OK;
   });
 }
@@ -426,12 +429,12 @@ SH_API sh_result SH_CALL sh_tracker_stop_recording(sh_tracker* tracker) {
 SH_API sh_result SH_CALL sh_tracker_get_recording_status(const sh_tracker* tracker,
                                                          sh_recording_status* out) {
   return guard([&] {
-    const auto& t = tracker_of(tracker);
+    tracker_of(tracker);
     require(out, "out_status");
     check_struct_size(*out, "out_status");
     sh_recording_status st{};
     st.struct_size = sizeof(st);
-    t.recording_status(st);
+    tracker->recording.status(st);
     write_versioned(out, st, "out_status");
     return SH_OK;
   });
@@ -442,7 +445,7 @@ SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* track
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_samples");
-    *out = t.recorded_samples(source);
+    *out = tracker->recording.source_samples(t.source_index(source));
     return SH_OK;
   });
 }

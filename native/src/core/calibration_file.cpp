@@ -9,7 +9,7 @@
 #include "base/error.hpp"
 #include "base/names.hpp"
 #include "base/unit_quaternion.hpp"
-#include "core/tracker.hpp"
+#include "core/calibration.hpp"
 
 namespace steadyhand {
 namespace {
@@ -17,21 +17,21 @@ constexpr const char* kFormat = "steadyhand-calibration";
 constexpr int kVersion = 1;
 }  // namespace
 
-void Tracker::save_calibration(const std::string& path) const {
+void Calibration::save(const std::string& path) const {
   nlohmann::json j;
   j["format"] = kFormat;
   j["version"] = kVersion;
   j["heading_alignment_rad"] = heading();
   nlohmann::json sensors = nlohmann::json::object();
   {
-    std::lock_guard<std::mutex> lock(registry_mu_);
+    auto lock = registry_.lock();
     for (const auto& [serial, q] : pending_mounts_) {
       sensors[serial] = {{"mounting_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
     }
-    for (const ChannelSlot& s : slots_) {
+    for (int i = 0; i < SH_MAX_CHANNELS; ++i) {
+      const ChannelSlot& s = registry_.slot(i);
       if (!s.in_use.load() || s.desc.serial.empty() || s.desc.kind != SH_CHANNEL_IMU) continue;
-      ChannelConfig cfg;
-      s.config.load(cfg);
+      const ChannelConfig cfg = registry_.config(i);
       nlohmann::json e;
       e["mounting_xyzw"] = {cfg.mount[0], cfg.mount[1], cfg.mount[2], cfg.mount[3]};
       if (s.hand != SH_HAND_COUNT) {
@@ -57,7 +57,7 @@ void Tracker::save_calibration(const std::string& path) const {
   }
 }
 
-void Tracker::load_calibration(const std::string& path) {
+void Calibration::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(SH_ERROR_IO, "cannot open calibration file '" + path + "'");
   std::stringstream ss;
@@ -101,31 +101,12 @@ void Tracker::load_calibration(const std::string& path) {
   }
   // Everything validated: apply.
   set_heading(heading_rad);
-  std::vector<int> touched;
-  {
-    std::lock_guard<std::mutex> lock(registry_mu_);
-    pending_mounts_ = mounts;
-    for (int i = 0; i < SH_MAX_CHANNELS; ++i) {
-      if (slots_[i].in_use.load() && mounts.count(slots_[i].desc.serial)) touched.push_back(i);
-    }
+  auto lock = registry_.lock();
+  pending_mounts_ = mounts;
+  for (int i = 0; i < SH_MAX_CHANNELS; ++i) {
+    if (registry_.slot(i).in_use.load()) apply_pending_locked(i);
   }
-  for (int slot : touched) apply_pending_calibration(slot);
-  if (recorder_.active()) record_calibration();
-}
-
-void Tracker::apply_pending_calibration(int slot) {
-  std::lock_guard<std::mutex> lock(registry_mu_);
-  ChannelSlot& s = slots_[slot];
-  if (s.desc.serial.empty()) return;
-  auto it = pending_mounts_.find(s.desc.serial);
-  if (it == pending_mounts_.end()) return;
-  ChannelConfig cfg;
-  s.config.load(cfg);
-  cfg.mount[0] = it->second.x();
-  cfg.mount[1] = it->second.y();
-  cfg.mount[2] = it->second.z();
-  cfg.mount[3] = it->second.w();
-  s.config.store(cfg);
+  describe_locked();
 }
 
 }  // namespace steadyhand

@@ -6,13 +6,12 @@
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
-#include "core/tracker.hpp"
 
 namespace steadyhand {
 
-SourceHost::SourceHost(Tracker& tracker, int index, sh_source_id id, const std::string& uri,
-                       std::unique_ptr<Driver> driver)
-    : tracker_(tracker), index_(index), id_(id), uri_(uri), driver_(std::move(driver)) {}
+SourceHost::SourceHost(const SourceParts& parts, int index, sh_source_id id,
+                       const std::string& uri, std::unique_ptr<Driver> driver)
+    : parts_(parts), index_(index), id_(id), uri_(uri), driver_(std::move(driver)) {}
 
 SourceHost::~SourceHost() { stop(); }
 
@@ -85,22 +84,28 @@ bool SourceHost::wait_for_stop(std::chrono::nanoseconds d) {
 }
 
 int SourceHost::add_channel(const ChannelDesc& desc) {
-  int slot = tracker_.register_channel(index_, desc);
-  std::lock_guard<std::mutex> lock(tracker_.registry_mu_);
-  slots_.push_back(slot);
-  return static_cast<int>(slots_.size() - 1);
+  const size_t n = slot_count_.load(std::memory_order_relaxed);
+  int slot = parts_.owner.add_channel(index_, desc);  // throws SH_ERROR_LIMIT when full
+  slots_[n].store(slot, std::memory_order_relaxed);
+  slot_count_.store(n + 1, std::memory_order_release);
+  return static_cast<int>(n);
+}
+
+std::vector<int> SourceHost::slots() const {
+  std::vector<int> out(slot_count_.load(std::memory_order_acquire));
+  for (size_t i = 0; i < out.size(); ++i) out[i] = slots_[i].load(std::memory_order_relaxed);
+  return out;
 }
 
 int SourceHost::slot_of(int channel) const {
-  std::lock_guard<std::mutex> lock(tracker_.registry_mu_);
-  if (channel < 0 || static_cast<size_t>(channel) >= slots_.size()) {
+  if (channel < 0 || static_cast<size_t>(channel) >= slot_count_.load(std::memory_order_acquire)) {
     throw Error(SH_ERROR_INTERNAL, "driver used an undeclared channel index");
   }
-  return slots_[static_cast<size_t>(channel)];
+  return slots_[static_cast<size_t>(channel)].load(std::memory_order_relaxed);
 }
 
 void SourceHost::set_channel_serial(int channel, const std::string& serial) {
-  tracker_.set_channel_serial(slot_of(channel), serial);
+  parts_.owner.set_channel_serial(slot_of(channel), serial);
 }
 
 void SourceHost::count_sample(int64_t t_ns) {
@@ -109,7 +114,7 @@ void SourceHost::count_sample(int64_t t_ns) {
   ++rate_window_count_;
   int64_t span = t_ns - rate_window_start_ns_;
   if (span >= 1'000'000'000) {
-    size_t channels = std::max<size_t>(1, slots_.size());
+    size_t channels = std::max<size_t>(1, slot_count_.load(std::memory_order_relaxed));
     double rate = static_cast<double>(rate_window_count_ - 1) / ns_to_seconds(span) /
                   static_cast<double>(channels);
     rate_hz_.store(rate, std::memory_order_relaxed);
@@ -119,16 +124,12 @@ void SourceHost::count_sample(int64_t t_ns) {
 }
 
 void SourceHost::push_imu(int channel, const ImuSample& sample) {
-  int slot = slot_of(channel);
-  tracker_.record_imu(index_, slot, sample);  // raw, as received (no-op unless recording)
-  tracker_.publish_imu(slot, sample, counters_);
+  parts_.pipeline.push_imu(index_, slot_of(channel), sample, counters_);
   count_sample(sample.time_ns);
 }
 
 void SourceHost::push_position(int channel, const PositionSample& sample) {
-  int slot = slot_of(channel);
-  tracker_.record_position(index_, slot, sample);
-  tracker_.publish_position(slot, sample);
+  parts_.pipeline.push_position(index_, slot_of(channel), sample);
   count_sample(sample.time_ns);
 }
 
@@ -141,11 +142,7 @@ void SourceHost::set_state(sh_source_state state, std::string_view error) {
     if (!error.empty()) last_error_ = std::string(error);
   }
   if (previous == state) return;
-  sh_event e{};
-  e.source = id_;
-  e.channel = SH_INVALID_ID;
-  e.hand = SH_HAND_COUNT;
-  e.timestamp_ns = monotonic_ns();
+  sh_event e = make_event(SH_EVENT_NONE, monotonic_ns(), SH_HAND_COUNT, id_);
   switch (state) {
     case SH_SOURCE_CONNECTED: e.type = SH_EVENT_SOURCE_CONNECTED; break;
     case SH_SOURCE_DISCONNECTED: e.type = SH_EVENT_SOURCE_DISCONNECTED; break;
@@ -156,7 +153,7 @@ void SourceHost::set_state(sh_source_state state, std::string_view error) {
       break;
     default: return;
   }
-  tracker_.emit(e);
+  parts_.events.push(e);
   if (!error.empty()) log(state == SH_SOURCE_FAILED ? SH_LOG_ERROR : SH_LOG_WARNING, error);
 }
 
@@ -166,7 +163,7 @@ void SourceHost::set_identity(std::string_view device, std::string_view firmware
     device_ = std::string(device);
     firmware_ = std::string(firmware);
   }
-  tracker_.record_source(*this);
+  parts_.owner.source_changed(*this);
 }
 
 void SourceHost::identity(std::string& device, std::string& firmware) const {
@@ -176,10 +173,12 @@ void SourceHost::identity(std::string& device, std::string& firmware) const {
 }
 
 void SourceHost::set_channel_mounting(int channel, const double q_xyzw[4]) {
-  tracker_.apply_recorded_mounting(slot_of(channel), q_xyzw);
+  parts_.calibration.apply_recorded_mounting(slot_of(channel), q_xyzw);
 }
 
-void SourceHost::set_heading_alignment(double yaw_rad) { tracker_.apply_recorded_heading(yaw_rad); }
+void SourceHost::set_heading_alignment(double yaw_rad) {
+  parts_.calibration.apply_recorded_heading(yaw_rad);
+}
 
 void SourceHost::set_error(std::string_view message, bool count) {
   {
@@ -191,14 +190,12 @@ void SourceHost::set_error(std::string_view message, bool count) {
 }
 
 void SourceHost::log(sh_log_level level, std::string_view message) {
-  if (!tracker_.logger().enabled(level)) return;
-  tracker_.logger().log(level, uri_ + ": " + std::string(message));
+  if (!parts_.logger.enabled(level)) return;
+  parts_.logger.log(level, uri_ + ": " + std::string(message));
 }
 
 void SourceHost::set_source_time(int64_t now_ns) {
-  auto& clock = tracker_.clocks_[static_cast<size_t>(index_)];
-  clock.now_ns.store(now_ns, std::memory_order_release);
-  clock.own.store(true, std::memory_order_release);
+  parts_.registry.set_source_time(index_, now_ns);
 }
 
 namespace {

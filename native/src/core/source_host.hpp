@@ -1,7 +1,10 @@
 // One source: its driver, its thread and its status. Implements the SourceContext drivers
-// see. Created by Tracker::add_source; the thread runs between start() and stop().
+// see: samples go to the pipeline, the source's clock to the registry, recorded calibration to
+// the calibration, channels and identity to the owning tracker (SourceOwner). Created by
+// Tracker::add_source; the thread runs between start() and stop().
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <memory>
@@ -11,22 +14,50 @@
 #include <vector>
 
 #include "base/driver.hpp"
+#include "base/log.hpp"
+#include "core/calibration.hpp"
+#include "core/channel_registry.hpp"
+#include "core/events.hpp"
+#include "core/sample_pipeline.hpp"
 
 namespace steadyhand {
 
-class Tracker;
+class SourceHost;
+
+/// What a source asks of the tracker that owns it.
+class SourceOwner {
+ public:
+  /// A new channel of the source with that index (registered, bound, described); its slot.
+  virtual int add_channel(int source_index, const ChannelDesc& desc) = 0;
+  virtual void set_channel_serial(int slot, const std::string& serial) = 0;
+  /// The source's identity changed (the taps are told).
+  virtual void source_changed(const SourceHost& host) = 0;
+
+ protected:
+  ~SourceOwner() = default;
+};
+
+/// The parts of the tracker a source feeds.
+struct SourceParts {
+  SourceOwner& owner;
+  ChannelRegistry& registry;
+  SamplePipeline& pipeline;
+  Calibration& calibration;
+  EventQueue& events;
+  const Logger& logger;
+};
 
 class SourceHost final : public SourceContext {
  public:
-  SourceHost(Tracker& tracker, int index, sh_source_id id, const std::string& uri,
+  SourceHost(const SourceParts& parts, int index, sh_source_id id, const std::string& uri,
              std::unique_ptr<Driver> driver);
   ~SourceHost() override;
 
   sh_source_id id() const { return id_; }
   int index() const { return index_; }
   const std::string& uri() const { return uri_; }
-  /// Slot indices of this source's channels (registry lock held by the caller).
-  const std::vector<int>& slots() const { return slots_; }
+  /// Slot indices of this source's channels, in the driver's channel order (any thread).
+  std::vector<int> slots() const;
 
   void declare();
   void start();  ///< starts the driver's thread (none for a stepped source)
@@ -61,12 +92,15 @@ class SourceHost final : public SourceContext {
   void count_sample(int64_t t_ns);
   int slot_of(int channel) const;
 
-  Tracker& tracker_;
+  SourceParts parts_;
   const int index_;
   const sh_source_id id_;
   const std::string uri_;
   std::unique_ptr<Driver> driver_;
-  std::vector<int> slots_;  // channel index -> tracker slot
+  // Channel index -> registry slot: appended by the one thread that declares channels (declare,
+  // then the driver thread), read wait-free on every sample.
+  std::array<std::atomic<int>, SH_MAX_CHANNELS> slots_{};
+  std::atomic<size_t> slot_count_{0};
 
   std::thread thread_;
   std::atomic<bool> stop_{false};

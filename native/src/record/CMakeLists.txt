@@ -6,4 +6,5 @@ target_sources(steadyhand_record PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/meta.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reader.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/recorder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/recording_tap.cpp
 )

@@ -1,0 +1,61 @@
+// Calibration: the mounting of each sensor on its segment and the heading alignment of the IMU
+// earth frame to the tracking frame — set from a flat hand, from a rigid body, by hand, from a
+// calibration file (docs/calibration.md) or from a recording being replayed. Every change is
+// described to the taps.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "core/channel_registry.hpp"
+#include "core/events.hpp"
+#include "core/tap_set.hpp"
+#include "core/tracker_config.hpp"
+
+namespace steadyhand {
+
+class Calibration {
+ public:
+  Calibration(ChannelRegistry& registry, TrackerConfig& config, EventQueue& events,
+              const TapSet& taps)
+      : registry_(registry), config_(config), events_(events), taps_(taps) {}
+
+  // Configuration calls (one configuring thread at a time); the tracker checks it runs where
+  // a call needs live samples. Errors: docs of the matching sh_tracker_* function.
+  void calibrate_flat_hand(sh_hand hand, bool set_heading);
+  void align_heading_to_rigid_body(sh_hand hand);
+  void reset(sh_hand hand);
+  void set_mounting(sh_channel_id channel, const Eigen::Quaterniond& segment_to_sensor);
+  Eigen::Quaterniond mounting(sh_channel_id channel) const;
+  void set_heading(double yaw_rad);
+  double heading() const { return config_.global().heading_rad; }
+  /// The calibration file (core/calibration_file.cpp): written atomically; a file is read
+  /// whole and validated before anything is applied. Mountings of sensors not present yet are
+  /// kept and applied when a channel with that serial appears.
+  void save(const std::string& path) const;
+  void load(const std::string& path);
+
+  /// A channel appeared or got its serial: apply a loaded mounting for it, if any.
+  void apply_pending_locked(int slot);
+  /// Replay (its driver thread): a recorded mounting / heading change. Invalid values are
+  /// ignored (the replay driver validates them).
+  void apply_recorded_mounting(int slot, const double q_xyzw[4]);
+  void apply_recorded_heading(double yaw_rad);
+
+  /// Describes the calibration to the taps that want it (registry lock held).
+  void describe_locked() const;
+
+ private:
+  void describe() const;
+  void emit_done(sh_hand hand);
+
+  ChannelRegistry& registry_;
+  TrackerConfig& config_;
+  EventQueue& events_;
+  const TapSet& taps_;
+  std::map<std::string, Eigen::Quaterniond> pending_mounts_;  // serial -> mount; registry lock
+};
+
+}  // namespace steadyhand
