@@ -9,6 +9,9 @@ endif()
 
 add_executable(steadyhand_demo
   src/main.cpp
+  src/options.cpp
+  src/demo_app.cpp
+  src/plots.cpp
   src/context.cpp
   src/renderer.cpp
 )

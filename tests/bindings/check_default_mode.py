@@ -52,11 +52,11 @@ TYPES_CS = "unity_plugin/Runtime/Interop/Types.cs"
 
 # (path, regex on the line or None for the whole file, why that choice is deliberate)
 ALLOWED = [
-    ("demo/src/main.cpp",
-     r"open_tracker\(off_uris, SH_FILTER_MODE_OFF,|StaticTest>\(tracker, opt\.mode, nullptr, "
-     r"SH_FILTER_MODE_OFF,",
-     "the demo's uncorrected comparison view (the second tracker, and the live static test's "
-     "companion series, in OFF beside the corrected one): showing OFF is the demo's point"),
+    ("demo/src/main.cpp", r"open_tracker\(off_uris, SH_FILTER_MODE_OFF,",
+     "the demo's uncorrected comparison view: a second tracker in OFF beside the corrected one"),
+    ("demo/src/demo_app.cpp", r"StaticTest>\(tracker_, opt_\.mode, nullptr, SH_FILTER_MODE_OFF,",
+     "the live static test's companion series, in OFF beside the corrected one: showing OFF is "
+     "the demo's point"),
     ("native/experiments/src/static_test.cpp", None,
      "the paper's static test runs OFF, PAPER and IMPROVED side by side on the same samples"),
     ("native/experiments/include/steadyhand_experiments/static_test.hpp", None,
@@ -184,13 +184,13 @@ def check(root):
 
 # (file, text to find, replacement, what the check must then report at that line)
 PLANTS = [
-    ("demo/src/main.cpp", "sh_filter_mode mode = library_default_mode();",
+    ("demo/src/options.hpp", "sh_filter_mode mode = library_default_mode();",
      "sh_filter_mode mode = SH_FILTER_MODE_PAPER;", "hard-coded SH_FILTER_MODE_PAPER"),
-    ("demo/src/main.cpp", "sh_filter_mode mode = library_default_mode();",
+    ("demo/src/options.hpp", "sh_filter_mode mode = library_default_mode();",
      "sh_filter_mode mode = SH_FILTER_MODE_IMPROVED;", "hard-coded SH_FILTER_MODE_IMPROVED"),
-    ("demo/src/main.cpp", "sh_filter_mode mode = library_default_mode();",
+    ("demo/src/options.hpp", "sh_filter_mode mode = library_default_mode();",
      "sh_filter_mode mode = SH_FILTER_MODE_OFF;", "hard-coded SH_FILTER_MODE_OFF"),
-    ("demo/src/main.cpp", "correction mode of the corrected view (default: the ",
+    ("demo/src/options.cpp", "correction mode of the corrected view (default: the ",
      "correction mode of the corrected view (default paper) ", "states a default mode"),
     ("demo/src/main.cpp", "tracker = open_tracker(opt.uris, opt.mode,",
      "tracker = open_tracker(opt.uris, SH_FILTER_MODE_PAPER,", "hard-coded SH_FILTER_MODE_PAPER"),

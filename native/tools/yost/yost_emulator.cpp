@@ -620,47 +620,87 @@ void Emulator::parse(Sensor& s, int64_t now) {
   s.rx.erase(s.rx.begin(), s.rx.begin() + static_cast<std::ptrdiff_t>(i));
 }
 
-void Emulator::execute(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a, int64_t now) {
-  Settings& st = s.set;
-  bool ok = true;
+/// What a command answers: its data (if it has any) and whether it succeeded; `silent`: the
+/// command answers nothing at all (a reset).
+struct Emulator::Answer {
   Out data;
+  bool ok = true;
   bool has_data = false;
+  bool silent = false;
+  void with(const Out& o) {
+    data = o;
+    has_data = true;
+  }
+};
 
+void Emulator::execute(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a, int64_t now) {
   if (s.faults.v3_firmware) {
-    // A 3.0 device: little-endian, u64 serial, text-ish strings. Enough to be refused.
-    Out o;
-    if (c == 0xED) {
-      uint64_t ser = (uint64_t{0x1A} << 56) | s.serial;
-      for (int k = 0; k < 8; ++k) o.u8(static_cast<uint32_t>((ser >> (8 * k)) & 0xFF));
-    } else if (c == 0xDF) {
-      std::string v = "3.0.5 2024";
-      o.b.assign(v.begin(), v.end());
-      o.b.push_back(0);
-    } else if (c == 0xE6) {
-      std::string v = "TSS-3.0-USB";
-      o.b.assign(v.begin(), v.end());
-      o.b.push_back(0);
-    }
-    if (!o.b.empty()) reply(s, o.b, now);
+    answer_as_v3(s, c, now);
     return;
   }
+  Answer ans;
+  if (!identity_command(s, c, a, ans) && !streaming_command(s, start, c, a, now, ans) &&
+      !configuration_command(s, c, a, now, ans) && !system_command(s, c, a, now, ans)) {
+    // Component data and orientation on demand; anything else is unknown (0xE5 included:
+    // the bootloader is never emulated).
+    auto d = command_data(s, c, now, &ans.ok);
+    if (ans.ok) {
+      ans.data.b = std::move(d);
+      ans.has_data = true;
+    }
+  }
+  if (!ans.silent) respond(s, start, c, ans, now);
+}
 
+void Emulator::answer_as_v3(Sensor& s, uint8_t c, int64_t now) {
+  // A 3.0 device: little-endian, u64 serial, text-ish strings. Enough to be refused.
+  Out o;
+  if (c == 0xED) {
+    uint64_t ser = (uint64_t{0x1A} << 56) | s.serial;
+    for (int k = 0; k < 8; ++k) o.u8(static_cast<uint32_t>((ser >> (8 * k)) & 0xFF));
+  } else if (c == 0xDF) {
+    std::string v = "3.0.5 2024";
+    o.b.assign(v.begin(), v.end());
+    o.b.push_back(0);
+  } else if (c == 0xE6) {
+    std::string v = "TSS-3.0-USB";
+    o.b.assign(v.begin(), v.end());
+    o.b.push_back(0);
+  }
+  if (!o.b.empty()) reply(s, o.b, now);
+}
+
+bool Emulator::identity_command(Sensor& s, uint8_t c, const uint8_t* a, Answer& out) {
+  Settings& st = s.set;
+  Out d;
   switch (c) {
-    // identity
-    case 0xED: data.u32(s.serial); has_data = true; break;
-    case 0xDF: data.text(cfg_.firmware, 12); has_data = true; break;
-    case 0xE6: data.text(cfg_.hardware, 32); has_data = true; break;
-    // header
-    case 0xDD: st.header = be32(a) & 0x7F; break;
-    case 0xDE: data.u32(st.header); has_data = true; break;
-    // streaming
-    case 0x50: {
+    case 0xED: d.u32(s.serial); break;
+    case 0xDF: d.text(cfg_.firmware, 12); break;
+    case 0xE6: d.text(cfg_.hardware, 32); break;
+    case 0xDD: st.header = be32(a) & 0x7F; return true;  // the response header
+    case 0xDE: d.u32(st.header); break;
+    default: return false;
+  }
+  out.with(d);
+  return true;
+}
+
+bool Emulator::streaming_command(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a,
+                                 int64_t now, Answer& out) {
+  Settings& st = s.set;
+  Out d;
+  switch (c) {
+    case 0x50: {  // the slots: all valid and at most 255 bytes together, or none
       size_t total = 0;
+      bool ok = true;
       for (int k = 0; k < 8; ++k) {
         uint8_t sl = a[k];
         if (sl == 0xFF) continue;
         bool dok = true;
-        if (!streamable(sl)) { ok = false; break; }
+        if (!streamable(sl)) {
+          ok = false;
+          break;
+        }
         total += command_data(s, sl, now, &dok).size();
         if (!dok) ok = false;
       }
@@ -670,19 +710,23 @@ void Emulator::execute(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a, in
       } else {
         st.slots.fill(0xFF);
       }
-      break;
+      out.ok = ok;
+      return true;
     }
-    case 0x51: for (uint8_t sl : st.slots) data.u8(sl); has_data = true; break;
-    case 0x52: st.interval = be32(a); st.duration = be32(a + 4); st.delay = be32(a + 8); break;
-    case 0x53: data.u32(st.interval); data.u32(st.duration); data.u32(st.delay); has_data = true; break;
+    case 0x51: for (uint8_t sl : st.slots) d.u8(sl); break;
+    case 0x52:
+      st.interval = be32(a);
+      st.duration = be32(a + 4);
+      st.delay = be32(a + 8);
+      return true;
+    case 0x53: d.u32(st.interval); d.u32(st.duration); d.u32(st.delay); break;
     case 0x54:
       for (uint8_t sl : st.slots) {
         if (sl == 0xFF) continue;
         bool dok = true;
-        auto d = command_data(s, sl, now, &dok);
-        data.b.insert(data.b.end(), d.begin(), d.end());
+        auto v = command_data(s, sl, now, &dok);
+        d.b.insert(d.b.end(), v.begin(), v.end());
       }
-      has_data = true;
       break;
     case 0x55: {
       s.streaming = true;
@@ -697,86 +741,113 @@ void Emulator::execute(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a, in
         s.period_ns = int64_t{iv < 1000 ? 1000u : iv} * 1000;
       }
       s.next_packet = now + int64_t{st.delay} * 1000;
-      s.stream_end = st.duration == 0xFFFFFFFFu ? kNever : s.next_packet + int64_t{st.duration} * 1000;
-      break;
+      s.stream_end =
+          st.duration == 0xFFFFFFFFu ? kNever : s.next_packet + int64_t{st.duration} * 1000;
+      return true;
     }
     case 0x56:
       s.streaming = false;
       s.st.streaming = false;
       s.next_packet = kNever;
-      break;
-    case 0x5F: s.clock_base = be32(a); s.clock_epoch = now; break;
-    // configuration
-    case 0x60: {
+      return true;
+    case 0x5F:
+      s.clock_base = be32(a);
+      s.clock_epoch = now;
+      return true;
+    default: return false;
+  }
+  out.with(d);
+  return true;
+}
+
+bool Emulator::configuration_command(Sensor& s, uint8_t c, const uint8_t* a, int64_t now,
+                                     Answer& out) {
+  Settings& st = s.set;
+  Out d;
+  // A setting within its range is taken; one outside fails the command.
+  auto ranged = [&](uint8_t& field, uint8_t max) {
+    if (a[0] <= max) field = a[0];
+    else out.ok = false;
+  };
+  switch (c) {
+    case 0x60: {  // tare with the current orientation
       Eigen::Quaterniond q = model_->truth_at(model_time_s(now) < 0 ? 0 : model_time_s(now))
                                  .sensor_to_enu[static_cast<size_t>(imu_of(s.index))];
       st.tare = Eigen::Quaterniond(q.w(), -q.x(), -q.y(), q.z());
-      break;
+      return true;
     }
-    case 0x61: st.tare = Eigen::Quaterniond(bef(a + 12), bef(a), bef(a + 4), bef(a + 8)).normalized(); break;
-    case 0x80: data.f32(st.tare.x()); data.f32(st.tare.y()); data.f32(st.tare.z()); data.f32(st.tare.w()); has_data = true; break;
-    case 0x74: st.axis = a[0]; break;
-    case 0x8F: data.u8(st.axis); has_data = true; break;
-    case 0x78: break;  // reset the Kalman filter: nothing to do
-    case 0x7B: if (a[0] <= 5) st.filter_mode = a[0]; else ok = false; break;
-    case 0x98: data.u8(st.filter_mode); has_data = true; break;
-    case 0x79: if (a[0] <= 2) st.accel_range = a[0]; else ok = false; break;
-    case 0x94: data.u8(st.accel_range); has_data = true; break;
-    case 0x7D: if (a[0] <= 2) st.gyro_range = a[0]; else ok = false; break;
-    case 0x9A: data.u8(st.gyro_range); has_data = true; break;
-    case 0x7E: if (a[0] <= 7) st.compass_range = a[0]; else ok = false; break;
-    case 0x9B: data.u8(st.compass_range); has_data = true; break;
-    case 0x6B: st.gyro_on = a[0] ? 1 : 0; break;
-    case 0x6C: st.accel_on = a[0] ? 1 : 0; break;
-    case 0x6D: st.compass_on = a[0] ? 1 : 0; break;
-    case 0x8C: data.u8(st.gyro_on); has_data = true; break;
-    case 0x8D: data.u8(st.accel_on); has_data = true; break;
-    case 0x8E: data.u8(st.compass_on); has_data = true; break;
-    case 0x84: data.u32(st.filter_mode == 0 ? 1250 : 4000); has_data = true; break;
-    case 0xA5: break;  // gyro auto-calibration: acknowledged
-    case 0xC4: st.led_mode = a[0]; break;
-    case 0xC8: data.u8(st.led_mode); has_data = true; break;
-    case 0xEE: st.led = {{bef(a), bef(a + 4), bef(a + 8)}}; break;
-    case 0xEF: for (float v : st.led) data.f32(v); has_data = true; break;
-    // system
-    case 0xE0: st = Settings{}; break;
-    case 0xE1: s.committed = st; break;
-    case 0xE2:
+    case 0x61:
+      st.tare = Eigen::Quaterniond(bef(a + 12), bef(a), bef(a + 4), bef(a + 8)).normalized();
+      return true;
+    case 0x80: d.f32(st.tare.x()); d.f32(st.tare.y()); d.f32(st.tare.z()); d.f32(st.tare.w()); break;
+    case 0x74: st.axis = a[0]; return true;
+    case 0x8F: d.u8(st.axis); break;
+    case 0x78: return true;  // reset the Kalman filter: nothing to do
+    case 0x7B: ranged(st.filter_mode, 5); return true;
+    case 0x98: d.u8(st.filter_mode); break;
+    case 0x79: ranged(st.accel_range, 2); return true;
+    case 0x94: d.u8(st.accel_range); break;
+    case 0x7D: ranged(st.gyro_range, 2); return true;
+    case 0x9A: d.u8(st.gyro_range); break;
+    case 0x7E: ranged(st.compass_range, 7); return true;
+    case 0x9B: d.u8(st.compass_range); break;
+    case 0x6B: st.gyro_on = a[0] ? 1 : 0; return true;
+    case 0x6C: st.accel_on = a[0] ? 1 : 0; return true;
+    case 0x6D: st.compass_on = a[0] ? 1 : 0; return true;
+    case 0x8C: d.u8(st.gyro_on); break;
+    case 0x8D: d.u8(st.accel_on); break;
+    case 0x8E: d.u8(st.compass_on); break;
+    case 0x84: d.u32(st.filter_mode == 0 ? 1250 : 4000); break;
+    case 0xA5: return true;  // gyro auto-calibration: acknowledged
+    case 0xC4: st.led_mode = a[0]; return true;
+    case 0xC8: d.u8(st.led_mode); break;
+    case 0xEE: st.led = {{bef(a), bef(a + 4), bef(a + 8)}}; return true;
+    case 0xEF: for (float v : st.led) d.f32(v); break;
+    default: return false;
+  }
+  out.with(d);
+  return true;
+}
+
+bool Emulator::system_command(Sensor& s, uint8_t c, const uint8_t* a, int64_t now, Answer& out) {
+  Settings& st = s.set;
+  Out d;
+  switch (c) {
+    case 0xE0: st = Settings{}; return true;
+    case 0xE1: s.committed = st; return true;
+    case 0xE2:  // reset: silent while it "reboots"
       power_on(s, now);
       s.silent_until = now + int64_t{cfg_.reset_silence_ms} * 1000000;
-      return;
-    case 0xE7: st.baud = be32(a); break;
-    case 0xE8: data.u32(st.baud); has_data = true; break;
-    default: {
-      // Component data and orientation on demand; anything else is unknown (0xE5 included:
-      // the bootloader is never emulated).
-      auto d = command_data(s, c, now, &ok);
-      if (ok) {
-        data.b = std::move(d);
-        has_data = true;
-      }
-      break;
-    }
+      out.silent = true;
+      return true;
+    case 0xE7: st.baud = be32(a); return true;
+    case 0xE8: d.u32(st.baud); break;
+    default: return false;
   }
+  out.with(d);
+  return true;
+}
 
+void Emulator::respond(Sensor& s, uint8_t start, uint8_t c, Answer& ans, int64_t now) {
+  Settings& st = s.set;
   if (start == 0xF7) {
-    if (ok && has_data) reply(s, data.b, now);
+    if (ans.ok && ans.has_data) reply(s, ans.data.b, now);
     return;
   }
   // F9: the configured header fields in bit order, then the data.
-  if (!ok) data.b.clear();
+  if (!ans.ok) ans.data.b.clear();
   uint32_t sum = 0;
-  for (uint8_t b : data.b) sum += b;
+  for (uint8_t b : ans.data.b) sum += b;
   Out r;
   const uint32_t h = st.header;
-  if (h & 0x01) r.u8(ok ? 0 : 1);
+  if (h & 0x01) r.u8(ans.ok ? 0 : 1);
   if (h & 0x02) r.u32(clock_us(s, now));
   if (h & 0x04) r.u8(c);
   if (h & 0x08) r.u8(sum);
   if (h & 0x10) r.u8(0xFE);
   if (h & 0x20) r.u32(s.serial);
-  if (h & 0x40) r.u8(static_cast<uint32_t>(data.b.size()));
-  r.b.insert(r.b.end(), data.b.begin(), data.b.end());
+  if (h & 0x40) r.u8(static_cast<uint32_t>(ans.data.b.size()));
+  r.b.insert(r.b.end(), ans.data.b.begin(), ans.data.b.end());
   if (!r.b.empty()) reply(s, r.b, now);
 }
 

@@ -122,7 +122,17 @@ class Emulator {
   void power_on(Sensor& s, int64_t now);
   void on_input(Sensor& s, int64_t now);
   void parse(Sensor& s, int64_t now);
+  struct Answer;
   void execute(Sensor& s, uint8_t start, uint8_t cmd, const uint8_t* args, int64_t now);
+  // The command groups execute hands a command to; each returns false for one not its own.
+  bool identity_command(Sensor& s, uint8_t cmd, const uint8_t* args, Answer& out);
+  bool streaming_command(Sensor& s, uint8_t start, uint8_t cmd, const uint8_t* args, int64_t now,
+                         Answer& out);
+  bool configuration_command(Sensor& s, uint8_t cmd, const uint8_t* args, int64_t now,
+                             Answer& out);
+  bool system_command(Sensor& s, uint8_t cmd, const uint8_t* args, int64_t now, Answer& out);
+  void answer_as_v3(Sensor& s, uint8_t cmd, int64_t now);
+  void respond(Sensor& s, uint8_t start, uint8_t cmd, Answer& answer, int64_t now);
   void emit_due(Sensor& s, int64_t now);
   void reply(Sensor& s, std::vector<uint8_t> bytes, int64_t now);
   void flush_tx(Sensor& s);
