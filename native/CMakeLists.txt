@@ -6,22 +6,55 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand_version.h.in
 # One static library per layer (docs/architecture.md "Layers"), linked only along the edges
 # the picture allows; tests/layers checks them and the includes. Tests link steadyhand_core (every layer
 # below the API) to reach internals; users link `steadyhand`.
+#
+# Private includes: a layer's sources find headers ("layer/file.hpp") only in its own include
+# root, build/layer_include/<layer>, which holds links to its own folder and to the folders of
+# the layers below it (its USES, transitively) — a header of any other layer does not compile.
+# Everything that is not a layer (the C shims, tools, tests) sees all of native/src.
+set(STEADYHAND_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set(STEADYHAND_ALL_INTERNALS
+    $<BUILD_INTERFACE:$<$<NOT:$<BOOL:$<TARGET_PROPERTY:STEADYHAND_LAYER>>>:${STEADYHAND_SRC}>>)
+
+# Makes `target` (a layer's library, or a library that is part of one) compile against the
+# include root of `layer`.
+function(steadyhand_layer_includes target layer)
+  set_target_properties(${target} PROPERTIES STEADYHAND_LAYER ${layer})
+  target_include_directories(${target} PRIVATE ${PROJECT_BINARY_DIR}/layer_include/${layer})
+  target_include_directories(${target} INTERFACE ${STEADYHAND_ALL_INTERNALS})
+endfunction()
+
 function(steadyhand_layer name)
   cmake_parse_arguments(L "" "" "SOURCES;USES" ${ARGN})
   add_library(${name} STATIC ${L_SOURCES})
   target_link_libraries(${name} PUBLIC ${L_USES})
   steadyhand_warnings(${name})
   set_property(GLOBAL APPEND PROPERTY STEADYHAND_LAYER_TARGETS ${name})
+  # The include root: this layer and the layers it uses, transitively.
+  string(REPLACE "steadyhand_" "" layer ${name})
+  set(below ${layer})
+  foreach(u ${L_USES})
+    get_property(c GLOBAL PROPERTY STEADYHAND_LAYERS_OF_${u})
+    list(APPEND below ${c})
+  endforeach()
+  list(REMOVE_DUPLICATES below)
+  set_property(GLOBAL PROPERTY STEADYHAND_LAYERS_OF_${name} ${below})
+  set(root ${PROJECT_BINARY_DIR}/layer_include/${layer})
+  file(REMOVE_RECURSE ${root})
+  file(MAKE_DIRECTORY ${root})
+  foreach(l ${below})
+    file(CREATE_LINK ${STEADYHAND_SRC}/${l} ${root}/${l} SYMBOLIC)
+  endforeach()
+  steadyhand_layer_includes(${name} ${layer})
 endfunction()
 
-# base: errors, clocks, the seqlock, logging, URIs, names, the driver interface. Every layer's
-# headers are found from native/src ("layer/file.hpp") and the public header's folder.
+# base: errors, clocks, the seqlock, logging, URIs, names, the driver interface, the sample
+# types and the sample-tap interface. Its public include paths are the public header's folder
+# and the generated version header.
 steadyhand_layer(steadyhand_base
   SOURCES src/base/clock.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
   USES Eigen3::Eigen Threads::Threads)
 target_include_directories(steadyhand_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${PROJECT_BINARY_DIR}/generated/include)
 
 # filter: the orientation filter, its parameters and their mapping from the ABI's.

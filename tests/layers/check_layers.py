@@ -8,6 +8,10 @@ itself among the drivers (the scheme table, drivers/driver_registry.*, uses them
     check_layers.py links FILE         the layer libraries' link edges (native/CMakeLists.txt
                                        writes FILE: "steadyhand_<layer>: libraries...")
     check_layers.py links-self-test FILE
+    check_layers.py roots DIR CXX -I...        the layers' private include roots (DIR: the build's
+                                       layer_include): each holds its layer and the layers below
+                                       it, nothing else; and through them the compiler finds a
+                                       header of a lower layer and does not find one above
 """
 import os
 import re
@@ -95,7 +99,54 @@ def link_violations(text):
     return out
 
 
+def below(layer):
+    """The layers a layer's headers may reach, transitively, itself included."""
+    out, todo = {layer}, [layer]
+    while todo:
+        for used in ALLOWED[todo.pop()]:
+            if used not in out:
+                out.add(used)
+                todo.append(used)
+    return out
+
+
+def check_roots(root, cxx, flags):
+    bad = []
+    for layer in sorted(set(ALLOWED) - {"api"}):
+        path = os.path.join(root, layer)
+        if not os.path.isdir(path):
+            bad.append(f"{layer}: no include root {path}")
+            continue
+        have = set(os.listdir(path))
+        for extra in sorted(have - below(layer)):
+            bad.append(f"{layer}: its include root holds {extra}, a layer it may not use")
+        for missing in sorted(below(layer) - have):
+            bad.append(f"{layer}: its include root lacks {missing}")
+    # Through the filter's root: a base header compiles, a core header is not even found.
+    with tempfile.TemporaryDirectory() as tmp:
+        for header, should_compile in (("base/error.hpp", True), ("core/events.hpp", False)):
+            tu = os.path.join(tmp, "probe.cpp")
+            with open(tu, "w", encoding="utf-8") as f:
+                f.write(f'#include "{header}"\n')
+            cmd = [cxx, "-std=c++17", "-fsyntax-only", "-I" + os.path.join(root, "filter")] + flags + [tu]
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            if should_compile and r.returncode != 0:
+                bad.append(f"filter: {header} does not compile through its root:\n{r.stderr}")
+            if not should_compile and (r.returncode == 0 or "No such file" not in r.stderr):
+                bad.append(f"filter: {header} was found through its root (rc {r.returncode})")
+            else:
+                print(f"roots: filter including {header}: "
+                      f"{'compiles' if should_compile else 'not found, as it must be'}")
+    return bad
+
+
 def main():
+    if len(sys.argv) >= 4 and sys.argv[1] == "roots":
+        bad = check_roots(sys.argv[2], sys.argv[3], sys.argv[4:])
+        for b in bad:
+            print(b)
+        print(f"roots: {len(bad)} problem(s)" if bad else "roots: every layer sees only what it may")
+        return 1 if bad else 0
     if len(sys.argv) != 3 or sys.argv[1] not in ("check", "self-test", "links", "links-self-test"):
         print(__doc__, file=sys.stderr)
         return 2

@@ -7,7 +7,7 @@ add_library(steadyhand_natnet_proto STATIC
   natnet_clock.cpp
   natnet_udp.cpp
 )
-target_include_directories(steadyhand_natnet_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)
+steadyhand_layer_includes(steadyhand_natnet_proto drivers)  # part of the drivers layer
 target_compile_definitions(steadyhand_natnet_proto PRIVATE
   SH_NATNET_APP_VERSION_MAJOR=${PROJECT_VERSION_MAJOR}
   SH_NATNET_APP_VERSION_MINOR=${PROJECT_VERSION_MINOR}

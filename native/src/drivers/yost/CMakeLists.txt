@@ -6,7 +6,7 @@ add_library(steadyhand_yost_codec STATIC
   codec.cpp
   clock_mapper.cpp
 )
-target_include_directories(steadyhand_yost_codec PUBLIC ${PROJECT_SOURCE_DIR}/native/src)
+steadyhand_layer_includes(steadyhand_yost_codec drivers)  # part of the drivers layer
 target_link_libraries(steadyhand_yost_codec PUBLIC Eigen3::Eigen)
 steadyhand_warnings(steadyhand_yost_codec)
 
