@@ -93,14 +93,21 @@ int report(sh_result r, const char* what) {
 
 bool parse_filter_mode(const std::string& name, sh_filter_mode& out) {
   if (name.empty()) return true;
-  if (name == "off") out = SH_FILTER_MODE_OFF;
-  else if (name == "paper") out = SH_FILTER_MODE_PAPER;
-  else if (name == "improved") out = SH_FILTER_MODE_IMPROVED;
-  else {
-    std::fprintf(stderr, "steadyhand: unknown mode '%s' (off, paper or improved)\n", name.c_str());
-    return false;
+  // What --mode accepts: a name the user typed, and the mode it means.
+  static const struct {
+    const char* name;
+    sh_filter_mode mode;
+  } kNames[] = {{"off", SH_FILTER_MODE_OFF},
+                {"paper", SH_FILTER_MODE_PAPER},
+                {"improved", SH_FILTER_MODE_IMPROVED}};
+  for (const auto& n : kNames) {
+    if (name == n.name) {
+      out = n.mode;
+      return true;
+    }
   }
-  return true;
+  std::fprintf(stderr, "steadyhand: unknown mode '%s' (off, paper or improved)\n", name.c_str());
+  return false;
 }
 
 bool add_sources(sh_tracker* tracker, const std::vector<std::string>& uris,

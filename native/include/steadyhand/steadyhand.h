@@ -56,6 +56,10 @@
 #ifndef STEADYHAND_H
 #define STEADYHAND_H
 
+/* The header is laid out by hand (one comment column per struct, the documentation blocks as
+ * written); tools/format.sh leaves it alone. It keeps the 100-column limit. */
+/* clang-format off */
+
 #include <stddef.h>
 #include <stdint.h>
 
@@ -661,9 +665,10 @@ typedef enum sh_event_type {
   SH_EVENT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_event_type;
 
-/** One event. A fixed 40-byte record (layout pinned, docs/abi.md) with no struct_size, and it will not grow: a new kind
- *  of event is a new sh_event_type carried in these fields (its details, if more, read by a
- *  query function of its own), so callers of every version copy the same 40 bytes. */
+/** One event. A fixed 40-byte record (layout pinned, docs/abi.md) with no struct_size, and it
+ *  will not grow: a new kind of event is a new sh_event_type carried in these fields (its
+ *  details, if more, read by a query function of its own), so callers of every version copy
+ *  the same 40 bytes. */
 typedef struct sh_event {
   sh_event_type type;
   sh_hand hand;               /**< flex and calibration events */
@@ -831,12 +836,14 @@ typedef struct sh_filter_params {
   float init_timeout_s;             /**< initialise from the current sample if not still by then */
   float improved_tilt_tau_s;        /**< IMPROVED: tilt correction time constant, s (gain 1/tau
                                          in 1/s; default 1.5) */
-  float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant, s (default 30) */
+  float improved_heading_tau_s;     /**< IMPROVED: heading correction time constant, s
+                                         (default 30) */
   float improved_bias_tau_s;        /**< IMPROVED: a still run of T s moves the bias estimate
                                          T / (T + tau) of the way to its mean, s (default 1) */
   /* Appended in 0.1 (issue 9); all IMPROVED only, documented in docs/filter.md. */
-  float improved_acc_lowpass_tau_s; /**< low-pass of the accelerometer in the gyro's frame before
-                                         the tilt correction (two stages of tau/2), s (default 1.5) */
+  float improved_acc_lowpass_tau_s; /**< low-pass of the accelerometer in the gyro's frame
+                                         before the tilt correction (two stages of tau/2), s
+                                         (default 1.5) */
   float improved_motion_bias_tau_s; /**< bias estimation in motion from the corrections, s; 0 = off
                                          (default 600) */
   float improved_acc_reject_m_s2;   /**< | |a| - g | above which a shock holds the tilt correction
@@ -883,7 +890,8 @@ typedef struct sh_filter_state {
  * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_STRUCT_SIZE (below the minimum; nothing
  *         written). @thread_safety any thread. @since 0.2
  */
-SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params, uint32_t struct_size);
+SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params,
+                                                     uint32_t struct_size);
 
 /**
  * The 0.1 form, for bindings that cannot use the macro: fills the struct's first released
@@ -1062,4 +1070,5 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type);
 }
 #endif
 
+/* clang-format on */
 #endif /* STEADYHAND_H */

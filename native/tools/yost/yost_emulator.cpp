@@ -66,6 +66,8 @@ float bef(const uint8_t* p) {
 
 /// Argument bytes of each host command (fact sheet section 7; 0x6A/0x75 older variant).
 size_t arg_bytes(uint8_t c) {
+  // One line per group of commands, as the fact sheet lists them.
+  // clang-format off
   switch (c) {
     case 0x10: case 0x69: case 0x6A: case 0x6B: case 0x6C: case 0x6D: case 0x74: case 0x79:
     case 0x7B: case 0x7C: case 0x7D: case 0x7E: case 0xA9: case 0xC4: case 0xE3: case 0xE9:
@@ -78,6 +80,7 @@ size_t arg_bytes(uint8_t c) {
     case 0xA0: case 0xA1: case 0xA6: return 48;
     default: return 0;
   }
+  // clang-format on
 }
 
 bool streamable(uint8_t c) {

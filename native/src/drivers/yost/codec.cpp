@@ -94,6 +94,8 @@ std::optional<size_t> reply_length(uint8_t command) noexcept {
 }
 
 std::optional<size_t> slot_length(uint8_t command) noexcept {
+  // One line per group of commands, as the fact sheet lists them.
+  // clang-format off
   switch (command) {
     case 0x00: case 0x05: case 0x06: return 16;
     case 0x20: case 0x25: case 0x40: return 36;
@@ -104,6 +106,7 @@ std::optional<size_t> slot_length(uint8_t command) noexcept {
     case 0xFA: return 1;
     default: return std::nullopt;
   }
+  // clang-format on
 }
 
 size_t header_size(uint32_t bits) noexcept {
