@@ -24,7 +24,11 @@ void BM_vqf_9d(benchmark::State& state) {
   double g[3], a[3], m[3], q[4];
   for (auto _ : state) {
     const double* s = &g_data[9 * k];
-    for (int i = 0; i < 3; ++i) { g[i] = s[i]; a[i] = s[3 + i]; m[i] = s[6 + i]; }
+    for (int i = 0; i < 3; ++i) {
+      g[i] = s[i];
+      a[i] = s[3 + i];
+      m[i] = s[6 + i];
+    }
     vqf.update(g, a, m);
     if (++k == n) k = 0;
   }
@@ -49,9 +53,12 @@ void BM_fusion_9d(benchmark::State& state) {
   const float kDeg = 57.29578f, kG = 1.0f / 9.81f;
   for (auto _ : state) {
     const double* s = &g_data[9 * k];
-    FusionVector g = {{static_cast<float>(s[0]) * kDeg, static_cast<float>(s[1]) * kDeg, static_cast<float>(s[2]) * kDeg}};
-    FusionVector a = {{static_cast<float>(s[3]) * kG, static_cast<float>(s[4]) * kG, static_cast<float>(s[5]) * kG}};
-    FusionVector m = {{static_cast<float>(s[6]), static_cast<float>(s[7]), static_cast<float>(s[8])}};
+    FusionVector g = {{static_cast<float>(s[0]) * kDeg, static_cast<float>(s[1]) * kDeg,
+                       static_cast<float>(s[2]) * kDeg}};
+    FusionVector a = {{static_cast<float>(s[3]) * kG, static_cast<float>(s[4]) * kG,
+                       static_cast<float>(s[5]) * kG}};
+    FusionVector m = {
+        {static_cast<float>(s[6]), static_cast<float>(s[7]), static_cast<float>(s[8])}};
     FusionAhrsUpdate(&ahrs, g, a, m);
     if (++k == n) k = 0;
   }
@@ -71,7 +78,8 @@ int main(int argc, char** argv) {
   auto bytes = static_cast<size_t>(in.tellg());
   in.seekg(0);
   g_data.resize(bytes / sizeof(double));
-  in.read(reinterpret_cast<char*>(g_data.data()), static_cast<std::streamsize>(g_data.size() * sizeof(double)));
+  in.read(reinterpret_cast<char*>(g_data.data()),
+          static_cast<std::streamsize>(g_data.size() * sizeof(double)));
   g_rate = std::atof(argv[2]);
   if (!in || g_data.size() < 9 || g_rate <= 0) {
     std::fprintf(stderr, "anchor_cost: bad data file or rate\n");

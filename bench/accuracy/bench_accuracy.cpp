@@ -24,7 +24,7 @@ using namespace steadyhand;
 using namespace steadyhand::bench;
 
 #ifndef STEADYHAND_BROAD_DIR_DEFAULT
-#define STEADYHAND_BROAD_DIR_DEFAULT ""
+#  define STEADYHAND_BROAD_DIR_DEFAULT ""
 #endif
 
 namespace {
@@ -129,7 +129,8 @@ int main(int argc, char** argv) {
                                       {"samples", r.rmse.samples},
                                       {"rejected_samples", r.rejected_samples}};
           if (!out_dir.empty()) {
-            auto path = std::filesystem::path(out_dir) / (name + "." + mode_name(modes[mi]) + ".f64");
+            auto path =
+                std::filesystem::path(out_dir) / (name + "." + mode_name(modes[mi]) + ".f64");
             std::ofstream o(path, std::ios::binary);
             o.write(reinterpret_cast<const char*>(r.quat_wxyz.data()),
                     static_cast<std::streamsize>(r.quat_wxyz.size() * sizeof(r.quat_wxyz[0])));
@@ -156,7 +157,8 @@ int main(int argc, char** argv) {
         g.seed = 11;
         g.mag_disturbance = c.disturbance;
         for (size_t mi = 0; mi < 2; ++mi) {
-          testing::ScenarioResult r = testing::run_scenario(g, params[mi], c.duration_s, 100.0, 3.0);
+          testing::ScenarioResult r =
+              testing::run_scenario(g, params[mi], c.duration_s, 100.0, 3.0);
           for (int i = 0; i < sim::kImuCount; ++i) {
             const char* seg = i == 0 ? "palm" : i == 1 ? "index_proximal" : "index_intermediate";
             std::printf("sim %-24s %-19s %-9s total %6.2f  heading %6.2f  inclination %5.2f\n",

@@ -16,7 +16,7 @@
 #include "drivers/sim/glove_model.hpp"
 
 #ifndef STEADYHAND_BROAD_DIR_DEFAULT
-#define STEADYHAND_BROAD_DIR_DEFAULT ""
+#  define STEADYHAND_BROAD_DIR_DEFAULT ""
 #endif
 
 namespace {
@@ -98,7 +98,8 @@ void BM_segment_pose(benchmark::State& state) {
   sh_tracker* t = make_tracker(static_cast<int>(state.range(0)));
   sh_pose p;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p));
+    benchmark::DoNotOptimize(
+        sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p));
   }
   sh_tracker_destroy(t);
 }

@@ -35,8 +35,9 @@ int main(int argc, char** argv) {
     } else if (a == "--json" && i + 1 < argc) {
       json_path = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: steadyhand_bench_stress [--set name=value]... [--export DIR] "
-                           "[--json FILE]\n");
+      std::fprintf(stderr,
+                   "usage: steadyhand_bench_stress [--set name=value]... [--export DIR] "
+                   "[--json FILE]\n");
       return 2;
     }
   }
@@ -62,31 +63,37 @@ int main(int argc, char** argv) {
         const double end_s = disturbance_end_s(s, model);
         std::vector<StressScorer> sc(sim::kImuCount, StressScorer(s, end_s));
         std::vector<double> rows;
-        for_each_stress_sample(s, rate, seed, [&](int i, double t, double dt,
-                                                  const sim::GloveReading& r,
-                                                  const Eigen::Quaterniond& truth) {
-          Eigen::Vector3f g = r.gyro_rad_s.cast<float>(), a = r.accel_m_s2.cast<float>(),
-                          m = r.mag_uT.cast<float>();
-          sh_filter_update(f[i], g.data(), a.data(), m.data(), dt);
-          if (dt > 3.0 / rate) sc[static_cast<size_t>(i)].gap(t);
-          if (i == 0 && !export_dir.empty()) {
-            // The float32 values the filter saw, so both filters get the same input.
-            double row[18] = {t, dt, g.x(), g.y(), g.z(), a.x(), a.y(), a.z(), m.x(), m.y(),
-                              m.z(), truth.w(), truth.x(), truth.y(), truth.z(), end_s, 0, 0};
-            rows.insert(rows.end(), row, row + 18);
-          }
-          sh_quat q;
-          if (sh_filter_get_orientation(f[i], &q) != SH_OK) return;
-          sc[static_cast<size_t>(i)].add(t, orientation_error(Eigen::Quaterniond(q.w, q.x, q.y, q.z), truth));
-        });
+        for_each_stress_sample(
+            s, rate, seed,
+            [&](int i, double t, double dt, const sim::GloveReading& r,
+                const Eigen::Quaterniond& truth) {
+              Eigen::Vector3f g = r.gyro_rad_s.cast<float>(), a = r.accel_m_s2.cast<float>(),
+                              m = r.mag_uT.cast<float>();
+              sh_filter_update(f[i], g.data(), a.data(), m.data(), dt);
+              if (dt > 3.0 / rate) sc[static_cast<size_t>(i)].gap(t);
+              if (i == 0 && !export_dir.empty()) {
+                // The float32 values the filter saw, so both filters get the same input.
+                double row[18] = {t,         dt,        g.x(),     g.y(), g.z(), a.x(),
+                                  a.y(),     a.z(),     m.x(),     m.y(), m.z(), truth.w(),
+                                  truth.x(), truth.y(), truth.z(), end_s, 0,     0};
+                rows.insert(rows.end(), row, row + 18);
+              }
+              sh_quat q;
+              if (sh_filter_get_orientation(f[i], &q) != SH_OK) return;
+              sc[static_cast<size_t>(i)].add(
+                  t, orientation_error(Eigen::Quaterniond(q.w, q.x, q.y, q.z), truth));
+            });
         for (int i = 0; i < sim::kImuCount; ++i) {
           sh_filter_destroy(f[i]);
           const StressOutcome& o = sc[static_cast<size_t>(i)].outcome();
           all_within = all_within && o.within(bounds);
           worst.longest_incl_span_s = std::max(worst.longest_incl_span_s, o.longest_incl_span_s);
-          worst.incl_after_settle_deg = std::max(worst.incl_after_settle_deg, o.incl_after_settle_deg);
-          worst.heading_undisturbed_deg = std::max(worst.heading_undisturbed_deg, o.heading_undisturbed_deg);
-          worst.heading_disturbed_deg = std::max(worst.heading_disturbed_deg, o.heading_disturbed_deg);
+          worst.incl_after_settle_deg =
+              std::max(worst.incl_after_settle_deg, o.incl_after_settle_deg);
+          worst.heading_undisturbed_deg =
+              std::max(worst.heading_undisturbed_deg, o.heading_undisturbed_deg);
+          worst.heading_disturbed_deg =
+              std::max(worst.heading_disturbed_deg, o.heading_disturbed_deg);
           worst.heading_after_recover_deg =
               std::max(worst.heading_after_recover_deg, o.heading_after_recover_deg);
           worst.max_incl_deg = std::max(worst.max_incl_deg, o.max_incl_deg);
@@ -103,7 +110,8 @@ int main(int argc, char** argv) {
       }
     }
     if (!all_within) ++failed_scenarios;
-    std::printf("%-20s %-8s %s\n", s.name, all_within ? "within" : "EXCEEDED", worst.describe().c_str());
+    std::printf("%-20s %-8s %s\n", s.name, all_within ? "within" : "EXCEEDED",
+                worst.describe().c_str());
     j[s.name] = {{"within", all_within},
                  {"incl_span_s", worst.longest_incl_span_s},
                  {"incl_after_settle_deg", worst.incl_after_settle_deg},

@@ -8,8 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
 #include <zlib.h>
+#include <nlohmann/json.hpp>
 
 namespace steadyhand::bench {
 namespace {
@@ -18,8 +18,18 @@ namespace fs = std::filesystem;
 
 // MAT 5.0 data types and array classes (MATLAB's "MAT-File Format" document).
 enum : uint32_t {
-  miINT8 = 1, miUINT8 = 2, miINT16 = 3, miUINT16 = 4, miINT32 = 5, miUINT32 = 6,
-  miSINGLE = 7, miDOUBLE = 9, miINT64 = 12, miUINT64 = 13, miMATRIX = 14, miCOMPRESSED = 15,
+  miINT8 = 1,
+  miUINT8 = 2,
+  miINT16 = 3,
+  miUINT16 = 4,
+  miINT32 = 5,
+  miUINT32 = 6,
+  miSINGLE = 7,
+  miDOUBLE = 9,
+  miINT64 = 12,
+  miUINT64 = 13,
+  miMATRIX = 14,
+  miCOMPRESSED = 15,
 };
 constexpr uint32_t kClassChar = 4, kClassDouble = 6, kClassUint64 = 15;
 constexpr size_t kMaxInflated = size_t{1} << 30;  // refuse more than 1 GiB per variable
@@ -62,7 +72,8 @@ Element next_element(const std::vector<uint8_t>& buf, size_t& pos, const Fail& f
   pos += 8;
   if (e.size > buf.size() - pos) fail("data element runs past the end of the file");
   e.data = &buf[pos];
-  size_t padded = pad && e.type != miCOMPRESSED ? (e.size + 7) / 8 * 8 : e.size;  // compressed: unpadded
+  size_t padded =
+      pad && e.type != miCOMPRESSED ? (e.size + 7) / 8 * 8 : e.size;  // compressed: unpadded
   pos += std::min(padded, buf.size() - pos);
   return e;
 }
@@ -84,8 +95,8 @@ std::vector<uint8_t> inflate_all(const uint8_t* data, size_t size, const Fail& f
       out.resize(std::min(out.size() * 2, kMaxInflated));
     }
     zs.next_out = out.data() + produced;
-    zs.avail_out = static_cast<uInt>(std::min<size_t>(out.size() - produced,
-                                                      std::numeric_limits<uInt>::max()));
+    zs.avail_out = static_cast<uInt>(
+        std::min<size_t>(out.size() - produced, std::numeric_limits<uInt>::max()));
     size_t before = zs.avail_out;
     rc = inflate(&zs, Z_NO_FLUSH);
     produced += before - zs.avail_out;
@@ -125,7 +136,8 @@ bool parse_matrix(const std::vector<uint8_t>& buf, std::string& name, MatArray& 
   uint32_t cls = f0 & 0xFFu;
   bool complex = (f0 & 0x800u) != 0;
   Element dims = next_element(buf, pos, fail, true);
-  if (dims.type != miINT32 || dims.size < 8 || dims.size % 4 != 0) fail("matrix without dimensions");
+  if (dims.type != miINT32 || dims.size < 8 || dims.size % 4 != 0)
+    fail("matrix without dimensions");
   Element nm = next_element(buf, pos, fail, true);
   if (nm.type != miINT8) fail("matrix without a name");
   name.assign(reinterpret_cast<const char*>(nm.data), nm.size);
@@ -266,10 +278,10 @@ BroadIndex index_broad_dir(const std::string& dir) {
   }
   std::sort(idx.trials.begin(), idx.trials.end());
   for (const auto& name : idx.trials) {
-    const auto* groups = j.contains("trials") && j["trials"].contains(name) &&
-                                 j["trials"][name].contains("groups")
-                             ? &j["trials"][name]["groups"]
-                             : nullptr;
+    const auto* groups =
+        j.contains("trials") && j["trials"].contains(name) && j["trials"][name].contains("groups")
+            ? &j["trials"][name]["groups"]
+            : nullptr;
     if (!groups || !groups->is_array()) {
       throw std::runtime_error(jpath + ": no groups for trial '" + name + "'");
     }

@@ -40,8 +40,9 @@ double filter_ns_per_sample(sh_filter_mode mode) {
 
 int main() {
   std::printf("steadyhand %s core benchmark\n", sh_get_version_string());
-  for (auto [name, mode] : {std::pair{"OFF", SH_FILTER_MODE_OFF}, std::pair{"PAPER", SH_FILTER_MODE_PAPER},
-                            std::pair{"IMPROVED", SH_FILTER_MODE_IMPROVED}}) {
+  for (auto [name, mode] :
+       {std::pair{"OFF", SH_FILTER_MODE_OFF}, std::pair{"PAPER", SH_FILTER_MODE_PAPER},
+        std::pair{"IMPROVED", SH_FILTER_MODE_IMPROVED}}) {
     std::printf("filter update, mode %-8s %8.1f ns/sample\n", name, filter_ns_per_sample(mode));
   }
   sh_tracker_desc d;
@@ -62,7 +63,8 @@ int main() {
           auto a = Clock::now();
           sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp);
           auto b = Clock::now();
-          if (lat[r].size() < 2000000) lat[r].push_back(std::chrono::duration<double, std::nano>(b - a).count());
+          if (lat[r].size() < 2000000)
+            lat[r].push_back(std::chrono::duration<double, std::nano>(b - a).count());
         }
       });
     }
@@ -72,21 +74,26 @@ int main() {
     std::vector<double> all;
     for (auto& v : lat) all.insert(all.end(), v.begin(), v.end());
     std::sort(all.begin(), all.end());
-    std::printf("get_hand_pose (26 joints), %d reader(s) while streaming 1 kHz: %zu reads/s, p50 %.0f ns, p99 %.0f ns, max %.0f ns\n",
-                readers, all.size(), all[all.size() / 2], all[all.size() * 99 / 100], all.back());
+    std::printf(
+        "get_hand_pose (26 joints), %d reader(s) while streaming 1 kHz: %zu reads/s, p50 %.0f ns, "
+        "p99 %.0f ns, max %.0f ns\n",
+        readers, all.size(), all[all.size() / 2], all[all.size() * 99 / 100], all.back());
   }
   sh_pose p;
   auto a = Clock::now();
   const int n = 200000;
-  for (int i = 0; i < n; ++i) sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p);
+  for (int i = 0; i < n; ++i)
+    sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p);
   auto b = Clock::now();
-  std::printf("get_segment_pose: %.0f ns per call\n", std::chrono::duration<double, std::nano>(b - a).count() / n);
+  std::printf("get_segment_pose: %.0f ns per call\n",
+              std::chrono::duration<double, std::nano>(b - a).count() / n);
   // The handle check alone (registry lookup and magic word): the cheapest call on a handle.
   volatile int running = 0;
   a = Clock::now();
   for (int i = 0; i < n; ++i) running = running + sh_tracker_is_running(t);
   b = Clock::now();
-  std::printf("is_running (handle check): %.1f ns per call\n", std::chrono::duration<double, std::nano>(b - a).count() / n);
+  std::printf("is_running (handle check): %.1f ns per call\n",
+              std::chrono::duration<double, std::nano>(b - a).count() / n);
   sh_tracker_destroy(t);
   return 0;
 }

@@ -69,9 +69,10 @@ void parse_bench(natnet_emu::Ver v) {
     if (ok != static_cast<size_t>(iters)) std::printf("parse failed!\n");
     best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / iters);
   }
-  std::printf("parse NatNet %d.%d frame, 1 rigid body + 20 labeled markers (%zu bytes): %.0f ns/frame "
-              "(best of 5 x %d)\n",
-              v[0], v[1], b.size(), best, iters);
+  std::printf(
+      "parse NatNet %d.%d frame, 1 rigid body + 20 labeled markers (%zu bytes): %.0f ns/frame "
+      "(best of 5 x %d)\n",
+      v[0], v[1], b.size(), best, iters);
 }
 
 void latency_bench(double seconds) {
@@ -115,7 +116,8 @@ void latency_bench(double seconds) {
     const int64_t now = monotonic_ns();
     if (s.samples != last && (s.flags & SH_CHANNEL_VALID)) {
       if (last != 0) {
-        const double sent_ns = static_cast<double>(emu.start_ns()) + static_cast<double>(s.position_m.x) * 1e9;
+        const double sent_ns =
+            static_cast<double>(emu.start_ns()) + static_cast<double>(s.position_m.x) * 1e9;
         readable_us.push_back((static_cast<double>(now) - sent_ns) * 1e-3);
         stamp_err_us.push_back((static_cast<double>(s.timestamp_ns) - sent_ns) * 1e-3);
       }
@@ -129,14 +131,17 @@ void latency_bench(double seconds) {
   sh_tracker_destroy(tr);
   emu.stop();
   Stats r = stats(readable_us), e = stats(stamp_err_us);
-  std::printf("latency emulator send -> position readable via sh_tracker_get_channel_state, %zu frames: "
-              "mean %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us\n",
-              r.n, r.mean, r.p50, r.p99, r.max);
-  std::printf("sample timestamp (aligned optical time) minus true send time: mean %.1f us, p50 %.1f us, "
-              "p99 %.1f us, max %.1f us\n",
-              e.mean, e.p50, e.p99, e.max);
-  std::printf("source: %.1f Hz measured, %llu packets, %llu malformed, %llu dropped\n", st.sample_rate_hz,
-              static_cast<unsigned long long>(st.packets), static_cast<unsigned long long>(st.malformed_packets),
+  std::printf(
+      "latency emulator send -> position readable via sh_tracker_get_channel_state, %zu frames: "
+      "mean %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us\n",
+      r.n, r.mean, r.p50, r.p99, r.max);
+  std::printf(
+      "sample timestamp (aligned optical time) minus true send time: mean %.1f us, p50 %.1f us, "
+      "p99 %.1f us, max %.1f us\n",
+      e.mean, e.p50, e.p99, e.max);
+  std::printf("source: %.1f Hz measured, %llu packets, %llu malformed, %llu dropped\n",
+              st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
+              static_cast<unsigned long long>(st.malformed_packets),
               static_cast<unsigned long long>(st.dropped_frames));
 }
 

@@ -43,9 +43,14 @@ std::vector<uint8_t> make_packet(uint32_t ts) {
   for (int i = 0; i < 9; ++i) f32(0.1f * static_cast<float>(i + 1) + static_cast<float>(ts % 7));
   unsigned sum = 0;
   for (uint8_t b : d) sum += b;
-  std::vector<uint8_t> p = {0, static_cast<uint8_t>(ts >> 24), static_cast<uint8_t>(ts >> 16),
-                            static_cast<uint8_t>(ts >> 8), static_cast<uint8_t>(ts), 0xFF,
-                            static_cast<uint8_t>(sum), 36};
+  std::vector<uint8_t> p = {0,
+                            static_cast<uint8_t>(ts >> 24),
+                            static_cast<uint8_t>(ts >> 16),
+                            static_cast<uint8_t>(ts >> 8),
+                            static_cast<uint8_t>(ts),
+                            0xFF,
+                            static_cast<uint8_t>(sum),
+                            36};
   p.insert(p.end(), d.begin(), d.end());
   return p;
 }
@@ -71,10 +76,11 @@ void bench_decode() {
     }
   }
   int64_t t = now_ns() - t0;
-  std::printf("decode: %llu packets, %.1f ns per packet (header check, checksum, copy, 9 floats)%s\n",
-              static_cast<unsigned long long>(d.stats().stream_frames),
-              static_cast<double>(t) / static_cast<double>(d.stats().stream_frames),
-              sink == 12345.0f ? " " : "");
+  std::printf(
+      "decode: %llu packets, %.1f ns per packet (header check, checksum, copy, 9 floats)%s\n",
+      static_cast<unsigned long long>(d.stats().stream_frames),
+      static_cast<double>(t) / static_cast<double>(d.stats().stream_frames),
+      sink == 12345.0f ? " " : "");
 }
 
 std::map<int, double> thread_cpu_s() {
@@ -130,7 +136,8 @@ int main(int argc, char** argv) {
   static const char* const kSeg[] = {"palm", "index_proximal", "index_intermediate"};
   sh_source_id ids[3];
   for (int i = 0; i < 3; ++i) {
-    std::string uri = std::string("yost:") + dir + "/imu" + std::to_string(i) + "?segment=" + kSeg[i] + "&rate_hz=200";
+    std::string uri = std::string("yost:") + dir + "/imu" + std::to_string(i) +
+                      "?segment=" + kSeg[i] + "&rate_hz=200";
     if (sh_tracker_add_source(tr, uri.c_str(), &ids[i]) != SH_OK) {
       std::fprintf(stderr, "%s\n", sh_get_last_error_message());
       return 1;
@@ -158,10 +165,13 @@ int main(int argc, char** argv) {
     bool others = tid == self_tid || name == "sh-yost-emu";
     if (!others) drivers += d;
     std::printf("  tid %d %-16s %.2f %% of one core%s\n", tid, name.c_str(), 100.0 * d / wall,
-                tid == self_tid ? " (bench main)" : name == "sh-yost-emu" ? " (emulator)" : "");
+                tid == self_tid         ? " (bench main)"
+                : name == "sh-yost-emu" ? " (emulator)"
+                                        : "");
   }
-  std::printf("tracker/driver threads together: %.2f %% of one core (clock tick resolution %ld Hz)\n",
-              100.0 * drivers / wall, sysconf(_SC_CLK_TCK));
+  std::printf(
+      "tracker/driver threads together: %.2f %% of one core (clock tick resolution %ld Hz)\n",
+      100.0 * drivers / wall, sysconf(_SC_CLK_TCK));
 
   // Phase 2: latency. Poll every channel's state; when a new sample shows up, compare with the
   // time the emulator wrote that packet.
@@ -190,10 +200,13 @@ int main(int argc, char** argv) {
   }
   std::sort(lat_us.begin(), lat_us.end());
   if (!lat_us.empty()) {
-    auto pct = [&](double p) { return lat_us[static_cast<size_t>(p * static_cast<double>(lat_us.size() - 1))]; };
-    std::printf("latency emulator write -> sample readable (C API channel state), %zu samples: "
-                "p50 %.0f us, p99 %.0f us, max %.0f us (poll period ~20 us + call)\n",
-                lat_us.size(), pct(0.5), pct(0.99), lat_us.back());
+    auto pct = [&](double p) {
+      return lat_us[static_cast<size_t>(p * static_cast<double>(lat_us.size() - 1))];
+    };
+    std::printf(
+        "latency emulator write -> sample readable (C API channel state), %zu samples: "
+        "p50 %.0f us, p99 %.0f us, max %.0f us (poll period ~20 us + call)\n",
+        lat_us.size(), pct(0.5), pct(0.99), lat_us.back());
   }
   for (int i = 0; i < 3; ++i) {
     sh_source_status s{};

@@ -35,12 +35,9 @@ Context::~Context() {
 
 const char* Context::backend_name() const {
   switch (backend_) {
-    case Backend::GlfwWindow:
-      return "GLFW window";
-    case Backend::GlfwHidden:
-      return "hidden GLFW window (X server)";
-    default:
-      return "EGL surfaceless (no X server)";
+    case Backend::GlfwWindow: return "GLFW window";
+    case Backend::GlfwHidden: return "hidden GLFW window (X server)";
+    default: return "EGL surfaceless (no X server)";
   }
 }
 

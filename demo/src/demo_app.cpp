@@ -142,8 +142,7 @@ void DemoApp::read_inputs() {
       last_event_ = "source problem";
   }
   if (tracker_off_) {
-    while (sh_tracker_poll_event(tracker_off_, &ev) == SH_OK) {
-    }
+    while (sh_tracker_poll_event(tracker_off_, &ev) == SH_OK) {}
   }
   flexed_ = (hp_.flags & SH_HAND_INDEX_FLEXED) != 0;
   flexed_seen_ = flexed_seen_ || flexed_;
@@ -162,8 +161,8 @@ void DemoApp::record_history() {
   for (int k = 0; k < 3; ++k) {
     row.err[k] = NAN;
     const sh_pose& p = hp_.segments[segs[k]];
-    row.q[k][0] = p.orientation.x, row.q[k][1] = p.orientation.y,
-    row.q[k][2] = p.orientation.z, row.q[k][3] = p.orientation.w;
+    row.q[k][0] = p.orientation.x, row.q[k][1] = p.orientation.y, row.q[k][2] = p.orientation.z,
+    row.q[k][3] = p.orientation.w;
     for (uint32_t i = 0; i < std::min<uint32_t>(n, SH_MAX_CHANNELS); ++i) {
       if (ch[i].kind != SH_CHANNEL_IMU || ch[i].hand != opt_.hand || ch[i].segment != segs[k])
         continue;
@@ -171,8 +170,7 @@ void DemoApp::record_history() {
       st.struct_size = sizeof st;
       if (sh_tracker_get_channel_state(tracker_, ch[i].id, &st) != SH_OK) continue;
       sh_vec3 b = st.gyro_bias_rad_s;
-      row.bias[k] =
-          static_cast<float>(std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z) * 180.0 / M_PI);
+      row.bias[k] = static_cast<float>(std::sqrt(b.x * b.x + b.y * b.y + b.z * b.z) * 180.0 / M_PI);
       row.alpha[k] = st.stillness_alpha;
       if (st.flags & SH_CHANNEL_HAS_TRUTH)
         row.err[k] = angle_deg(st.orientation, st.orientation_truth);
@@ -185,13 +183,12 @@ void DemoApp::advance_experiments() {
   // The static test, polled many times a frame (its data arrive faster than frames).
   if (static_test_ && !static_test_->done()) {
     auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(6);
-    while (static_test_->poll() && std::chrono::steady_clock::now() < until) {
-    }
+    while (static_test_->poll() && std::chrono::steady_clock::now() < until) {}
   }
   if (static_test_ && static_test_->done() && !static_saved_) {
     std::string e;
     static_saved_ = static_test_->write_csv(static_csv_, &e) &&
-                   static_test_->write_png(static_png_, 1500, 900, &e);
+                    static_test_->write_png(static_png_, 1500, 900, &e);
     if (!static_saved_) std::fprintf(stderr, "steadyhand_demo: %s\n", e.c_str());
     static_saved_ = true;
   }
@@ -257,9 +254,9 @@ void DemoApp::draw_views(int fw, int fh) {
         task_->phase() != ex::CubePhase::Done) {
       ex::Vec3 c = task_->current_cube_centre();
       Rgba col = task_->phase() == ex::CubePhase::Blue ? Rgba{0.2f, 0.4f, 1.0f, 0.45f}
-                                                      : Rgba{0.95f, 0.15f, 0.12f, 0.45f};
+                                                       : Rgba{0.95f, 0.15f, 0.12f, 0.45f};
       renderer_.cube({static_cast<float>(c.x), static_cast<float>(c.y), static_cast<float>(c.z)},
-                    static_cast<float>(ex::kCubeEdge_m), col);
+                     static_cast<float>(ex::kCubeEdge_m), col);
     }
     renderer_.flush();
     if (opt_.panels) {
@@ -287,33 +284,31 @@ void DemoApp::draw_status_panel() {
   ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_FirstUseEver);
   ImGui::SetNextWindowSize(ImVec2(330, 0), ImGuiCond_FirstUseEver);
   ImGui::Begin("steadyhand");
-  ImGui::Text("%s, %.0f fps", ctx_.backend_name(),
-              static_cast<double>(ImGui::GetIO().Framerate));
+  ImGui::Text("%s, %.0f fps", ctx_.backend_name(), static_cast<double>(ImGui::GetIO().Framerate));
   for (sh_source_id id : sources_) {
     sh_source_status st{};
     st.struct_size = sizeof st;
     if (sh_tracker_get_source_status(tracker_, id, &st) != SH_OK) continue;
     ImGui::Separator();
     ImGui::TextWrapped("%s", st.uri);
-    ImGui::Text("%s  %.0f Hz  %llu packets  %llu errors", state_name(st.state),
-                st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
+    ImGui::Text("%s  %.0f Hz  %llu packets  %llu errors", state_name(st.state), st.sample_rate_hz,
+                static_cast<unsigned long long>(st.packets),
                 static_cast<unsigned long long>(st.errors));
     if (st.last_error[0]) ImGui::TextColored(ImVec4(1, 0.5f, 0.4f, 1), "%s", st.last_error);
   }
   int stale = 0;
   for (const auto& s : hp_.segments) stale += (s.flags & SH_POSE_STALE) ? 1 : 0;
-  ImGui::Text("hand: %s%s, %d stale segments",
-              (hp_.flags & SH_HAND_ACTIVE) ? "active" : "no data", flexed_ ? ", FLEXED" : "",
-              stale);
+  ImGui::Text("hand: %s%s, %d stale segments", (hp_.flags & SH_HAND_ACTIVE) ? "active" : "no data",
+              flexed_ ? ", FLEXED" : "", stale);
   if (ImGui::Button("Calibrate (flat hand)")) {
     sh_result r = sh_tracker_calibrate_flat_hand(tracker_, opt_.hand, 1);
-    last_event_ = SH_SUCCEEDED(r) ? "calibrated"
-                                 : std::string("calibration: ") + sh_get_last_error_message();
+    last_event_ =
+        SH_SUCCEEDED(r) ? "calibrated" : std::string("calibration: ") + sh_get_last_error_message();
   }
   ImGui::SameLine();
   if (ImGui::Button(view_ == "split"        ? "Single view"
                     : correction_on_single_ ? "Correction: ON"
-                                           : "Correction: OFF")) {
+                                            : "Correction: OFF")) {
     if (view_ == "split") {
       view_ = "on";
       correction_on_single_ = true;
@@ -355,8 +350,7 @@ void DemoApp::draw_plots_panel(int fw) {
     }
   }
   char lbl[80];
-  std::snprintf(lbl, sizeof lbl, "estimated gyro bias, deg/s (0..%.1f)",
-                static_cast<double>(bmax));
+  std::snprintf(lbl, sizeof lbl, "estimated gyro bias, deg/s (0..%.1f)", static_cast<double>(bmax));
   plot_lines(lbl, bias, kSeriesColours, 0, bmax, ImVec2(340, 40));
   plot_lines("stillness alpha (0..1)", alpha, kSeriesColours, 0, 1, ImVec2(340, 40));
   std::snprintf(lbl, sizeof lbl, "error to truth, deg (0..%.1f)", static_cast<double>(emax));
@@ -388,8 +382,7 @@ void DemoApp::draw_cube_task() {
     ImGui::SameLine();
     if (task_->phase() == ex::CubePhase::Red) {
       ImGui::Text("trial %d: red cube %d (%s)%s", task_->trial(), task_->current_red() + 1,
-                  ex::cube_name(task_->current_red()),
-                  task_->touching() ? " - touching" : "");
+                  ex::cube_name(task_->current_red()), task_->touching() ? " - touching" : "");
     } else {
       ImGui::Text("trial %d: %s%s", task_->trial(), ph[static_cast<int>(task_->phase())],
                   task_->touching() ? " - touching" : "");
@@ -414,12 +407,11 @@ void DemoApp::draw_cube_task() {
 }
 
 void DemoApp::draw_static_test() {
-  if (ImGui::Button(static_test_ ? "Restart static test" : "Run static test"))
-    start_static();
+  if (ImGui::Button(static_test_ ? "Restart static test" : "Run static test")) start_static();
   if (static_test_) {
     ImGui::SameLine();
-    ImGui::Text("%.0f / %.0f s%s", static_test_->elapsed_s(),
-                static_test_->options().duration_s, static_test_->done() ? " (done)" : "");
+    ImGui::Text("%.0f / %.0f s%s", static_test_->elapsed_s(), static_test_->options().duration_s,
+                static_test_->done() ? " (done)" : "");
     const auto& ser = static_test_->series();
     for (const auto& s : ser) {
       if (s.t_s.empty()) continue;
@@ -427,8 +419,7 @@ void DemoApp::draw_static_test() {
                   s.drift_deg.back());
     }
     // Quaternion components of the palm, OFF vs corrected, as in Figs. 11/12.
-    for (sh_filter_mode m :
-         {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED}) {
+    for (sh_filter_mode m : {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED}) {
       int idx = static_test_->find("palm", m);
       if (idx < 0) continue;
       const auto& s = ser[static_cast<size_t>(idx)];

@@ -56,9 +56,7 @@ sh_tracker* open_tracker(const std::vector<std::string>& uris, sh_filter_mode mo
   return t;
 }
 
-bool make_dir(const std::string& d) {
-  return ::mkdir(d.c_str(), 0777) == 0 || errno == EEXIST;
-}
+bool make_dir(const std::string& d) { return ::mkdir(d.c_str(), 0777) == 0 || errno == EEXIST; }
 
 /// Renders the frames of one run (the trackers and the GL context made); the exit code.
 int run_frames(Options& opt, Context& ctx, sh_tracker* tracker, sh_tracker* tracker_off,

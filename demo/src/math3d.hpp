@@ -8,24 +8,14 @@ namespace demo {
 struct V3 {
   float x = 0, y = 0, z = 0;
 };
-inline V3 operator+(V3 a, V3 b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-inline V3 operator-(V3 a, V3 b) {
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-inline V3 operator*(V3 a, float s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-inline float dot(V3 a, V3 b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
+inline V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+inline V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline V3 operator*(V3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+inline float dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline V3 cross(V3 a, V3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-inline float length(V3 a) {
-  return std::sqrt(dot(a, a));
-}
+inline float length(V3 a) { return std::sqrt(dot(a, a)); }
 inline V3 normalize(V3 a) {
   float l = length(a);
   return l > 0 ? a * (1.0f / l) : a;

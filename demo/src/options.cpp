@@ -39,7 +39,6 @@ const struct {
   sh_filter_mode mode;
 } kModes[] = {{"improved", SH_FILTER_MODE_IMPROVED}, {"paper", SH_FILTER_MODE_PAPER}};
 
-
 /// The usage text, naming the library's default mode as it is.
 void print_usage(FILE* f) {
   const char* name = ex::mode_name(library_default_mode());

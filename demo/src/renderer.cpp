@@ -69,14 +69,10 @@ unsigned compile(const char* vs, const char* fs) {
 /// The child joint of each segment (the far end of its bone), -1 for none.
 int child_of(int s) {
   switch (s) {
-    case SH_SEGMENT_THUMB_METACARPAL:
-      return SH_SEGMENT_THUMB_PROXIMAL;
-    case SH_SEGMENT_THUMB_PROXIMAL:
-      return SH_SEGMENT_THUMB_DISTAL;
-    case SH_SEGMENT_THUMB_DISTAL:
-      return SH_SEGMENT_THUMB_TIP;
-    default:
-      break;
+    case SH_SEGMENT_THUMB_METACARPAL: return SH_SEGMENT_THUMB_PROXIMAL;
+    case SH_SEGMENT_THUMB_PROXIMAL: return SH_SEGMENT_THUMB_DISTAL;
+    case SH_SEGMENT_THUMB_DISTAL: return SH_SEGMENT_THUMB_TIP;
+    default: break;
   }
   if (s >= SH_SEGMENT_INDEX_METACARPAL && s <= SH_SEGMENT_LITTLE_TIP) {
     int k = (s - SH_SEGMENT_INDEX_METACARPAL) % 5;

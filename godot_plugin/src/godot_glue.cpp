@@ -53,14 +53,13 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   gd.patch = v.patch;
   if (!version_at_least(4, 2)) {
     char msg[160];
-    std::snprintf(msg, sizeof msg, "steadyhand needs Godot 4.2 or newer; this is %u.%u.%u",
-                  v.major, v.minor, v.patch);
+    std::snprintf(msg, sizeof msg, "steadyhand needs Godot 4.2 or newer; this is %u.%u.%u", v.major,
+                  v.minor, v.patch);
     gd.print_error(msg, "steadyhand_gdext_init", __FILE__, __LINE__, 1);
     return false;
   }
   // 4.1 functions.
-  lookup(gpa, "string_new_with_utf8_chars_and_len", gd.string_new_with_utf8_chars_and_len,
-         missing);
+  lookup(gpa, "string_new_with_utf8_chars_and_len", gd.string_new_with_utf8_chars_and_len, missing);
   lookup(gpa, "string_to_utf8_chars", gd.string_to_utf8_chars, missing);
   lookup(gpa, "variant_get_ptr_constructor", gd.variant_get_ptr_constructor, missing);
   lookup(gpa, "variant_get_ptr_destructor", gd.variant_get_ptr_destructor, missing);
@@ -74,16 +73,15 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   lookup(gpa, "classdb_construct_object", gd.classdb_construct_object, missing);
   lookup(gpa, "object_set_instance", gd.object_set_instance, missing);
   lookup(gpa, "global_get_singleton", gd.global_get_singleton, missing);
-  lookup(gpa, "classdb_register_extension_class_method",
-         gd.classdb_register_extension_class_method, missing);
+  lookup(gpa, "classdb_register_extension_class_method", gd.classdb_register_extension_class_method,
+         missing);
   lookup(gpa, "classdb_register_extension_class_integer_constant",
          gd.classdb_register_extension_class_integer_constant, missing);
   lookup(gpa, "classdb_register_extension_class_property",
          gd.classdb_register_extension_class_property, missing);
-  lookup(gpa, "classdb_register_extension_class_signal",
-         gd.classdb_register_extension_class_signal, missing);
-  lookup(gpa, "classdb_unregister_extension_class", gd.classdb_unregister_extension_class,
+  lookup(gpa, "classdb_register_extension_class_signal", gd.classdb_register_extension_class_signal,
          missing);
+  lookup(gpa, "classdb_unregister_extension_class", gd.classdb_unregister_extension_class, missing);
   // 4.2 functions.
   lookup(gpa, "string_name_new_with_latin1_chars", gd.string_name_new_with_latin1_chars, missing);
   lookup(gpa, "classdb_register_extension_class2", gd.classdb_register_extension_class2, missing);
@@ -114,11 +112,11 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   gd.to_int = to(GDEXTENSION_VARIANT_TYPE_INT);
   gd.to_float = to(GDEXTENSION_VARIANT_TYPE_FLOAT);
   gd.to_string = to(GDEXTENSION_VARIANT_TYPE_STRING);
-  if (!gd.string_empty || !gd.string_destroy || !gd.string_name_empty ||
-      !gd.string_name_destroy || !gd.dictionary_empty || !gd.dictionary_copy ||
-      !gd.dictionary_destroy || !gd.from_bool || !gd.from_int || !gd.from_float ||
-      !gd.from_string || !gd.from_string_name || !gd.from_transform || !gd.from_dictionary ||
-      !gd.from_object || !gd.to_bool || !gd.to_int || !gd.to_float || !gd.to_string) {
+  if (!gd.string_empty || !gd.string_destroy || !gd.string_name_empty || !gd.string_name_destroy ||
+      !gd.dictionary_empty || !gd.dictionary_copy || !gd.dictionary_destroy || !gd.from_bool ||
+      !gd.from_int || !gd.from_float || !gd.from_string || !gd.from_string_name ||
+      !gd.from_transform || !gd.from_dictionary || !gd.from_object || !gd.to_bool || !gd.to_int ||
+      !gd.to_float || !gd.to_string) {
     gd.print_error("steadyhand: the engine did not provide a builtin constructor or converter",
                    "steadyhand_gdext_init", __FILE__, __LINE__, 1);
     return false;
@@ -129,8 +127,9 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
 void load_editor_interface(GDExtensionInterfaceGetProcAddress gpa) {
   gd.editor_help_load_xml = nullptr;
   if (!gpa || !version_at_least(4, 3)) return;
-  gd.editor_help_load_xml = reinterpret_cast<GDExtensionsInterfaceEditorHelpLoadXmlFromUtf8CharsAndLen>(
-      gpa("editor_help_load_xml_from_utf8_chars_and_len"));
+  gd.editor_help_load_xml =
+      reinterpret_cast<GDExtensionsInterfaceEditorHelpLoadXmlFromUtf8CharsAndLen>(
+          gpa("editor_help_load_xml_from_utf8_chars_and_len"));
 }
 
 void report_error(const char* what, const char* detail) {
@@ -155,7 +154,8 @@ StringName::~StringName() { gd.string_name_destroy(P(slot_)); }
 
 String::String() { gd.string_empty(P(slot_), nullptr); }
 String::String(const std::string& utf8) {
-  gd.string_new_with_utf8_chars_and_len(P(slot_), utf8.data(), static_cast<GDExtensionInt>(utf8.size()));
+  gd.string_new_with_utf8_chars_and_len(P(slot_), utf8.data(),
+                                        static_cast<GDExtensionInt>(utf8.size()));
 }
 String::~String() { gd.string_destroy(P(slot_)); }
 
@@ -169,7 +169,8 @@ std::string to_utf8(GDExtensionConstStringPtr s) {
 
 void assign_string(GDExtensionStringPtr dst, const std::string& utf8) {
   gd.string_destroy(P(dst));
-  gd.string_new_with_utf8_chars_and_len(P(dst), utf8.data(), static_cast<GDExtensionInt>(utf8.size()));
+  gd.string_new_with_utf8_chars_and_len(P(dst), utf8.data(),
+                                        static_cast<GDExtensionInt>(utf8.size()));
 }
 
 // --- Variant ------------------------------------------------------------------------------
@@ -271,8 +272,8 @@ void Dictionary::write_variant(GDExtensionUninitializedVariantPtr dst) {
   gd.from_dictionary(dst, P(slot_));
 }
 
-bool call_object(GDExtensionObjectPtr obj, const char* method, const Variant* const* args,
-                 int argc, Variant* ret) {
+bool call_object(GDExtensionObjectPtr obj, const char* method, const Variant* const* args, int argc,
+                 Variant* ret) {
   if (!obj) return false;
   Variant self;
   Variant::make_object(self, obj);

@@ -82,11 +82,10 @@ struct Interface {
   GDExtensionPtrDestructor dictionary_destroy = nullptr;
   GDExtensionVariantFromTypeConstructorFunc from_bool = nullptr, from_int = nullptr,
                                             from_float = nullptr, from_string = nullptr,
-                                            from_string_name = nullptr,
-                                            from_transform = nullptr, from_dictionary = nullptr,
-                                            from_object = nullptr;
-  GDExtensionTypeFromVariantConstructorFunc to_bool = nullptr, to_int = nullptr,
-                                            to_float = nullptr, to_string = nullptr;
+                                            from_string_name = nullptr, from_transform = nullptr,
+                                            from_dictionary = nullptr, from_object = nullptr;
+  GDExtensionTypeFromVariantConstructorFunc to_bool = nullptr, to_int = nullptr, to_float = nullptr,
+                                            to_string = nullptr;
 };
 
 extern Interface gd;
@@ -192,7 +191,7 @@ class Dictionary {
 
 /// Calls `method` on an engine object through a Variant (by name; no method hashes needed).
 /// Returns false if the call reported an error.
-bool call_object(GDExtensionObjectPtr obj, const char* method, const Variant* const* args,
-                 int argc, Variant* ret);
+bool call_object(GDExtensionObjectPtr obj, const char* method, const Variant* const* args, int argc,
+                 Variant* ret);
 
 }  // namespace shgd

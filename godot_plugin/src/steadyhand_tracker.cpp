@@ -133,8 +133,10 @@ void flush_log(Tracker& t) {
     t.log->dropped = 0;
   }
   for (auto& [level, msg] : items) {
-    if (level >= SH_LOG_ERROR) report_error("log", msg.c_str());
-    else report_warning("log", msg.c_str());
+    if (level >= SH_LOG_ERROR)
+      report_error("log", msg.c_str());
+    else
+      report_warning("log", msg.c_str());
   }
   if (dropped) report_warning("log", (std::to_string(dropped) + " messages dropped").c_str());
 }
@@ -178,8 +180,10 @@ bool apply_sources_property(Tracker& t) {
     while (j < s.size() && !std::isspace(static_cast<unsigned char>(s[j]))) ++j;
     if (j > i) {
       int64_t id = add_source(t, s.substr(i, j - i));
-      if (id < 0) ok = false;
-      else t.property_sources.push_back(static_cast<sh_source_id>(id));
+      if (id < 0)
+        ok = false;
+      else
+        t.property_sources.push_back(static_cast<sh_source_id>(id));
     }
     i = j;
   }
@@ -324,8 +328,8 @@ struct MethodDef {
 
 bool check_hand(int64_t hand, const char* what) {
   if (hand == SH_HAND_LEFT || hand == SH_HAND_RIGHT) return true;
-  report_error(what, ("hand " + std::to_string(hand) + " is not HAND_LEFT (0) or HAND_RIGHT (1)")
-                         .c_str());
+  report_error(
+      what, ("hand " + std::to_string(hand) + " is not HAND_LEFT (0) or HAND_RIGHT (1)").c_str());
   return false;
 }
 
@@ -372,20 +376,42 @@ void status_dictionary(const sh_source_status& s, Dictionary& d) {
 
 const std::vector<MethodDef>& methods() {
   static const std::vector<MethodDef> table = {
-      {"set_sources", RetType::NONE, {{"uris", ArgType::STRING}}, false,
+      {"set_sources",
+       RetType::NONE,
+       {{"uris", ArgType::STRING}},
+       false,
        [](Tracker& t, const Args& a, Value&, Dictionary*) {
          t.sources_text = a.s[0];
          t.sources_dirty = true;
        }},
-      {"get_sources", RetType::STRING, {}, true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = string_value(t.sources_text.c_str()); }},
-      {"set_autostart", RetType::NONE, {{"enabled", ArgType::BOOL}}, false,
+      {"get_sources",
+       RetType::STRING,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+         r = string_value(t.sources_text.c_str());
+       }},
+      {"set_autostart",
+       RetType::NONE,
+       {{"enabled", ArgType::BOOL}},
+       false,
        [](Tracker& t, const Args& a, Value&, Dictionary*) { t.autostart = a.b[0]; }},
-      {"get_autostart", RetType::BOOL, {}, true,
+      {"get_autostart",
+       RetType::BOOL,
+       {},
+       true,
        [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(t.autostart); }},
-      {"add_source", RetType::INT, {{"uri", ArgType::STRING}}, false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) { r = int_value(add_source(t, a.s[0])); }},
-      {"remove_source", RetType::BOOL, {{"source_id", ArgType::INT}}, false,
+      {"add_source",
+       RetType::INT,
+       {{"uri", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+         r = int_value(add_source(t, a.s[0]));
+       }},
+      {"remove_source",
+       RetType::BOOL,
+       {{"source_id", ArgType::INT}},
+       false,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          r = bool_value(false);
          if (!ensure(t)) return;
@@ -395,15 +421,27 @@ const std::vector<MethodDef>& methods() {
          remove_from(t.property_sources, static_cast<sh_source_id>(a.i[0]));
          r = bool_value(true);
        }},
-      {"start", RetType::BOOL, {}, false,
+      {"start",
+       RetType::BOOL,
+       {},
+       false,
        [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(start(t)); }},
-      {"stop", RetType::BOOL, {}, false,
+      {"stop",
+       RetType::BOOL,
+       {},
+       false,
        [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(stop(t)); }},
-      {"is_running", RetType::BOOL, {}, true,
+      {"is_running",
+       RetType::BOOL,
+       {},
+       true,
        [](Tracker& t, const Args&, Value& r, Dictionary*) {
          r = bool_value(t.tracker && sh_tracker_is_running(t.tracker));
        }},
-      {"calibrate", RetType::BOOL, {{"hand", ArgType::INT}}, false,
+      {"calibrate",
+       RetType::BOOL,
+       {{"hand", ArgType::INT}},
+       false,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          r = bool_value(false);
          if (!check_hand(a.i[0], "calibrate") || !ensure(t)) return;
@@ -411,7 +449,10 @@ const std::vector<MethodDef>& methods() {
          if (SH_FAILED(res)) return fail("sh_tracker_calibrate_flat_hand", res);
          r = bool_value(true);
        }},
-      {"reset_calibration", RetType::BOOL, {{"hand", ArgType::INT}}, false,
+      {"reset_calibration",
+       RetType::BOOL,
+       {{"hand", ArgType::INT}},
+       false,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          r = bool_value(false);
          if (!check_hand(a.i[0], "reset_calibration") || !ensure(t)) return;
@@ -419,7 +460,9 @@ const std::vector<MethodDef>& methods() {
          if (SH_FAILED(res)) return fail("sh_tracker_reset_calibration", res);
          r = bool_value(true);
        }},
-      {"get_segment_pose", RetType::TRANSFORM3D, {{"hand", ArgType::INT}, {"segment", ArgType::INT}},
+      {"get_segment_pose",
+       RetType::TRANSFORM3D,
+       {{"hand", ArgType::INT}, {"segment", ArgType::INT}},
        true,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          sh_pose p;
@@ -427,13 +470,19 @@ const std::vector<MethodDef>& methods() {
          r.kind = Value::TRANSFORM3D;
          pack_transform(p, r.xform);
        }},
-      {"get_segment_flags", RetType::INT, {{"hand", ArgType::INT}, {"segment", ArgType::INT}}, true,
+      {"get_segment_flags",
+       RetType::INT,
+       {{"hand", ArgType::INT}, {"segment", ArgType::INT}},
+       true,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          sh_pose p;
          read_pose(t, a.i[0], a.i[1], p, "sh_tracker_get_segment_pose");
          r = int_value(p.flags);
        }},
-      {"get_hand_pose", RetType::DICTIONARY, {{"hand", ArgType::INT}}, true,
+      {"get_hand_pose",
+       RetType::DICTIONARY,
+       {{"hand", ArgType::INT}},
+       true,
        [](Tracker& t, const Args& a, Value&, Dictionary* d) {
          sh_hand_pose h;
          std::memset(&h, 0, sizeof h);
@@ -451,7 +500,10 @@ const std::vector<MethodDef>& methods() {
            d->set(s, v);
          }
        }},
-      {"get_hand_state", RetType::DICTIONARY, {{"hand", ArgType::INT}}, true,
+      {"get_hand_state",
+       RetType::DICTIONARY,
+       {{"hand", ArgType::INT}},
+       true,
        [](Tracker& t, const Args& a, Value&, Dictionary* d) {
          sh_hand_pose h;
          std::memset(&h, 0, sizeof h);
@@ -467,11 +519,17 @@ const std::vector<MethodDef>& methods() {
          d->set("index_flexion_rad", float_value(h.index_flexion_rad));
          d->set("timestamp_ns", int_value(h.timestamp_ns));
        }},
-      {"get_source_count", RetType::INT, {}, true,
+      {"get_source_count",
+       RetType::INT,
+       {},
+       true,
        [](Tracker& t, const Args&, Value& r, Dictionary*) {
          r = int_value(static_cast<int64_t>(t.sources.size()));
        }},
-      {"get_source_id", RetType::INT, {{"index", ArgType::INT}}, true,
+      {"get_source_id",
+       RetType::INT,
+       {{"index", ArgType::INT}},
+       true,
        [](Tracker& t, const Args& a, Value& r, Dictionary*) {
          r = int_value(-1);
          if (a.i[0] < 0 || static_cast<uint64_t>(a.i[0]) >= t.sources.size()) {
@@ -482,7 +540,10 @@ const std::vector<MethodDef>& methods() {
          }
          r = int_value(t.sources[static_cast<size_t>(a.i[0])]);
        }},
-      {"get_source_status", RetType::DICTIONARY, {{"source_id", ArgType::INT}}, true,
+      {"get_source_status",
+       RetType::DICTIONARY,
+       {{"source_id", ArgType::INT}},
+       true,
        [](Tracker& t, const Args& a, Value&, Dictionary* d) {
          if (!ensure(t)) return;
          sh_source_status s{};
@@ -492,10 +553,18 @@ const std::vector<MethodDef>& methods() {
          if (SH_FAILED(res)) return fail("sh_tracker_get_source_status", res);
          status_dictionary(s, *d);
        }},
-      {"poll_events", RetType::INT, {}, false,
+      {"poll_events",
+       RetType::INT,
+       {},
+       false,
        [](Tracker& t, const Args&, Value& r, Dictionary*) { r = int_value(poll_events(t)); }},
-      {"get_version", RetType::STRING, {}, true,
-       [](Tracker&, const Args&, Value& r, Dictionary*) { r = string_value(sh_get_version_string()); }},
+      {"get_version",
+       RetType::STRING,
+       {},
+       true,
+       [](Tracker&, const Args&, Value& r, Dictionary*) {
+         r = string_value(sh_get_version_string());
+       }},
   };
   return table;
 }
@@ -575,8 +644,8 @@ void method_call(void* userdata, GDExtensionClassInstancePtr instance,
     auto v = const_cast<GDExtensionVariantPtr>(p_args[i]);  // the converters take non-const
     GDExtensionVariantType type = gd.variant_get_type(v);
     GDExtensionVariantType want = variant_type(m.args[i].second);
-    bool ok = type == want ||
-              (want == GDEXTENSION_VARIANT_TYPE_STRING && type == GDEXTENSION_VARIANT_TYPE_STRING_NAME);
+    bool ok = type == want || (want == GDEXTENSION_VARIANT_TYPE_STRING &&
+                               type == GDEXTENSION_VARIANT_TYPE_STRING_NAME);
     if (!ok) {
       r_error->error = GDEXTENSION_CALL_ERROR_INVALID_ARGUMENT;
       r_error->argument = static_cast<int32_t>(i);
@@ -688,18 +757,20 @@ void register_method(const MethodDef& m) {
     arg_meta.push_back(type == ArgType::INT ? GDEXTENSION_METHOD_ARGUMENT_METADATA_INT_IS_INT64
                                             : GDEXTENSION_METHOD_ARGUMENT_METADATA_NONE);
   }
-  GDExtensionPropertyInfo ret{variant_type(m.ret), empty_name.ptr(), empty_name.ptr(), kHintNone,
-                              empty_hint.ptr(), kUsageDefault};
+  GDExtensionPropertyInfo ret{variant_type(m.ret), empty_name.ptr(), empty_name.ptr(),
+                              kHintNone,           empty_hint.ptr(), kUsageDefault};
   GDExtensionClassMethodInfo info{};
   info.name = name.ptr();
   info.method_userdata = const_cast<MethodDef*>(&m);
   info.call_func = method_call;
   info.ptrcall_func = method_ptrcall;
-  info.method_flags = GDEXTENSION_METHOD_FLAGS_DEFAULT | (m.is_const ? GDEXTENSION_METHOD_FLAG_CONST : 0);
+  info.method_flags =
+      GDEXTENSION_METHOD_FLAGS_DEFAULT | (m.is_const ? GDEXTENSION_METHOD_FLAG_CONST : 0);
   info.has_return_value = m.ret != RetType::NONE;
   info.return_value_info = &ret;
-  info.return_value_metadata = m.ret == RetType::INT ? GDEXTENSION_METHOD_ARGUMENT_METADATA_INT_IS_INT64
-                                                     : GDEXTENSION_METHOD_ARGUMENT_METADATA_NONE;
+  info.return_value_metadata = m.ret == RetType::INT
+                                   ? GDEXTENSION_METHOD_ARGUMENT_METADATA_INT_IS_INT64
+                                   : GDEXTENSION_METHOD_ARGUMENT_METADATA_NONE;
   info.argument_count = static_cast<uint32_t>(m.args.size());
   info.arguments_info = arg_info.data();
   info.arguments_metadata = arg_meta.data();
@@ -710,8 +781,8 @@ void register_property(const char* prop, GDExtensionVariantType type, uint32_t h
                        const char* setter, const char* getter) {
   StringName name(prop), empty_name, set_name(setter), get_name(getter);
   String hint_string;
-  GDExtensionPropertyInfo info{type, name.ptr(), empty_name.ptr(), hint, hint_string.ptr(),
-                               kUsageDefault};
+  GDExtensionPropertyInfo info{type, name.ptr(),        empty_name.ptr(),
+                               hint, hint_string.ptr(), kUsageDefault};
   gd.classdb_register_extension_class_property(gd.library, g_names->class_name.cptr(), &info,
                                                set_name.cptr(), get_name.cptr());
 }
@@ -723,15 +794,16 @@ void register_constant(const char* enum_name, const std::string& name, int64_t v
                                                        e.cptr(), n.cptr(), value, bitfield ? 1 : 0);
 }
 
-void register_signal(const char* signal, std::vector<std::pair<const char*, GDExtensionVariantType>> args) {
+void register_signal(const char* signal,
+                     std::vector<std::pair<const char*, GDExtensionVariantType>> args) {
   StringName name(signal), empty_name;
   String empty_hint;
   std::vector<std::unique_ptr<StringName>> names;
   std::vector<GDExtensionPropertyInfo> info;
   for (const auto& [arg, type] : args) {
     names.push_back(std::make_unique<StringName>(arg));
-    info.push_back({type, names.back()->ptr(), empty_name.ptr(), kHintNone, empty_hint.ptr(),
-                    kUsageDefault});
+    info.push_back(
+        {type, names.back()->ptr(), empty_name.ptr(), kHintNone, empty_hint.ptr(), kUsageDefault});
   }
   gd.classdb_register_extension_class_signal(gd.library, g_names->class_name.cptr(), name.cptr(),
                                              info.data(), static_cast<GDExtensionInt>(info.size()));
@@ -756,7 +828,8 @@ void register_class() {
   register_constant("Hand", "HAND_LEFT", SH_HAND_LEFT);
   register_constant("Hand", "HAND_RIGHT", SH_HAND_RIGHT);
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s)
-    register_constant("Segment", "SEGMENT_" + upper(sh_segment_name(static_cast<sh_segment>(s))), s);
+    register_constant("Segment", "SEGMENT_" + upper(sh_segment_name(static_cast<sh_segment>(s))),
+                      s);
   register_constant("", "SEGMENT_COUNT", SH_SEGMENT_COUNT);
   register_constant("SourceState", "SOURCE_STOPPED", SH_SOURCE_STOPPED);
   register_constant("SourceState", "SOURCE_CONNECTING", SH_SOURCE_CONNECTING);

@@ -128,8 +128,8 @@ bool all_sources_ended(sh_tracker* tracker, const std::vector<sh_source_id>& ids
   for (sh_source_id id : ids) {
     sh_source_status st;
     st.struct_size = sizeof(st);
-    if (SH_SUCCEEDED(sh_tracker_get_source_status(tracker, id, &st)) && st.state != SH_SOURCE_FINISHED &&
-        st.state != SH_SOURCE_FAILED) {
+    if (SH_SUCCEEDED(sh_tracker_get_source_status(tracker, id, &st)) &&
+        st.state != SH_SOURCE_FINISHED && st.state != SH_SOURCE_FAILED) {
       return false;
     }
   }
@@ -152,10 +152,12 @@ bool replay_max_to_step(std::string& uri) {
   size_t q = uri.find('?');
   if (q == std::string::npos) return false;
   // The key as a whole query item: "speed=max" after '?' or '&', ending at '&' or the end.
-  for (size_t at = uri.find("speed=max", q); at != std::string::npos; at = uri.find("speed=max", at + 1)) {
+  for (size_t at = uri.find("speed=max", q); at != std::string::npos;
+       at = uri.find("speed=max", at + 1)) {
     char before = uri[at - 1];
     size_t end = at + 9;
-    if ((before == '?' || before == '&') && (end == uri.size() || uri[end] == '&' || uri[end] == '#')) {
+    if ((before == '?' || before == '&') &&
+        (end == uri.size() || uri[end] == '&' || uri[end] == '#')) {
       uri.replace(at, 9, "speed=step");
       return true;
     }

@@ -26,9 +26,15 @@ const char* kUsage =
     "  Flags column: O orientation valid, P position valid, T orientation tracked,\n"
     "  t position tracked, I inferred, S stale.\n";
 
-const char* kEventNames[] = {"none", "flex begin", "flex end", "source connected",
-                             "source disconnected", "source finished", "source error",
-                             "calibration done", "channel added"};
+const char* kEventNames[] = {"none",
+                             "flex begin",
+                             "flex end",
+                             "source connected",
+                             "source disconnected",
+                             "source finished",
+                             "source error",
+                             "calibration done",
+                             "channel added"};
 }  // namespace
 
 int cmd_stream(int argc, char** argv) {
@@ -46,8 +52,10 @@ int cmd_stream(int argc, char** argv) {
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
   std::string conv = a.get("convention", "yup");
-  if (conv == "unity") desc.convention = SH_CONVENTION_UNITY;
-  else if (conv == "enu") desc.convention = SH_CONVENTION_ENU;
+  if (conv == "unity")
+    desc.convention = SH_CONVENTION_UNITY;
+  else if (conv == "enu")
+    desc.convention = SH_CONVENTION_ENU;
   else if (conv != "yup") {
     std::fprintf(stderr, "steadyhand: unknown convention '%s'\n", conv.c_str());
     return 2;
@@ -90,7 +98,8 @@ int cmd_stream(int argc, char** argv) {
   double next_print_s = 0;
   bool stepping = !stepped.empty();
   while (!*stop) {
-    double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (stepping) {
       uint32_t pushed = 0;
       for (sh_source_id id : stepped) {
@@ -124,12 +133,14 @@ int cmd_stream(int argc, char** argv) {
       if (!(hp.flags & SH_HAND_ACTIVE)) continue;
       for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
         const sh_pose& p = hp.segments[s];
-        bool show = all || s == SH_SEGMENT_WRIST || s == SH_SEGMENT_PALM || s == SH_SEGMENT_INDEX_PROXIMAL ||
-                    s == SH_SEGMENT_INDEX_INTERMEDIATE || s == SH_SEGMENT_INDEX_DISTAL;
+        bool show = all || s == SH_SEGMENT_WRIST || s == SH_SEGMENT_PALM ||
+                    s == SH_SEGMENT_INDEX_PROXIMAL || s == SH_SEGMENT_INDEX_INTERMEDIATE ||
+                    s == SH_SEGMENT_INDEX_DISTAL;
         if (!show || p.flags == 0 || p.sequence == last_seq[h][s]) continue;
         last_seq[h][s] = p.sequence;
         std::printf("%.3f %s %s %.4f %.4f %.4f %.4f %.4f %.4f %.4f %s\n", elapsed,
-                    h == SH_HAND_LEFT ? "left" : "right", sh_segment_name(static_cast<sh_segment>(s)),
+                    h == SH_HAND_LEFT ? "left" : "right",
+                    sh_segment_name(static_cast<sh_segment>(s)),
                     static_cast<double>(p.position_m.x), static_cast<double>(p.position_m.y),
                     static_cast<double>(p.position_m.z), static_cast<double>(p.orientation.x),
                     static_cast<double>(p.orientation.y), static_cast<double>(p.orientation.z),
@@ -146,8 +157,8 @@ int cmd_stream(int argc, char** argv) {
     if (SH_SUCCEEDED(sh_tracker_get_source_status(t, id, &st))) {
       std::printf("# source %u %s: %.1f Hz, %llu packets, %llu errors%s%s\n", id, st.uri,
                   st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
-                  static_cast<unsigned long long>(st.errors), st.last_error[0] ? ", last error: " : "",
-                  st.last_error);
+                  static_cast<unsigned long long>(st.errors),
+                  st.last_error[0] ? ", last error: " : "", st.last_error);
     }
   }
   sh_tracker_destroy(t);

@@ -18,18 +18,22 @@ const Command kCommands[] = {
     {"probe", "probe PORT               print a 3-Space sensor's identity", &cmd_probe},
 #endif
 #ifdef SH_CLI_WITH_NATNET
-    {"decode", "decode natnet FILE --version X.Y   a captured NatNet datagram as JSON", &cmd_decode},
+    {"decode", "decode natnet FILE --version X.Y   a captured NatNet datagram as JSON",
+     &cmd_decode},
 #endif
 #ifdef SH_CLI_WITH_RECORD
     {"record", "record URI... -o FILE [--duration S]   capture every raw sample", &cmd_record},
     {"export", "export FILE --csv DIR   a recording as plain CSV files", &cmd_export},
 #endif
 #ifdef SH_CLI_WITH_EXPERIMENTS
-    {"static-test", "static-test [URI...|--replay FILE] --minutes M   the paper's static test", &cmd_static_test},
-    {"cube-stats", "cube-stats RESULTS.csv...   the paper's Table 1 from cube-task results", &cmd_cube_stats},
+    {"static-test", "static-test [URI...|--replay FILE] --minutes M   the paper's static test",
+     &cmd_static_test},
+    {"cube-stats", "cube-stats RESULTS.csv...   the paper's Table 1 from cube-task results",
+     &cmd_cube_stats},
 #endif
 #if defined(SH_CLI_WITH_YOST) || defined(SH_CLI_WITH_NATNET)
-    {"emulate", "emulate yost|natnet ...  device emulators for testing without hardware", &cmd_emulate},
+    {"emulate", "emulate yost|natnet ...  device emulators for testing without hardware",
+     &cmd_emulate},
 #endif
     {"help", "help                     this list", &cmd_help},
 };
@@ -47,12 +51,12 @@ int cmd_help(int, char**) {
 #if defined(SH_CLI_WITH_YOST) || defined(SH_CLI_WITH_NATNET)
 int cmd_emulate(int argc, char** argv) {
   if (argc >= 1) {
-#ifdef SH_CLI_WITH_YOST
+#  ifdef SH_CLI_WITH_YOST
     if (std::strcmp(argv[0], "yost") == 0) return cmd_emulate_yost(argc - 1, argv + 1);
-#endif
-#ifdef SH_CLI_WITH_NATNET
+#  endif
+#  ifdef SH_CLI_WITH_NATNET
     if (std::strcmp(argv[0], "natnet") == 0) return cmd_emulate_natnet(argc - 1, argv + 1);
-#endif
+#  endif
   }
   std::fprintf(stderr, "usage: steadyhand emulate yost|natnet [options] (--help for each)\n");
   return 2;

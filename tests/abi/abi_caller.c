@@ -63,13 +63,13 @@ static int load(const char* path) {
     return 0;
   }
   int ok = 1;
-#define SYM(field, name)                                      \
-  do {                                                        \
-    *(void**)(&api.field) = dlsym(lib, name);                 \
-    if (!api.field) {                                         \
-      printf("[%s] FAIL missing symbol %s\n", label, name);   \
-      ok = 0;                                                 \
-    }                                                         \
+#define SYM(field, name)                                    \
+  do {                                                      \
+    *(void**)(&api.field) = dlsym(lib, name);               \
+    if (!api.field) {                                       \
+      printf("[%s] FAIL missing symbol %s\n", label, name); \
+      ok = 0;                                               \
+    }                                                       \
   } while (0)
   SYM(desc_init_sized, "sh_tracker_desc_init_sized");
   SYM(desc_init, "sh_tracker_desc_init");
@@ -110,30 +110,37 @@ static int intact(const void* buf, size_t from, size_t to) {
 static uint32_t min_u32(uint32_t a, uint32_t b) { return a < b ? a : b; }
 
 /* The first released layouts (docs/abi.md): every library accepts these. */
-enum { MIN_DESC = 40, MIN_CHANNEL_INFO = 120, MIN_CHANNEL_STATE = 184, MIN_SOURCE_STATUS = 736,
-       MIN_FILTER_PARAMS = 96, MIN_FILTER_STATE = 128, MIN_RECORDING_STATUS = 568 };
+enum {
+  MIN_DESC = 40,
+  MIN_CHANNEL_INFO = 120,
+  MIN_CHANNEL_STATE = 184,
+  MIN_SOURCE_STATUS = 736,
+  MIN_FILTER_PARAMS = 96,
+  MIN_FILTER_STATE = 128,
+  MIN_RECORDING_STATUS = 568
+};
 
 /* An output struct of the caller's size in a canary-filled buffer; after `call`, the library
  * wrote min(caller, library) bytes, said so in struct_size, and left the rest alone. */
-#define CHECK_OUTPUT(T, type_enum, call_expr, what)                                         \
-  do {                                                                                      \
-    struct {                                                                                \
-      T s;                                                                                  \
-      unsigned char tail[TAIL];                                                             \
-    } buf;                                                                                  \
-    uint32_t lib = api.struct_size(type_enum);                                              \
-    uint32_t written;                                                                       \
-    memset(&buf, CANARY, sizeof buf);                                                       \
-    buf.s.struct_size = (uint32_t)sizeof(T);                                                \
-    {                                                                                       \
-      T* out = &buf.s;                                                                      \
-      sh_result r = (call_expr);                                                            \
-      check(r == SH_OK, what ": returns SH_OK");                                            \
-      if (r != SH_OK) printf("    %s\n", api.last_error());                                 \
-    }                                                                                       \
-    written = min_u32((uint32_t)sizeof(T), lib);                                            \
-    check(buf.s.struct_size == written, what ": struct_size = the bytes written");          \
-    check(intact(&buf, written, sizeof buf), what ": nothing written past them");           \
+#define CHECK_OUTPUT(T, type_enum, call_expr, what)                                \
+  do {                                                                             \
+    struct {                                                                       \
+      T s;                                                                         \
+      unsigned char tail[TAIL];                                                    \
+    } buf;                                                                         \
+    uint32_t lib = api.struct_size(type_enum);                                     \
+    uint32_t written;                                                              \
+    memset(&buf, CANARY, sizeof buf);                                              \
+    buf.s.struct_size = (uint32_t)sizeof(T);                                       \
+    {                                                                              \
+      T* out = &buf.s;                                                             \
+      sh_result r = (call_expr);                                                   \
+      check(r == SH_OK, what ": returns SH_OK");                                   \
+      if (r != SH_OK) printf("    %s\n", api.last_error());                        \
+    }                                                                              \
+    written = min_u32((uint32_t)sizeof(T), lib);                                   \
+    check(buf.s.struct_size == written, what ": struct_size = the bytes written"); \
+    check(intact(&buf, written, sizeof buf), what ": nothing written past them");  \
   } while (0)
 
 static void test_filter(void) {
@@ -238,8 +245,9 @@ static void test_tracker(void) {
   check(b.d.struct_size == min_u32((uint32_t)sizeof b.d, lib), "desc_init_sized: struct_size");
   check(intact(&b, min_u32((uint32_t)sizeof b.d, lib), sizeof b), "desc_init_sized: canary");
   memset(&b, CANARY, sizeof b);
-  check(api.desc_init(&b.d) == SH_OK && b.d.struct_size == MIN_DESC && intact(&b, MIN_DESC, sizeof b),
-        "desc_init (0.1 symbol): the first released layout only");
+  check(
+      api.desc_init(&b.d) == SH_OK && b.d.struct_size == MIN_DESC && intact(&b, MIN_DESC, sizeof b),
+      "desc_init (0.1 symbol): the first released layout only");
   memset(&b, CANARY, sizeof b);
   api.desc_init_sized(&b.d, (uint32_t)sizeof b.d);
   b.d.struct_size = (uint32_t)sizeof b.d;
@@ -256,8 +264,9 @@ static void test_tracker(void) {
     struct entry {
       sh_channel_info c;
     } list[8];
-    uint32_t n = 0, i, written = min_u32((uint32_t)sizeof(sh_channel_info),
-                                          api.struct_size(SH_STRUCT_CHANNEL_INFO));
+    uint32_t n = 0, i,
+             written = min_u32((uint32_t)sizeof(sh_channel_info),
+                               api.struct_size(SH_STRUCT_CHANNEL_INFO));
     int names = 1, strides = 1;
     memset(list, CANARY, sizeof list);
     for (i = 0; i < 8; ++i) list[i].c.struct_size = (uint32_t)sizeof(sh_channel_info);
@@ -269,8 +278,7 @@ static void test_tracker(void) {
       for (j = 0; j < i; ++j) {
         if (list[j].c.id == list[i].c.id) names = 0;
       }
-      if (list[i].c.struct_size != written ||
-          !intact(&list[i], written, sizeof(sh_channel_info))) {
+      if (list[i].c.struct_size != written || !intact(&list[i], written, sizeof(sh_channel_info))) {
         strides = 0;
       }
     }

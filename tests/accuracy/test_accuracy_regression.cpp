@@ -15,9 +15,9 @@
 
 #include "accuracy_eval.hpp"
 #include "broad_trial.hpp"
-#include "filter/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/sim_harness.hpp"
+#include "filter/filter_params_map.hpp"
 
 using namespace steadyhand;
 using namespace steadyhand::bench;
@@ -77,15 +77,17 @@ TEST(AccuracyRegression, BroadTrialBothModes) {
   } cases[] = {{SH_FILTER_MODE_PAPER, "PAPER", 6.0}, {SH_FILTER_MODE_IMPROVED, "IMPROVED", 2.2}};
   for (const Case& c : cases) {
     TrialRun r = run_trial(t, bench_params(c.mode));
-    std::printf("%s %s: total %.2f heading %.2f inclination %.2f deg over %zu samples (bound %.1f)\n",
-                kTrial, c.name, r.rmse.total_deg, r.rmse.heading_deg, r.rmse.inclination_deg,
-                r.rmse.samples, c.bound_total_deg);
+    std::printf(
+        "%s %s: total %.2f heading %.2f inclination %.2f deg over %zu samples (bound %.1f)\n",
+        kTrial, c.name, r.rmse.total_deg, r.rmse.heading_deg, r.rmse.inclination_deg,
+        r.rmse.samples, c.bound_total_deg);
     EXPECT_EQ(r.rejected_samples, 0u);
     EXPECT_GT(r.rmse.samples, 30000u);
     EXPECT_LE(r.rmse.total_deg, c.bound_total_deg) << c.name;
     Rmse broken = run_with_fault(t, c.mode, FilterFault::NoCorrections);
     std::printf("  %s with corrections off: total %.2f deg\n", c.name, broken.total_deg);
-    EXPECT_GT(broken.total_deg, c.bound_total_deg) << c.name << ": the bound misses a broken filter";
+    EXPECT_GT(broken.total_deg, c.bound_total_deg)
+        << c.name << ": the bound misses a broken filter";
   }
 }
 
@@ -129,7 +131,8 @@ std::string summary_table(const std::string& path) {
   const std::string b = "<!-- bench:summary:begin -->", e = "<!-- bench:summary:end -->";
   auto i = text.find(b);
   auto j = text.find(e);
-  if (i == std::string::npos || j == std::string::npos || j < i) return "no summary markers in " + path;
+  if (i == std::string::npos || j == std::string::npos || j < i)
+    return "no summary markers in " + path;
   return text.substr(i + b.size(), j - i - b.size());
 }
 }  // namespace

@@ -9,7 +9,8 @@
 /* C99 has no static_assert: a negative array size fails the build. */
 #define SH_CAT2(a, b) a##b
 #define SH_CAT(a, b) SH_CAT2(a, b)
-#define SH_ABI_SIZE(type, bytes) typedef char SH_CAT(size_ok_, __LINE__)[sizeof(type) == (bytes) ? 1 : -1];
+#define SH_ABI_SIZE(type, bytes) \
+  typedef char SH_CAT(size_ok_, __LINE__)[sizeof(type) == (bytes) ? 1 : -1];
 #define SH_ABI_FIELD(type, field, off) \
   typedef char SH_CAT(off_ok_, __LINE__)[offsetof(type, field) == (off) ? 1 : -1];
 #include "abi_layout.h"
@@ -37,14 +38,19 @@ int main(void) {
   failures += check("sh_hand_pose", (unsigned)sizeof(sh_hand_pose), SH_STRUCT_HAND_POSE);
   failures += check("sh_tracker_desc", (unsigned)sizeof(sh_tracker_desc), SH_STRUCT_TRACKER_DESC);
   failures += check("sh_channel_info", (unsigned)sizeof(sh_channel_info), SH_STRUCT_CHANNEL_INFO);
-  failures += check("sh_channel_state", (unsigned)sizeof(sh_channel_state), SH_STRUCT_CHANNEL_STATE);
-  failures += check("sh_source_status", (unsigned)sizeof(sh_source_status), SH_STRUCT_SOURCE_STATUS);
+  failures +=
+      check("sh_channel_state", (unsigned)sizeof(sh_channel_state), SH_STRUCT_CHANNEL_STATE);
+  failures +=
+      check("sh_source_status", (unsigned)sizeof(sh_source_status), SH_STRUCT_SOURCE_STATUS);
   failures += check("sh_event", (unsigned)sizeof(sh_event), SH_STRUCT_EVENT);
-  failures += check("sh_filter_params", (unsigned)sizeof(sh_filter_params), SH_STRUCT_FILTER_PARAMS);
+  failures +=
+      check("sh_filter_params", (unsigned)sizeof(sh_filter_params), SH_STRUCT_FILTER_PARAMS);
   failures += check("sh_filter_state", (unsigned)sizeof(sh_filter_state), SH_STRUCT_FILTER_STATE);
-  failures += check("sh_recording_status", (unsigned)sizeof(sh_recording_status), SH_STRUCT_RECORDING_STATUS);
+  failures += check("sh_recording_status", (unsigned)sizeof(sh_recording_status),
+                    SH_STRUCT_RECORDING_STATUS);
   if (sh_get_api_version() != SH_API_VERSION) {
-    printf("FAIL api version: library %u, header %u\n", sh_get_api_version(), (unsigned)SH_API_VERSION);
+    printf("FAIL api version: library %u, header %u\n", sh_get_api_version(),
+           (unsigned)SH_API_VERSION);
     ++failures;
   }
   printf("ABI layout: %d of 10 checks failed\n", failures);

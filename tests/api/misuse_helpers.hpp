@@ -25,7 +25,6 @@
 
 namespace steadyhand::testing::misuse {
 
-
 /// An enum argument with any 32-bit value, as a C caller or a binding can pass it.
 template <typename E>
 E bad(int64_t v) {
@@ -41,13 +40,11 @@ inline uint32_t raw32(const E& e) {
 }
 
 /// The number a message prints for an out-of-range enum value.
-inline std::string num(int64_t v) {
-  return std::to_string(static_cast<int32_t>(v));
-}
+inline std::string num(int64_t v) { return std::to_string(static_cast<int32_t>(v)); }
 
 inline constexpr int64_t kBadHands[] = {-1, INT32_MIN, SH_HAND_COUNT, 3, SH_HAND_MAX_ENUM};
 inline constexpr int64_t kBadSegments[] = {SH_SEGMENT_NONE, -2, INT32_MIN, SH_SEGMENT_COUNT,
-                                SH_SEGMENT_MAX_ENUM};
+                                           SH_SEGMENT_MAX_ENUM};
 
 /// A running tracker with one sim glove whose palm has a valid pose.
 inline sh_tracker* running_glove(sh_source_id* src, const char* uri = "sim:?rate_hz=200") {

@@ -1,7 +1,7 @@
 // Flat-hand tare, heading alignment, and calibration files keyed by sensor serial number.
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
-#include <unistd.h>
 #include <fstream>
 #include <string>
 
@@ -15,7 +15,8 @@ namespace {
 
 std::string temp_path(const char* name) {
   const char* dir = std::getenv("TMPDIR");
-  return std::string(dir ? dir : "/tmp") + "/steadyhand_test_" + std::to_string(getpid()) + "_" + name;
+  return std::string(dir ? dir : "/tmp") + "/steadyhand_test_" + std::to_string(getpid()) + "_" +
+         name;
 }
 
 /// Runs a faster-than-real-time static sim to its end (the glove lies flat, pointing at
@@ -23,8 +24,9 @@ std::string temp_path(const char* name) {
 /// tracker running so it can be calibrated.
 sh_tracker* settled_glove(double heading_deg, double mount_error_deg, sh_source_id* src) {
   sh_tracker* t = make_tracker();
-  std::string uri = "sim:?motion=static&realtime=0&duration_s=3&heading_deg=" + std::to_string(heading_deg) +
-                    "&mount_error_deg=" + std::to_string(mount_error_deg);
+  std::string uri =
+      "sim:?motion=static&realtime=0&duration_s=3&heading_deg=" + std::to_string(heading_deg) +
+      "&mount_error_deg=" + std::to_string(mount_error_deg);
   EXPECT_EQ(sh_tracker_add_source(t, uri.c_str(), src), SH_OK) << sh_get_last_error_message();
   EXPECT_EQ(sh_tracker_start(t), SH_OK);
   EXPECT_TRUE(wait_for_state(t, *src, SH_SOURCE_FINISHED));
@@ -43,7 +45,8 @@ double segment_error_deg(sh_tracker* t, sh_segment s) {
 TEST(Calibration, FlatHandTareAlignsHeading) {
   sh_source_id src;
   sh_tracker* t = settled_glove(30.0, 0.0, &src);
-  ASSERT_EQ(sh_tracker_calibrate_flat_hand(t, SH_HAND_RIGHT, 1), SH_OK) << sh_get_last_error_message();
+  ASSERT_EQ(sh_tracker_calibrate_flat_hand(t, SH_HAND_RIGHT, 1), SH_OK)
+      << sh_get_last_error_message();
   // Pointing 30 degrees CCW from north: the alignment turns it back to forward (-Z).
   float yaw;
   ASSERT_EQ(sh_tracker_get_heading_alignment(t, &yaw), SH_OK);
@@ -75,7 +78,8 @@ TEST(Calibration, FlatHandTareRemovesMountingErrors) {
     sh_event e;
     if (sh_tracker_poll_event(t, &e) != SH_OK) break;
   }
-  ASSERT_EQ(sh_tracker_calibrate_flat_hand(t, SH_HAND_RIGHT, 1), SH_OK) << sh_get_last_error_message();
+  ASSERT_EQ(sh_tracker_calibrate_flat_hand(t, SH_HAND_RIGHT, 1), SH_OK)
+      << sh_get_last_error_message();
   sh_event e;
   bool done = false;
   while (sh_tracker_poll_event(t, &e) == SH_OK) done |= e.type == SH_EVENT_CALIBRATION_DONE;
@@ -110,7 +114,9 @@ TEST(Calibration, SavedFileRestoresMountingsBySerialNumber) {
   // A new tracker with the same glove (same serials) picks the offsets up.
   sh_tracker* t2 = make_tracker();
   ASSERT_EQ(sh_tracker_load_calibration(t2, path.c_str()), SH_OK) << sh_get_last_error_message();
-  ASSERT_EQ(sh_tracker_add_source(t2, "sim:?motion=static&realtime=0&duration_s=3&mount_error_deg=12", &src), SH_OK);
+  ASSERT_EQ(sh_tracker_add_source(
+                t2, "sim:?motion=static&realtime=0&duration_s=3&mount_error_deg=12", &src),
+            SH_OK);
   ASSERT_EQ(sh_tracker_enumerate_channels(t2, 4, &n, ch), SH_OK);
   sh_quat mount2;
   ASSERT_EQ(sh_tracker_get_mounting(t2, ch[1].id, &mount2), SH_OK);
@@ -134,9 +140,11 @@ TEST(Calibration, BadFilesAreRejectedAndNothingIsApplied) {
       "[1, 2, 3]",
       "{\"format\": \"something-else\", \"version\": 1}",
       "{\"format\": \"steadyhand-calibration\", \"version\": 99}",
-      "{\"format\": \"steadyhand-calibration\", \"version\": 1, \"sensors\": {\"A1\": {\"mounting_xyzw\": [0, 0]}}}",
+      "{\"format\": \"steadyhand-calibration\", \"version\": 1, \"sensors\": {\"A1\": "
+      "{\"mounting_xyzw\": [0, 0]}}}",
       "{\"format\": \"steadyhand-calibration\", \"version\": 1, \"heading_alignment_rad\": \"x\"}",
-      "{\"format\": \"steadyhand-calibration\", \"version\": 1, \"sensors\": {\"A1\": {\"mounting_xyzw\": [0, 0, 0, 3]}}}",
+      "{\"format\": \"steadyhand-calibration\", \"version\": 1, \"sensors\": {\"A1\": "
+      "{\"mounting_xyzw\": [0, 0, 0, 3]}}}",
   };
   std::string path = temp_path("bad.json");
   for (const char* text : bad) {

@@ -80,7 +80,8 @@ TEST(Lifecycle, SimGloveDeliversAWholeHand) {
   EXPECT_EQ(e.type, SH_EVENT_NONE);
   EXPECT_TRUE(connected);
   EXPECT_TRUE(added);
-  ASSERT_TRUE(wait_until([&] { return status_of(t, src).sample_rate_hz > 0; }, std::chrono::seconds(5)));
+  ASSERT_TRUE(
+      wait_until([&] { return status_of(t, src).sample_rate_hz > 0; }, std::chrono::seconds(5)));
   st = status_of(t, src);
   std::printf("sim measured rate %.1f Hz (nominal 200)\n", st.sample_rate_hz);
   EXPECT_NEAR(st.sample_rate_hz, 200.0, 10.0);
@@ -194,12 +195,13 @@ TEST(Truth, SegmentTruthMatchesTheEstimateOnTheSimulator) {
     double dx = est.position_m.x - truth.position_m.x, dy = est.position_m.y - truth.position_m.y,
            dz = est.position_m.z - truth.position_m.z;
     double perr = std::sqrt(dx * dx + dy * dy + dz * dz);
-    std::printf("%-20s orientation error %.4f deg, position error %.2f mm\n", sh_segment_name(s), err,
-                perr * 1000);
+    std::printf("%-20s orientation error %.4f deg, position error %.2f mm\n", sh_segment_name(s),
+                err, perr * 1000);
     EXPECT_LT(err, 2.0);
     EXPECT_LT(perr, 0.005);
   }
   sh_pose none;
-  EXPECT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_LEFT, SH_SEGMENT_PALM, &none), SH_ERROR_NOT_READY);
+  EXPECT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_LEFT, SH_SEGMENT_PALM, &none),
+            SH_ERROR_NOT_READY);
   sh_tracker_destroy(t);
 }

@@ -108,8 +108,8 @@ TEST(Misuse, ErrorsComeFromTheCallingThread) {
 
 // One spelling of the source states, for the bindings, the demo and the tools.
 TEST(Names, SourceStatesHaveOneLowercaseNameAndOutOfRangeIsNull) {
-  const char* expected[] = {"stopped", "connecting", "connected", "disconnected", "failed",
-                            "finished"};
+  const char* expected[] = {"stopped",      "connecting", "connected",
+                            "disconnected", "failed",     "finished"};
   for (int s = 0; s < 6; ++s) {
     const char* n = sh_source_state_name(static_cast<sh_source_state>(s));
     ASSERT_NE(n, nullptr) << s;

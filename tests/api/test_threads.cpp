@@ -27,8 +27,9 @@ bool consistent(const sh_hand_pose& hp) {
     if (p.timestamp_ns != palm.timestamp_ns) return false;
   }
   for (const sh_pose& p : hp.segments) {
-    double n = double(p.orientation.x) * p.orientation.x + double(p.orientation.y) * p.orientation.y +
-               double(p.orientation.z) * p.orientation.z + double(p.orientation.w) * p.orientation.w;
+    double n =
+        double(p.orientation.x) * p.orientation.x + double(p.orientation.y) * p.orientation.y +
+        double(p.orientation.z) * p.orientation.z + double(p.orientation.w) * p.orientation.w;
     if (std::abs(n - 1.0) > 1e-4) return false;
   }
   const sh_pose& a = hp.segments[SH_SEGMENT_INDEX_PROXIMAL];
@@ -68,12 +69,14 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
           fresh_per_reader[r].fetch_add(1, std::memory_order_relaxed);
         }
         // Within one source's life the palm's stamp never goes back.
-        if (palm.flags && palm.timestamp_ns < last_t && palm.sequence > last_seq) backwards.fetch_add(1);
+        if (palm.flags && palm.timestamp_ns < last_t && palm.sequence > last_seq)
+          backwards.fetch_add(1);
         last_seq = palm.sequence;
         last_t = palm.timestamp_ns;
         if (r == 0) {
           sh_pose single;
-          if (sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &single) != SH_OK) bad.fetch_add(1);
+          if (sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &single) != SH_OK)
+            bad.fetch_add(1);
         }
       }
     });
@@ -101,7 +104,8 @@ TEST(Threads, ReadersSeeFreshConsistentPosesWhileSourcesComeAndGo) {
   done = true;
   for (auto& th : readers) th.join();
   std::printf("reads %llu, fresh palm values %llu, inconsistent %llu\n",
-              static_cast<unsigned long long>(reads.load()), static_cast<unsigned long long>(fresh.load()),
+              static_cast<unsigned long long>(reads.load()),
+              static_cast<unsigned long long>(fresh.load()),
               static_cast<unsigned long long>(bad.load()));
   EXPECT_EQ(bad.load(), 0u);
   EXPECT_EQ(backwards.load(), 0u);

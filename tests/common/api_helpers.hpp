@@ -1,11 +1,11 @@
 // Helpers for tests of the public C API.
 #pragma once
 
+#include <dirent.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <dirent.h>
 #include <string>
 #include <thread>
 

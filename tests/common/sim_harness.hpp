@@ -13,7 +13,7 @@
 namespace steadyhand::testing {
 
 struct ScenarioResult {
-  std::array<ErrorStats, sim::kImuCount> error;   ///< after the warm-up
+  std::array<ErrorStats, sim::kImuCount> error;  ///< after the warm-up
   std::array<Eigen::Vector3d, sim::kImuCount> bias_estimate;
   std::array<double, sim::kImuCount> drift_deg{};  ///< error angle accumulated second by second
   double init_time_s = -1;

@@ -61,8 +61,7 @@ inline std::vector<StressScenario> stress_scenarios() {
   s.push_back({"shake_clipped_16g", M::Shake, 40.0,
                [](sim::GloveConfig& g) { g.accel_clip_m_s2 = 16 * 9.81; }});
   s.back().uri_keys = "motion=shake&accel_clip_g=16";
-  StressScenario magnet{"magnet_2cm", M::SlowRotation, 40.0,
-                        [](sim::GloveConfig& g) {
+  StressScenario magnet{"magnet_2cm", M::SlowRotation, 40.0, [](sim::GloveConfig& g) {
                           g.magnet_distance_m = 0.02;
                           g.magnet_t0_s = 10.0;
                         }};
@@ -71,8 +70,7 @@ inline std::vector<StressScenario> stress_scenarios() {
   magnet.disturbance_t1_s = 21.0;
   magnet.uri_keys = "motion=slow_rotation&magnet_cm=2";
   s.push_back(magnet);
-  StressScenario desk{"iron_desk", M::SlowRotation, 60.0,
-                      [](sim::GloveConfig& g) {
+  StressScenario desk{"iron_desk", M::SlowRotation, 60.0, [](sim::GloveConfig& g) {
                         g.desk_offset_uT = Eigen::Vector3d(6.0, -4.0, -14.0);
                         g.desk_t0_s = 10.0;
                         g.desk_duration_s = 30.0;
@@ -104,8 +102,8 @@ inline std::vector<StressScenario> stress_scenarios() {
 
 /// What a run showed, against the bounds.
 struct StressOutcome {
-  double longest_incl_span_s = 0;   ///< longest time continuously above incl_limit_deg
-  double incl_after_settle_deg = 0; ///< max inclination from disturbance end + settle on
+  double longest_incl_span_s = 0;    ///< longest time continuously above incl_limit_deg
+  double incl_after_settle_deg = 0;  ///< max inclination from disturbance end + settle on
   double heading_undisturbed_deg = 0;
   double heading_disturbed_deg = 0;
   double heading_after_recover_deg = 0;
@@ -116,7 +114,8 @@ struct StressOutcome {
   bool within(const StressBounds& b) const {
     return initialised && finite && longest_incl_span_s <= b.incl_max_span_s &&
            incl_after_settle_deg <= b.incl_settled_deg &&
-           heading_undisturbed_deg <= b.heading_deg && heading_disturbed_deg <= b.heading_disturbed_deg &&
+           heading_undisturbed_deg <= b.heading_deg &&
+           heading_disturbed_deg <= b.heading_disturbed_deg &&
            heading_after_recover_deg <= b.heading_recovered_deg;
   }
   std::string describe() const {
@@ -124,8 +123,8 @@ struct StressOutcome {
     std::snprintf(buf, sizeof buf,
                   "incl>5 for %.2fs, incl after settle %.2f, max incl %.1f | heading %.2f, "
                   "disturbed %.2f, after %.2f",
-                  longest_incl_span_s, incl_after_settle_deg, max_incl_deg,
-                  heading_undisturbed_deg, heading_disturbed_deg, heading_after_recover_deg);
+                  longest_incl_span_s, incl_after_settle_deg, max_incl_deg, heading_undisturbed_deg,
+                  heading_disturbed_deg, heading_after_recover_deg);
     return buf;
   }
 };
@@ -162,8 +161,8 @@ class StressScorer {
       return;
     }
     bool in_mag = s_.magnetic && t >= s_.disturbance_t0_s && t < s_.disturbance_t1_s;
-    bool recovering = s_.magnetic && t >= s_.disturbance_t1_s &&
-                      t < s_.disturbance_t1_s + b_.heading_recover_s;
+    bool recovering =
+        s_.magnetic && t >= s_.disturbance_t1_s && t < s_.disturbance_t1_s + b_.heading_recover_s;
     if (in_mag) {
       o_.heading_disturbed_deg = std::max(o_.heading_disturbed_deg, e.heading_deg);
     } else if (s_.magnetic && !recovering && t >= s_.disturbance_t1_s) {

@@ -77,9 +77,7 @@ struct Image {
 bool is_skin(const unsigned char* p) {
   return p[0] > 100 && p[0] > p[1] + 25 && p[1] > p[2] && p[0] > p[2] + 50;
 }
-bool is_green(const unsigned char* p) {
-  return p[1] > 80 && p[1] > p[0] + 40 && p[1] > p[2] + 40;
-}
+bool is_green(const unsigned char* p) { return p[1] > 80 && p[1] > p[0] + 40 && p[1] > p[2] + 40; }
 
 /// Fraction of pixels in a (2r+1)^2 window that pass `test`.
 double fraction(const Image& img, double cx, double cy, int r, bool (*test)(const unsigned char*)) {

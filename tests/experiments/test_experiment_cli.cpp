@@ -200,8 +200,8 @@ TEST(StaticTestCli, ReplayedRecordingGivesEveryRowAndTheWholeStream) {
   TempDir dir("static-replay");
   std::string rec = dir.path() + "/s.rec";
   ProcessResult r = run_process(shell_quote(cli()) + " record " +
-                                shell_quote("sim:?motion=static&realtime=0&duration_s=8") +
-                                " -o " + shell_quote(rec) + " 2>&1");
+                                shell_quote("sim:?motion=static&realtime=0&duration_s=8") + " -o " +
+                                shell_quote(rec) + " 2>&1");
   ASSERT_EQ(r.exit_code, 0) << r.out;
   r = run_process(shell_quote(cli()) + " static-test --replay " + shell_quote(rec) +
                   " --minutes 0.05 -o " + shell_quote(dir.path()) + " 2>&1");

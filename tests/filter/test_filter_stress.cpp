@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "filter/filter_params_map.hpp"
 #include "common/faulty_filter.hpp"
 #include "common/stress_harness.hpp"
+#include "filter/filter_params_map.hpp"
 #include "steadyhand/steadyhand.h"
 
 using namespace steadyhand;
@@ -35,19 +35,18 @@ std::array<StressOutcome, sim::kImuCount> run_public_filters(const StressScenari
   for (auto& fi : f) EXPECT_EQ(sh_filter_create(&p, &fi), SH_OK);
   sim::GloveModel model(stress_glove(s, seed));
   std::vector<StressScorer> scorers(sim::kImuCount, StressScorer(s, disturbance_end_s(s, model)));
-  for_each_stress_sample(s, rate_hz, seed,
-                         [&](int i, double t, double dt, const sim::GloveReading& r,
-                             const Eigen::Quaterniond& truth) {
-                           Eigen::Vector3f g = r.gyro_rad_s.cast<float>(),
-                                           a = r.accel_m_s2.cast<float>(),
-                                           m = r.mag_uT.cast<float>();
-                           sh_filter_update(f[i], g.data(), a.data(), m.data(), dt);
-                           if (dt > 3.0 / rate_hz) scorers[static_cast<size_t>(i)].gap(t);
-                           sh_quat q;
-                           if (sh_filter_get_orientation(f[i], &q) != SH_OK) return;
-                           Eigen::Quaterniond est(q.w, q.x, q.y, q.z);
-                           scorers[static_cast<size_t>(i)].add(t, orientation_error(est, truth));
-                         });
+  for_each_stress_sample(
+      s, rate_hz, seed,
+      [&](int i, double t, double dt, const sim::GloveReading& r, const Eigen::Quaterniond& truth) {
+        Eigen::Vector3f g = r.gyro_rad_s.cast<float>(), a = r.accel_m_s2.cast<float>(),
+                        m = r.mag_uT.cast<float>();
+        sh_filter_update(f[i], g.data(), a.data(), m.data(), dt);
+        if (dt > 3.0 / rate_hz) scorers[static_cast<size_t>(i)].gap(t);
+        sh_quat q;
+        if (sh_filter_get_orientation(f[i], &q) != SH_OK) return;
+        Eigen::Quaterniond est(q.w, q.x, q.y, q.z);
+        scorers[static_cast<size_t>(i)].add(t, orientation_error(est, truth));
+      });
   std::array<StressOutcome, sim::kImuCount> out;
   for (int i = 0; i < sim::kImuCount; ++i) {
     sh_filter_destroy(f[i]);
@@ -109,7 +108,8 @@ TEST(FilterStress, EveryBrokenVariantFailsABound) {
                                }
                              });
       if (!scorer.outcome().within(bounds)) {
-        std::printf("%-20s fails on %-20s %s\n", names[k], s.name, scorer.outcome().describe().c_str());
+        std::printf("%-20s fails on %-20s %s\n", names[k], s.name,
+                    scorer.outcome().describe().c_str());
         failed = true;
         break;
       }

@@ -38,7 +38,8 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
   std::string uri = "sim:?" + s.uri_keys + "&realtime=0&marker=0&seed=1&rate_hz=50&duration_s=" +
                     std::to_string(s.duration_s);
   sh_source_id src;
-  ASSERT_EQ(sh_tracker_add_source(t, uri.c_str(), &src), SH_OK) << uri << ": " << sh_get_last_error_message();
+  ASSERT_EQ(sh_tracker_add_source(t, uri.c_str(), &src), SH_OK)
+      << uri << ": " << sh_get_last_error_message();
   sim::GloveModel model(stress_glove(s, 1));
   const double end_s = disturbance_end_s(s, model);
   std::mutex mu;
@@ -48,9 +49,11 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
   WatchTap watch([&](sh_channel_id id, const ChannelSnapshot& snap) {
     std::lock_guard<std::mutex> lock(mu);
     auto it = scorers.try_emplace(id, s, end_s).first;
-    double t_s = static_cast<double>(snap.timestamp_ns - 1'000'000'000) * 1e-9;  // sim time from 1 s
+    double t_s =
+        static_cast<double>(snap.timestamp_ns - 1'000'000'000) * 1e-9;  // sim time from 1 s
     auto prev = last_ns.find(id);
-    if (prev != last_ns.end() && static_cast<double>(snap.timestamp_ns - prev->second) * 1e-9 > 3.0 / rate) {
+    if (prev != last_ns.end() &&
+        static_cast<double>(snap.timestamp_ns - prev->second) * 1e-9 > 3.0 / rate) {
       it->second.gap(t_s);
     }
     last_ns[id] = snap.timestamp_ns;
@@ -76,7 +79,8 @@ TEST_P(FilterStressTracker, ThreeImusThroughATrackerHoldTheBounds) {
   for (const auto& [id, sc] : scorers) {
     std::printf("%-20s tracker channel %u: %s\n", s.name, static_cast<unsigned>(id),
                 sc.outcome().describe().c_str());
-    EXPECT_TRUE(sc.outcome().within(bounds)) << s.name << " channel " << id << ": " << sc.outcome().describe();
+    EXPECT_TRUE(sc.outcome().within(bounds))
+        << s.name << " channel " << id << ": " << sc.outcome().describe();
   }
 }
 

@@ -57,8 +57,12 @@ double worst_rms(const ScenarioResult& r) {
 void print(const char* label, const Scenario& s, const ScenarioResult& r, double bound) {
   std::printf("%-22s %-16s", label, s.name);
   for (int i = 0; i < sim::kImuCount; ++i) {
-    std::printf("  %s rms %6.2f (head %6.2f incl %5.2f) max %6.2f", i == 0 ? "palm" : i == 1 ? "prox" : "inter",
-                r.error[i].rms_total(), r.error[i].rms_heading(), r.error[i].rms_incl(), r.error[i].max_total);
+    std::printf("  %s rms %6.2f (head %6.2f incl %5.2f) max %6.2f",
+                i == 0   ? "palm"
+                : i == 1 ? "prox"
+                         : "inter",
+                r.error[i].rms_total(), r.error[i].rms_heading(), r.error[i].rms_incl(),
+                r.error[i].max_total);
   }
   std::printf("  | bound %.1f -> %s\n", bound, worst_rms(r) <= bound ? "within" : "EXCEEDED");
 }

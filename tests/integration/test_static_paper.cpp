@@ -47,12 +47,13 @@ TEST(StaticTest, ModePaperStaysWithinHalfADegreeAndEstimatesTheBias) {
   ScenarioResult r = run_scenario(g, params_for(SH_FILTER_MODE_PAPER), kDuration_s, kRate_hz, 0.0);
   for (int i = 0; i < sim::kImuCount; ++i) {
     const ErrorStats& e = r.error[i];
-    double bias_err = (r.bias_estimate[i] - g.gyro_bias_rad_s[i]).norm() / g.gyro_bias_rad_s[i].norm();
+    double bias_err =
+        (r.bias_estimate[i] - g.gyro_bias_rad_s[i]).norm() / g.gyro_bias_rad_s[i].norm();
     std::printf(
         "mode PAPER imu%d: inclination max %.3f deg (rms %.3f), heading max %.3f deg (rms %.3f), "
         "bias %.4f deg/s vs %.4f deg/s (error %.2f%%)\n",
-        i, e.max_incl, e.rms_incl(), e.max_heading, e.rms_heading(), r.bias_estimate[i].norm() / kDeg,
-        g.gyro_bias_rad_s[i].norm() / kDeg, 100.0 * bias_err);
+        i, e.max_incl, e.rms_incl(), e.max_heading, e.rms_heading(),
+        r.bias_estimate[i].norm() / kDeg, g.gyro_bias_rad_s[i].norm() / kDeg, 100.0 * bias_err);
     EXPECT_GT(e.n, 29000);
     EXPECT_LT(e.max_incl, 0.5) << "imu" << i;
     EXPECT_LT(e.max_heading, 1.0) << "imu" << i;
@@ -69,9 +70,10 @@ TEST(StaticTest, EndToEndThroughTheTracker) {
   sh_tracker* t = nullptr;
   ASSERT_EQ(sh_tracker_create(&desc, &t), SH_OK);
   sh_source_id src;
-  ASSERT_EQ(sh_tracker_add_source(
-                t, "sim:?motion=static&realtime=0&duration_s=300&seed=7&bias_dps=0.5,1.0,2.0", &src),
-            SH_OK)
+  ASSERT_EQ(
+      sh_tracker_add_source(
+          t, "sim:?motion=static&realtime=0&duration_s=300&seed=7&bias_dps=0.5,1.0,2.0", &src),
+      SH_OK)
       << sh_get_last_error_message();
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   sh_source_status st{};
@@ -96,9 +98,11 @@ TEST(StaticTest, EndToEndThroughTheTracker) {
     AngleError on = orientation_error(q(s.orientation), q(s.orientation_truth));
     AngleError off = orientation_error(q(s.orientation_uncorrected), q(s.orientation_truth));
     Eigen::Vector3d b(s.gyro_bias_rad_s.x, s.gyro_bias_rad_s.y, s.gyro_bias_rad_s.z);
-    Eigen::Vector3d bt(s.gyro_bias_truth_rad_s.x, s.gyro_bias_truth_rad_s.y, s.gyro_bias_truth_rad_s.z);
-    std::printf("tracker %s: after 5 min PAPER error %.3f deg, OFF error %.1f deg, bias error %.2f%%\n",
-                ch[i].name, on.total_deg, off.total_deg, 100.0 * (b - bt).norm() / bt.norm());
+    Eigen::Vector3d bt(s.gyro_bias_truth_rad_s.x, s.gyro_bias_truth_rad_s.y,
+                       s.gyro_bias_truth_rad_s.z);
+    std::printf(
+        "tracker %s: after 5 min PAPER error %.3f deg, OFF error %.1f deg, bias error %.2f%%\n",
+        ch[i].name, on.total_deg, off.total_deg, 100.0 * (b - bt).norm() / bt.norm());
     EXPECT_EQ(s.samples, 30001u);
     EXPECT_LT(on.inclination_deg, 0.5);
     EXPECT_LT(on.heading_deg, 1.0);

@@ -13,7 +13,9 @@ TEST(TrackerSim, IndexFlexionGivesOneBeginAndEndPerFlex) {
   sh_tracker* t = make_tracker();
   sh_source_id src;
   // Four flex cycles (one every 4 s after the 2 s lead-in), faster than real time.
-  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=flex&realtime=0&duration_s=18.5&rate_hz=200", &src), SH_OK);
+  ASSERT_EQ(
+      sh_tracker_add_source(t, "sim:?motion=flex&realtime=0&duration_s=18.5&rate_hz=200", &src),
+      SH_OK);
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED));
   int begins = 0, ends = 0;
@@ -35,7 +37,8 @@ TEST(TrackerSim, IndexFlexionGivesOneBeginAndEndPerFlex) {
   EXPECT_EQ(begins, 4);
   EXPECT_EQ(ends, 4);
   for (size_t i = 1; i < begin_times.size(); ++i) {
-    EXPECT_NEAR(static_cast<double>(begin_times[i] - begin_times[i - 1]) * 1e-9, 4.0, 0.05);  // the script's period
+    EXPECT_NEAR(static_cast<double>(begin_times[i] - begin_times[i - 1]) * 1e-9, 4.0,
+                0.05);  // the script's period
   }
   sh_hand_pose hp;
   ASSERT_EQ(sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp), SH_OK);
@@ -53,13 +56,15 @@ TEST(TrackerSim, WristMarkerPlacesTheHand) {
   ASSERT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_WRIST, &wrist), SH_OK);
   ASSERT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_RIGHT, SH_SEGMENT_WRIST, &truth), SH_OK);
   ASSERT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &tip), SH_OK);
-  ASSERT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &tip_truth), SH_OK);
+  ASSERT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &tip_truth),
+            SH_OK);
   auto dist = [](const sh_vec3& a, const sh_vec3& b) {
     return std::sqrt(double(a.x - b.x) * (a.x - b.x) + double(a.y - b.y) * (a.y - b.y) +
                      double(a.z - b.z) * (a.z - b.z));
   };
   std::printf("wrist %.1f mm from truth, index tip %.1f mm; wrist moved %.0f mm from rest\n",
-              1000 * dist(wrist.position_m, truth.position_m), 1000 * dist(tip.position_m, tip_truth.position_m),
+              1000 * dist(wrist.position_m, truth.position_m),
+              1000 * dist(tip.position_m, tip_truth.position_m),
               1000 * dist(wrist.position_m, sh_vec3{0, 1.0f, -0.3f}));
   EXPECT_TRUE(wrist.flags & SH_POSE_POSITION_TRACKED);
   EXPECT_LT(dist(wrist.position_m, truth.position_m), 1e-4);
@@ -72,7 +77,9 @@ TEST(TrackerSim, ModesRunSideBySideAndOffDrifts) {
   // In one tracker, the channel state carries the tracker's mode and OFF run alongside.
   sh_tracker* t = make_tracker(SH_CONVENTION_RIGHT_HANDED_Y_UP, SH_FILTER_MODE_IMPROVED);
   sh_source_id src;
-  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=slow_rotation&realtime=0&duration_s=60&bias_dps=2", &src), SH_OK);
+  ASSERT_EQ(sh_tracker_add_source(
+                t, "sim:?motion=slow_rotation&realtime=0&duration_s=60&bias_dps=2", &src),
+            SH_OK);
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
   ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED));
   uint32_t n = 0;

@@ -13,8 +13,8 @@
 
 #include <gtest/gtest.h>
 
-#include "record/reader.hpp"
 #include "common/robustness_log.hpp"
+#include "record/reader.hpp"
 #include "record/record_test_util.hpp"
 
 extern char** environ;
@@ -36,7 +36,8 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& out_file) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, (out_file + ".err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, (out_file + ".err").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
@@ -115,13 +116,17 @@ TEST(RecordCli, ExportWritesTheSamplesAsCsv) {
   size_t at = all.records[10].offset;
   bytes[at + 20] ^= 0xFF;
   steadyhand::testing::write_bytes(dir.file("bad.shrec"), bytes);
-  ASSERT_EQ(run({cli(), "export", dir.file("bad.shrec"), "--csv", dir.file("csv2")}, dir.file("bad.out")), 0);
+  ASSERT_EQ(
+      run({cli(), "export", dir.file("bad.shrec"), "--csv", dir.file("csv2")}, dir.file("bad.out")),
+      0);
   std::ifstream err(dir.file("bad.out.err"));
   std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("corrupt record at byte " + std::to_string(at)), std::string::npos) << text;
   // Usage and missing files.
   EXPECT_EQ(run({cli(), "export", file}, dir.file("u.out")), 2);
-  EXPECT_EQ(run({cli(), "export", dir.file("none.shrec"), "--csv", dir.file("c3")}, dir.file("n.out")), 1);
+  EXPECT_EQ(
+      run({cli(), "export", dir.file("none.shrec"), "--csv", dir.file("c3")}, dir.file("n.out")),
+      1);
 }
 
 TEST(RecordCli, KillMinus9LeavesEveryCompleteRecordReadable) {
@@ -166,13 +171,15 @@ TEST(RecordCli, KillMinus9LeavesEveryCompleteRecordReadable) {
   }
   for (const auto& [ch, t] : times) {
     ASSERT_GT(t.size(), 50u);
-    for (size_t i = 1; i < t.size(); ++i) ASSERT_EQ(t[i] - t[i - 1], 5'000'000) << "channel " << ch << " sample " << i;
+    for (size_t i = 1; i < t.size(); ++i)
+      ASSERT_EQ(t[i] - t[i - 1], 5'000'000) << "channel " << ch << " sample " << i;
   }
   steadyhand::testing::log_fault(
       "recording", "kill -9 of a recording process", 1, missing == 0 ? 1 : 0,
       "every complete record readable, no gap in any channel's samples, only a torn tail reported",
       std::to_string(all.records.size()) + " intact records, " +
-          std::to_string(all.issues.empty() ? size_t{0} : static_cast<size_t>(all.issues[0].length)) +
+          std::to_string(all.issues.empty() ? size_t{0}
+                                            : static_cast<size_t>(all.issues[0].length)) +
           " bytes of torn tail",
       missing);
   std::printf("killed after %lld bytes: %zu intact records, %zu bytes of torn tail\n",

@@ -368,11 +368,9 @@ TEST(RecordFaults, NoRoomForTheFirstBytes) {
     int fd = ::open((mnt + "/filler").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (!out.check(fd >= 0, "filler")) return;
     std::vector<uint8_t> chunk(512, 0x55);
-    while (::write(fd, chunk.data(), chunk.size()) > 0) {
-    }
+    while (::write(fd, chunk.data(), chunk.size()) > 0) {}
     uint8_t one = 1;
-    while (::write(fd, &one, 1) > 0) {
-    }
+    while (::write(fd, &one, 1) > 0) {}
     ::close(fd);
     const std::string path = mnt + "/session.shrec";
     sh_tracker* t = new_tracker();

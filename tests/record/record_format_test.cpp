@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include "base/error.hpp"
+#include "common/robustness_log.hpp"
 #include "record/crc32c.hpp"
 #include "record/format.hpp"
 #include "record/reader.hpp"
-#include "common/robustness_log.hpp"
 #include "record/record_test_util.hpp"
 
 using namespace steadyhand;
@@ -20,7 +20,8 @@ namespace {
 /// A small real recording: 0.05 s of the simulator (6 steps x 4 channels + metadata).
 std::vector<uint8_t> small_recording(const TempDir& dir) {
   std::string path = dir.file("small.shrec");
-  steadyhand::testing::run_captured({"sim:?realtime=0&duration_s=0.05"}, SH_FILTER_MODE_PAPER, path);
+  steadyhand::testing::run_captured({"sim:?realtime=0&duration_s=0.05"}, SH_FILTER_MODE_PAPER,
+                                    path);
   return steadyhand::testing::read_bytes(path);
 }
 
@@ -68,7 +69,8 @@ TEST(RecordFormat, SamplesRoundTripBitExact) {
   EXPECT_EQ(d.sample.time_ns, -5);
   EXPECT_EQ(d.sample.device_time_ns, 42);
   EXPECT_FALSE(d.sample.has_mag);
-  EXPECT_EQ(std::memcmp(d.sample.gyro_rad_s.data(), r.sample.gyro_rad_s.data(), 12), 0);  // NaN, -0 kept
+  EXPECT_EQ(std::memcmp(d.sample.gyro_rad_s.data(), r.sample.gyro_rad_s.data(), 12),
+            0);  // NaN, -0 kept
   EXPECT_EQ(std::memcmp(d.sample.accel_m_s2.data(), r.sample.accel_m_s2.data(), 12), 0);
   EXPECT_EQ(std::memcmp(d.sample.truth.coeffs().data(), r.sample.truth.coeffs().data(), 16), 0);
   EXPECT_FALSE(decode_imu(buf, n - 1, d));  // size must match the flags
@@ -90,7 +92,8 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
   std::vector<uint8_t> file = small_recording(dir);
   auto recs = layout(file);
   ASSERT_GT(recs.size(), 20u);
-  ASSERT_EQ(recs.back().first + recs.back().second, file.size()) << "the intact file must parse fully";
+  ASSERT_EQ(recs.back().first + recs.back().second, file.size())
+      << "the intact file must parse fully";
   size_t checked = 0, exact = 0;
   for (size_t cut = 0; cut <= file.size(); ++cut) {
     std::vector<uint8_t> part(file.begin(), file.begin() + static_cast<long>(cut));
@@ -108,7 +111,8 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
     }
     ReadAll all = read_all(part);
     size_t complete = 0;
-    while (complete < recs.size() && recs[complete].first + recs[complete].second <= cut) ++complete;
+    while (complete < recs.size() && recs[complete].first + recs[complete].second <= cut)
+      ++complete;
     ASSERT_EQ(all.records.size(), complete) << "cut at " << cut;
     for (size_t i = 0; i < complete; ++i) {
       ASSERT_EQ(all.records[i].offset, recs[i].first);
@@ -117,7 +121,9 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
                             all.records[i].payload.size()),
                 0);
     }
-    bool on_boundary = cut == kPreambleSize || (complete > 0 && recs[complete - 1].first + recs[complete - 1].second == cut);
+    bool on_boundary =
+        cut == kPreambleSize ||
+        (complete > 0 && recs[complete - 1].first + recs[complete - 1].second == cut);
     if (on_boundary) {
       EXPECT_TRUE(all.issues.empty()) << "cut at " << cut;
     } else {
@@ -125,18 +131,20 @@ TEST(RecordFormat, CutAtEveryByteOffsetYieldsExactlyTheCompleteRecords) {
       EXPECT_TRUE(all.issues[0].at_end);
       EXPECT_EQ(all.issues[0].offset, recs[complete].first) << "cut at " << cut;
       EXPECT_EQ(all.issues[0].length, cut - recs[complete].first);
-      EXPECT_NE(Reader::describe(all.issues[0]).find("byte " + std::to_string(recs[complete].first)),
-                std::string::npos);
+      EXPECT_NE(
+          Reader::describe(all.issues[0]).find("byte " + std::to_string(recs[complete].first)),
+          std::string::npos);
     }
     ++checked;
     ++exact;  // every ASSERT above held: exactly the complete records, the tail reported
   }
-  std::printf("cut a %zu-byte recording (%zu records) at every offset: %zu cuts checked\n", file.size(),
-              recs.size(), checked);
+  std::printf("cut a %zu-byte recording (%zu records) at every offset: %zu cuts checked\n",
+              file.size(), recs.size(), checked);
   steadyhand::testing::log_fault(
       "recording", "truncated file (cut at every byte offset)", checked, exact,
       "exactly the complete records before the cut; the torn tail reported at its offset",
-      std::to_string(file.size()) + "-byte recording of " + std::to_string(recs.size()) + " records",
+      std::to_string(file.size()) + "-byte recording of " + std::to_string(recs.size()) +
+          " records",
       0);
 }
 
@@ -167,11 +175,12 @@ TEST(RecordFormat, EveryFlippedByteIsReportedAtItsRecordAndSkipped) {
     ++survived;
   }
   // Only the damaged record is lost; every other record is returned intact.
-  steadyhand::testing::log_fault("recording", "corrupted byte (every byte flipped in turn)", file.size(), survived,
-                                 "the damaged record reported at its offset and skipped, all others read",
-                                 std::to_string(file.size()) + "-byte recording of " +
-                                     std::to_string(recs.size()) + " records",
-                                 0);
+  steadyhand::testing::log_fault(
+      "recording", "corrupted byte (every byte flipped in turn)", file.size(), survived,
+      "the damaged record reported at its offset and skipped, all others read",
+      std::to_string(file.size()) + "-byte recording of " + std::to_string(recs.size()) +
+          " records",
+      0);
 }
 
 TEST(RecordFormat, GarbageBetweenRecordsIsSkippedAndReported) {
@@ -202,7 +211,8 @@ TEST(RecordFormat, FutureVersionAndForeignFilesAreRejectedWithAMessage) {
     ADD_FAILURE() << "a version " << kFormatVersion + 1 << " file was accepted";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), SH_ERROR_FORMAT);
-    EXPECT_NE(std::string(e.what()).find("format version 2 is newer than this library reads (1)"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("format version 2 is newer than this library reads (1)"),
+              std::string::npos)
         << e.what();
   }
   // The same through the public API: the replay source refuses it when added.
@@ -211,14 +221,19 @@ TEST(RecordFormat, FutureVersionAndForeignFilesAreRejectedWithAMessage) {
   sh_tracker* t = nullptr;
   ASSERT_EQ(sh_tracker_create(&desc, &t), SH_OK);
   EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + path).c_str(), nullptr), SH_ERROR_FORMAT);
-  EXPECT_NE(std::string(sh_get_last_error_message()).find("newer"), std::string::npos) << sh_get_last_error_message();
+  EXPECT_NE(std::string(sh_get_last_error_message()).find("newer"), std::string::npos)
+      << sh_get_last_error_message();
   std::string text = dir.file("notes.txt");
-  steadyhand::testing::write_bytes(text, std::vector<uint8_t>{'h', 'e', 'l', 'l', 'o', '\n', 'x', 'y', 'z', 'w',
-                                                              'v', 'u', 't', 's', 'r', 'q', 'p'});
+  steadyhand::testing::write_bytes(
+      text, std::vector<uint8_t>{'h', 'e', 'l', 'l', 'o', '\n', 'x', 'y', 'z', 'w', 'v', 'u', 't',
+                                 's', 'r', 'q', 'p'});
   EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + text).c_str(), nullptr), SH_ERROR_FORMAT);
-  EXPECT_NE(std::string(sh_get_last_error_message()).find("not a steadyhand recording"), std::string::npos);
-  EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + dir.file("absent.shrec")).c_str(), nullptr), SH_ERROR_IO);
-  EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + path + "?speed=fast").c_str(), nullptr), SH_ERROR_URI);
+  EXPECT_NE(std::string(sh_get_last_error_message()).find("not a steadyhand recording"),
+            std::string::npos);
+  EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + dir.file("absent.shrec")).c_str(), nullptr),
+            SH_ERROR_IO);
+  EXPECT_EQ(sh_tracker_add_source(t, ("replay:" + path + "?speed=fast").c_str(), nullptr),
+            SH_ERROR_URI);
   EXPECT_NE(std::string(sh_get_last_error_message()).find("speed"), std::string::npos);
   sh_tracker_destroy(t);
 }

@@ -14,8 +14,8 @@
 
 #include <gtest/gtest.h>
 
-#include "record/reader.hpp"
 #include "common/robustness_log.hpp"
+#include "record/reader.hpp"
 #include "record/record_test_util.hpp"
 
 using namespace steadyhand;
@@ -45,8 +45,10 @@ TEST(RecordReplay, ReplayAsFastAsPossibleEqualsTheLiveRunBitForBit) {
   EXPECT_EQ(st.samples, 801u * 4u);
   EXPECT_EQ(st.dropped_samples, 0u);
   std::printf("recorded %llu samples in %llu records, %llu bytes, %llu dropped\n",
-              static_cast<unsigned long long>(st.samples), static_cast<unsigned long long>(st.records),
-              static_cast<unsigned long long>(st.bytes_written), static_cast<unsigned long long>(st.dropped_samples));
+              static_cast<unsigned long long>(st.samples),
+              static_cast<unsigned long long>(st.records),
+              static_cast<unsigned long long>(st.bytes_written),
+              static_cast<unsigned long long>(st.dropped_samples));
 
   Capture replay = run_captured({"replay:" + file + "?speed=max"}, SH_FILTER_MODE_PAPER);
   EXPECT_EQ(diff_captures(live, replay), "");
@@ -57,14 +59,16 @@ TEST(RecordReplay, ReplayAsFastAsPossibleEqualsTheLiveRunBitForBit) {
   const auto& palm = live.channels.begin()->second;
   EXPECT_TRUE(palm.back().flags & SH_CHANNEL_VALID);
   EXPECT_NE(std::memcmp(palm.front().q, palm.back().q, sizeof(palm.back().q)), 0);
-  Capture other = run_captured({"sim:?realtime=0&duration_s=8&motion=demo&seed=4"}, SH_FILTER_MODE_PAPER);
+  Capture other =
+      run_captured({"sim:?realtime=0&duration_s=8&motion=demo&seed=4"}, SH_FILTER_MODE_PAPER);
   EXPECT_NE(diff_captures(live, other), "");
 }
 
 TEST(RecordReplay, PacedReplayGivesTheSameOutputsAndFinishes) {
   TempDir dir;
   std::string file = dir.file("short.shrec");
-  Capture live = run_captured({"sim:?realtime=0&duration_s=0.6&motion=flex"}, SH_FILTER_MODE_PAPER, file);
+  Capture live =
+      run_captured({"sim:?realtime=0&duration_s=0.6&motion=flex"}, SH_FILTER_MODE_PAPER, file);
   // speed=4: 0.6 s of recording in about 0.15 s, the same data and time stamps.
   Capture paced = run_captured({"replay:" + file + "?speed=4"}, SH_FILTER_MODE_PAPER);
   EXPECT_EQ(diff_captures(live, paced), "");
@@ -79,7 +83,8 @@ TEST(RecordReplay, PacedReplayGivesTheSameOutputsAndFinishes) {
   bool finished = false;
   for (int i = 0; i < 2000 && !finished; ++i) {
     sh_event e;
-    while (sh_tracker_poll_event(t, &e) == SH_OK) finished = finished || e.type == SH_EVENT_SOURCE_FINISHED;
+    while (sh_tracker_poll_event(t, &e) == SH_OK)
+      finished = finished || e.type == SH_EVENT_SOURCE_FINISHED;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   EXPECT_TRUE(finished);
@@ -102,7 +107,8 @@ TEST(RecordReplay, RefilteringWithAnotherModeEqualsALiveRunInThatMode) {
   std::string file = dir.file("paper.shrec");
   Capture paper = run_captured({kSim}, SH_FILTER_MODE_PAPER, file);
   Capture live_off = run_captured({kSim}, SH_FILTER_MODE_OFF);
-  Capture replay_off = run_captured({"replay:" + file + "?speed=max&mode=off"}, SH_FILTER_MODE_PAPER);
+  Capture replay_off =
+      run_captured({"replay:" + file + "?speed=max&mode=off"}, SH_FILTER_MODE_PAPER);
   EXPECT_EQ(diff_captures(live_off, replay_off), "");
   EXPECT_NE(diff_captures(paper, replay_off), "");
 
@@ -114,7 +120,8 @@ TEST(RecordReplay, RefilteringWithAnotherModeEqualsALiveRunInThatMode) {
   p.improved_still_gain_boost = 2.5f;
   std::string file_imp = dir.file("improved.shrec");
   Capture live_imp = run_captured({kSim}, SH_FILTER_MODE_PAPER, file_imp, &p);
-  Capture replay_imp = run_captured({"replay:" + file + "?speed=max&filter=tracker"}, SH_FILTER_MODE_PAPER, "", &p);
+  Capture replay_imp =
+      run_captured({"replay:" + file + "?speed=max&filter=tracker"}, SH_FILTER_MODE_PAPER, "", &p);
   EXPECT_EQ(diff_captures(live_imp, replay_imp), "");
   EXPECT_NE(diff_captures(paper, replay_imp), "");
   // The recording carries every parameter exactly: its own replay (filter=recorded, the
@@ -134,7 +141,9 @@ TEST(RecordReplay, BindingsAndCalibrationAreRecordedAndApplied) {
   sh_quat m{0.0f, 0.0f, 0.38268343f, 0.92387953f};  // 45 deg about z
   ASSERT_EQ(sh_tracker_set_mounting(t, 2, &m), SH_OK);
   ASSERT_EQ(sh_tracker_set_heading_alignment(t, 0.25f), SH_OK);
-  ASSERT_EQ(sh_tracker_start_recording(t, file.c_str(), "{\"subject\":\"S7\",\"notes\":\"mount test\"}"), SH_OK);
+  ASSERT_EQ(
+      sh_tracker_start_recording(t, file.c_str(), "{\"subject\":\"S7\",\"notes\":\"mount test\"}"),
+      SH_OK);
   sh_quat m2{0.0f, 0.0f, 0.0f, 1.0f};
   ASSERT_EQ(sh_tracker_set_mounting(t, 3, &m2), SH_OK);  // a change during the recording
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
@@ -173,7 +182,8 @@ TEST(RecordReplay, BindingsAndCalibrationAreRecordedAndApplied) {
 
   // calibration=none leaves the replaying tracker's own calibration alone.
   ASSERT_EQ(sh_tracker_create(&desc, &t), SH_OK);
-  ASSERT_EQ(sh_tracker_add_source(t, ("replay:" + file + "?calibration=none").c_str(), nullptr), SH_OK);
+  ASSERT_EQ(sh_tracker_add_source(t, ("replay:" + file + "?calibration=none").c_str(), nullptr),
+            SH_OK);
   ASSERT_EQ(sh_tracker_get_heading_alignment(t, &yaw), SH_OK);
   EXPECT_EQ(yaw, 0.0f);
   sh_tracker_destroy(t);
@@ -191,9 +201,11 @@ TEST(RecordReplay, RecordingIntoAMissingDirectoryFailsWithIoAndAMessage) {
   EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
   EXPECT_EQ(sh_tracker_start_recording(t, nullptr, nullptr), SH_ERROR_INVALID_ARGUMENT);
-  EXPECT_EQ(sh_tracker_start_recording(t, dir.file("a.shrec").c_str(), "[1,2]"), SH_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(sh_tracker_start_recording(t, dir.file("a.shrec").c_str(), "[1,2]"),
+            SH_ERROR_INVALID_ARGUMENT);
   ASSERT_EQ(sh_tracker_start_recording(t, dir.file("a.shrec").c_str(), nullptr), SH_OK);
-  EXPECT_EQ(sh_tracker_start_recording(t, dir.file("b.shrec").c_str(), nullptr), SH_ERROR_INVALID_STATE);
+  EXPECT_EQ(sh_tracker_start_recording(t, dir.file("b.shrec").c_str(), nullptr),
+            SH_ERROR_INVALID_STATE);
   EXPECT_EQ(sh_tracker_stop_recording(t), SH_OK);
   EXPECT_EQ(sh_tracker_stop_recording(t), SH_OK);  // nothing to stop: fine
   sh_filter_params p;
@@ -238,7 +250,8 @@ TEST(RecordReplay, WriteFailureStopsTheRecordingAndKeepsWhatWasWritten) {
     }
     if (st.state != SH_RECORDING_FAILED) _exit(20);
     if (!event) _exit(21);
-    if (st.error != SH_ERROR_IO || std::strstr(st.last_error, "File too large") == nullptr) _exit(22);
+    if (st.error != SH_ERROR_IO || std::strstr(st.last_error, "File too large") == nullptr)
+      _exit(22);
     if (!sh_tracker_is_running(t)) _exit(23);
     if (sh_tracker_stop_recording(t) != SH_OK) _exit(24);
     sh_tracker_destroy(t);
@@ -253,12 +266,13 @@ TEST(RecordReplay, WriteFailureStopsTheRecordingAndKeepsWhatWasWritten) {
   EXPECT_GT(all.records.size(), 100u);
   size_t size = steadyhand::testing::read_bytes(file).size();
   EXPECT_LE(size, kLimit);
-  steadyhand::testing::log_fault("recording", "file-size limit reached mid-recording (RLIMIT_FSIZE)", 1,
-                                 all.issues.empty() ? 1 : 0,
-                                 "SH_RECORDING_FAILED with 'File too large', event, tracker running",
-                                 std::to_string(all.records.size()) + " intact records kept in " +
-                                     std::to_string(size) + " bytes",
-                                 -1);
+  steadyhand::testing::log_fault(
+      "recording", "file-size limit reached mid-recording (RLIMIT_FSIZE)", 1,
+      all.issues.empty() ? 1 : 0,
+      "SH_RECORDING_FAILED with 'File too large', event, tracker running",
+      std::to_string(all.records.size()) + " intact records kept in " + std::to_string(size) +
+          " bytes",
+      -1);
   std::printf("file-size limit %llu bytes: %zu intact records kept in %zu bytes\n",
               static_cast<unsigned long long>(kLimit), all.records.size(), size);
 }
@@ -270,7 +284,7 @@ struct Stepped {
   std::vector<std::array<float, 4>> palm;  ///< the palm orientation after each palm sample
   std::vector<int64_t> palm_ns;            ///< and its time stamp
   std::vector<std::array<float, 3>> palm_gyro, palm_bias;  ///< its raw rate, the filter's bias
-  uint64_t samples = 0;                    ///< samples pushed by all steps
+  uint64_t samples = 0;                                    ///< samples pushed by all steps
   bool finished_event = false;
   sh_source_state state = SH_SOURCE_STOPPED;
 };
@@ -313,7 +327,8 @@ Stepped step_through(const std::string& file) {
       if (cs.samples != palm_samples) {  // this step was a palm sample: one more, exactly
         EXPECT_EQ(cs.samples, palm_samples + 1);
         palm_samples = cs.samples;
-        out.palm.push_back({cs.orientation.x, cs.orientation.y, cs.orientation.z, cs.orientation.w});
+        out.palm.push_back(
+            {cs.orientation.x, cs.orientation.y, cs.orientation.z, cs.orientation.w});
         out.palm_ns.push_back(cs.timestamp_ns);
         out.palm_gyro.push_back({cs.gyro_rad_s.x, cs.gyro_rad_s.y, cs.gyro_rad_s.z});
         out.palm_bias.push_back({cs.gyro_bias_rad_s.x, cs.gyro_bias_rad_s.y, cs.gyro_bias_rad_s.z});

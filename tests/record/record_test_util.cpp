@@ -35,16 +35,19 @@ TempDir::~TempDir() {
       std::string n = e->d_name;
       if (n == "." || n == "..") continue;
       std::string p = dirs[i] + "/" + n;
-      if (e->d_type == DT_DIR) dirs.push_back(p);
-      else ::unlink(p.c_str());
+      if (e->d_type == DT_DIR)
+        dirs.push_back(p);
+      else
+        ::unlink(p.c_str());
     }
     closedir(d);
   }
   for (size_t i = dirs.size(); i-- > 0;) ::rmdir(dirs[i].c_str());
 }
 
-Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode, const std::string& record_path,
-                     const sh_filter_params* params, sh_recording_status* out_status) {
+Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode,
+                     const std::string& record_path, const sh_filter_params* params,
+                     sh_recording_status* out_status) {
   Capture cap;
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
@@ -58,7 +61,8 @@ Capture run_captured(const std::vector<std::string>& uris, sh_filter_mode mode, 
   std::vector<sh_source_id> sources;
   for (const auto& u : uris) {
     sh_source_id id;
-    EXPECT_EQ(sh_tracker_add_source(t, u.c_str(), &id), SH_OK) << u << ": " << sh_get_last_error_message();
+    EXPECT_EQ(sh_tracker_add_source(t, u.c_str(), &id), SH_OK)
+        << u << ": " << sh_get_last_error_message();
     sources.push_back(id);
   }
   uint32_t n = 0;
@@ -158,14 +162,16 @@ std::string diff_snapshots(const ChannelSnapshot& a, const ChannelSnapshot& b) {
 
 std::string diff_captures(const Capture& a, const Capture& b) {
   if (a.channels.size() != b.channels.size()) {
-    return "channel count " + std::to_string(a.channels.size()) + " vs " + std::to_string(b.channels.size());
+    return "channel count " + std::to_string(a.channels.size()) + " vs " +
+           std::to_string(b.channels.size());
   }
   for (const auto& [name, sa] : a.channels) {
     auto it = b.channels.find(name);
     if (it == b.channels.end()) return "channel '" + name + "' missing";
     const auto& sb = it->second;
     if (sa.size() != sb.size()) {
-      return "channel '" + name + "': " + std::to_string(sa.size()) + " vs " + std::to_string(sb.size()) + " samples";
+      return "channel '" + name + "': " + std::to_string(sa.size()) + " vs " +
+             std::to_string(sb.size()) + " samples";
     }
     for (size_t i = 0; i < sa.size(); ++i) {
       std::string d = diff_snapshots(sa[i], sb[i]);
@@ -183,12 +189,14 @@ std::string diff_captures(const Capture& a, const Capture& b) {
 
 std::vector<uint8_t> read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
 }
 
 void write_bytes(const std::string& path, const std::vector<uint8_t>& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
 }
 
 }  // namespace steadyhand::testing

@@ -23,7 +23,8 @@ using yost_test::Via;
 TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
   std::atomic<bool> finished{false};
   std::thread watchdog([&] {
-    for (int i = 0; i < 1200 && !finished.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    for (int i = 0; i < 1200 && !finished.load(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     if (!finished.load()) {
       std::fprintf(stderr, "stress test: no progress for 120 s (deadlock?)\n");
       std::abort();
@@ -43,15 +44,19 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
     readers.emplace_back([&, r] {
       while (!stop.load(std::memory_order_relaxed)) {
         sh_hand_pose hp;
-        if (sh_tracker_get_hand_pose(t, static_cast<sh_hand>(r % 2), &hp) != SH_OK) failures.fetch_add(1);
+        if (sh_tracker_get_hand_pose(t, static_cast<sh_hand>(r % 2), &hp) != SH_OK)
+          failures.fetch_add(1);
         for (const sh_pose& p : hp.segments) {
           if (!(p.flags & SH_POSE_ORIENTATION_VALID)) continue;
-          double n = double(p.orientation.x) * p.orientation.x + double(p.orientation.y) * p.orientation.y +
-                     double(p.orientation.z) * p.orientation.z + double(p.orientation.w) * p.orientation.w;
+          double n = double(p.orientation.x) * p.orientation.x +
+                     double(p.orientation.y) * p.orientation.y +
+                     double(p.orientation.z) * p.orientation.z +
+                     double(p.orientation.w) * p.orientation.w;
           if (std::abs(n - 1.0) > 1e-4 || !std::isfinite(p.position_m.x)) bad_quats.fetch_add(1);
         }
         sh_pose p;
-        if (sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p) != SH_OK) failures.fetch_add(1);
+        if (sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_INDEX_TIP, &p) != SH_OK)
+          failures.fetch_add(1);
         if (r == 3) {  // also the slower reads an inspector makes
           uint32_t n = 0;
           sh_channel_info ch[SH_MAX_CHANNELS];
@@ -62,11 +67,11 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
             sh_channel_state s{};
             s.struct_size = sizeof s;
             sh_result cs = sh_tracker_get_channel_state(t, ch[i].id, &s);
-            if (cs != SH_OK && cs != SH_ERROR_NOT_FOUND) failures.fetch_add(1);  // may vanish meanwhile
+            if (cs != SH_OK && cs != SH_ERROR_NOT_FOUND)
+              failures.fetch_add(1);  // may vanish meanwhile
           }
           sh_event ev;
-          while (sh_tracker_poll_event(t, &ev) == SH_OK) {
-          }
+          while (sh_tracker_poll_event(t, &ev) == SH_OK) {}
         }
         reads.fetch_add(1, std::memory_order_relaxed);
       }
@@ -92,7 +97,8 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
     rig.sources.clear();
     ASSERT_EQ(sh_tracker_remove_source(t, sim), SH_OK);
     EXPECT_EQ(thread_count(), threads_before);  // every removed source's thread is gone
-    if (thread_count() == threads_before && failures.load() + bad_quats.load() == failures_before) ++clean_rounds;
+    if (thread_count() == threads_before && failures.load() + bad_quats.load() == failures_before)
+      ++clean_rounds;
   }
   rig.add_all(Via::Termios);  // destroyed while running, below
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -103,17 +109,22 @@ TEST(Stress, ReadersWhileSourcesChurnAndUnplug) {
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   finished = true;
   watchdog.join();
-  std::printf("stress: %d rounds in %.1f s, %llu reads on 4 threads, %llu failed, %llu bad values\n", rounds, secs,
-              static_cast<unsigned long long>(reads.load()), static_cast<unsigned long long>(failures.load()),
-              static_cast<unsigned long long>(bad_quats.load()));
+  std::printf(
+      "stress: %d rounds in %.1f s, %llu reads on 4 threads, %llu failed, %llu bad values\n",
+      rounds, secs, static_cast<unsigned long long>(reads.load()),
+      static_cast<unsigned long long>(failures.load()),
+      static_cast<unsigned long long>(bad_quats.load()));
   char observed[200];
-  std::snprintf(observed, sizeof observed, "%llu reads on 4 threads in %.1f s, %llu failed, %llu bad values",
-                static_cast<unsigned long long>(reads.load()), secs, static_cast<unsigned long long>(failures.load()),
+  std::snprintf(observed, sizeof observed,
+                "%llu reads on 4 threads in %.1f s, %llu failed, %llu bad values",
+                static_cast<unsigned long long>(reads.load()), secs,
+                static_cast<unsigned long long>(failures.load()),
                 static_cast<unsigned long long>(bad_quats.load()));
-  log_fault("threads", "source churn under 4 reader threads (add, unplug, stop, replug, start, remove)",
-            static_cast<uint64_t>(rounds), static_cast<uint64_t>(clean_rounds),
-            "every read succeeds with a unit quaternion, no thread left behind, destroy while running",
-            observed);
+  log_fault(
+      "threads", "source churn under 4 reader threads (add, unplug, stop, replug, start, remove)",
+      static_cast<uint64_t>(rounds), static_cast<uint64_t>(clean_rounds),
+      "every read succeeds with a unit quaternion, no thread left behind, destroy while running",
+      observed);
   EXPECT_EQ(failures.load(), 0u);
   EXPECT_EQ(bad_quats.load(), 0u);
   EXPECT_GT(reads.load(), 1000u);

@@ -30,15 +30,18 @@ TEST(Conventions, UnityMirrorsZ) {
   Quaterniond q(Eigen::AngleAxisd(0.7, Vector3d(0.3, -0.5, 0.8).normalized()));
   Vector3d v(0.2, -0.4, 0.9);
   Vector3d a = position_from_yup(q * v, SH_CONVENTION_UNITY);
-  Vector3d b = orientation_from_yup(q, SH_CONVENTION_UNITY) * position_from_yup(v, SH_CONVENTION_UNITY);
+  Vector3d b =
+      orientation_from_yup(q, SH_CONVENTION_UNITY) * position_from_yup(v, SH_CONVENTION_UNITY);
   EXPECT_LT((a - b).norm(), 1e-12);
 }
 
 TEST(Conventions, RoundTrips) {
   Quaterniond q(Eigen::AngleAxisd(1.1, Vector3d(1, 2, 3).normalized()));
   Vector3d p(0.4, 0.5, 0.6);
-  for (sh_convention c : {SH_CONVENTION_RIGHT_HANDED_Y_UP, SH_CONVENTION_UNITY, SH_CONVENTION_ENU}) {
-    EXPECT_LT(rotation_angle(orientation_to_yup(orientation_from_yup(q, c), c) * q.conjugate()), 1e-12);
+  for (sh_convention c :
+       {SH_CONVENTION_RIGHT_HANDED_Y_UP, SH_CONVENTION_UNITY, SH_CONVENTION_ENU}) {
+    EXPECT_LT(rotation_angle(orientation_to_yup(orientation_from_yup(q, c), c) * q.conjugate()),
+              1e-12);
     EXPECT_LT((position_to_yup(position_from_yup(p, c), c) - p).norm(), 1e-12);
   }
 }

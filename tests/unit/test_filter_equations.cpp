@@ -97,7 +97,8 @@ TEST(Eq10to14MagneticCorrection, CorrectedOrientationPredictsTheMeasuredField) {
   for (int trial = 0; trial < 1000; ++trial) {
     Quaterniond q_g = random_q();
     Vector3d m0 = random_v(45.0);
-    Quaterniond q_gm = q_g * OrientationFilter::correction(m0, OrientationFilter::predict(q_g, m_int));
+    Quaterniond q_gm =
+        q_g * OrientationFilter::correction(m0, OrientationFilter::predict(q_g, m_int));
     Vector3d predicted = OrientationFilter::predict(q_gm, m_int);
     EXPECT_LT((predicted.normalized() - m0.normalized()).norm(), 1e-6);
   }
@@ -233,9 +234,9 @@ TEST(Eq2Bias, WindowOfTenSecondsAt500HzAveragesTheWholeWindow) {
 // estimate (Eq. 2 alone).
 namespace {
 struct DriftRun {
-  Vector3d bias_run_end;        ///< the estimate at the end of the second still run
-  Vector3d bias_after_motion;   ///< the estimate 10 s into the motion after the second run
-  Vector3d bias_long_after;     ///< ... 40 s into it (past the 20 s the rate was measured over)
+  Vector3d bias_run_end;       ///< the estimate at the end of the second still run
+  Vector3d bias_after_motion;  ///< the estimate 10 s into the motion after the second run
+  Vector3d bias_long_after;    ///< ... 40 s into it (past the 20 s the rate was measured over)
 };
 DriftRun run_drift(bool refine, const Vector3d& b1, const Vector3d& b2) {
   BiasEstimatorParams p;
@@ -248,9 +249,9 @@ DriftRun run_drift(bool refine, const Vector3d& b1, const Vector3d& b2) {
   auto run = [&](const Vector3d& rate, double s) {
     for (int k = 0; k < static_cast<int>(s / dt + 0.5); ++k) est.update(rate, g, nullptr, dt, true);
   };
-  run(b1, 4.0);     // still, run middle at 2 s
+  run(b1, 4.0);  // still, run middle at 2 s
   run(moving, 18.0);
-  run(b2, 4.0);     // still, run middle at 24 s: 22 s after the first
+  run(b2, 4.0);  // still, run middle at 24 s: 22 s after the first
   DriftRun r;
   r.bias_run_end = est.bias();
   run(moving, 10.0);
@@ -313,18 +314,27 @@ TEST(Params, TheFiltersOwnDefaultsAreTheAbisDefaults) {
   EXPECT_EQ(a.earth_frame, b.earth_frame);
   EXPECT_EQ(a.bias.window_average, b.bias.window_average);
   EXPECT_EQ(a.bias.refine, b.bias.refine);
-  const double pairs[][2] = {
-      {a.gravity_m_s2, b.gravity_m_s2}, {a.init_timeout_s, b.init_timeout_s},
-      {a.bias.window_s, b.bias.window_s}, {a.bias.still_gyro_rad_s, b.bias.still_gyro_rad_s},
-      {a.bias.still_accel_m_s2, b.bias.still_accel_m_s2}, {a.bias.gravity_m_s2, b.bias.gravity_m_s2},
-      {a.bias.refine_tau_s, b.bias.refine_tau_s}, {a.alpha_still, b.alpha_still},
-      {a.alpha_moving, b.alpha_moving}, {a.stillness_gyro_scale_rad_s, b.stillness_gyro_scale_rad_s},
-      {a.stillness_accel_scale_m_s2, b.stillness_accel_scale_m_s2}, {a.tilt_tau_s, b.tilt_tau_s},
-      {a.heading_tau_s, b.heading_tau_s}, {a.acc_lowpass_tau_s, b.acc_lowpass_tau_s},
-      {a.motion_bias_tau_s, b.motion_bias_tau_s}, {a.shock_m_s2, b.shock_m_s2},
-      {a.shock_hold_max_s, b.shock_hold_max_s}, {a.mag_norm_tolerance, b.mag_norm_tolerance},
-      {a.mag_dip_tolerance_rad, b.mag_dip_tolerance_rad}, {a.mag_adopt_after_s, b.mag_adopt_after_s},
-      {a.still_gain_boost, b.still_gain_boost}};
+  const double pairs[][2] = {{a.gravity_m_s2, b.gravity_m_s2},
+                             {a.init_timeout_s, b.init_timeout_s},
+                             {a.bias.window_s, b.bias.window_s},
+                             {a.bias.still_gyro_rad_s, b.bias.still_gyro_rad_s},
+                             {a.bias.still_accel_m_s2, b.bias.still_accel_m_s2},
+                             {a.bias.gravity_m_s2, b.bias.gravity_m_s2},
+                             {a.bias.refine_tau_s, b.bias.refine_tau_s},
+                             {a.alpha_still, b.alpha_still},
+                             {a.alpha_moving, b.alpha_moving},
+                             {a.stillness_gyro_scale_rad_s, b.stillness_gyro_scale_rad_s},
+                             {a.stillness_accel_scale_m_s2, b.stillness_accel_scale_m_s2},
+                             {a.tilt_tau_s, b.tilt_tau_s},
+                             {a.heading_tau_s, b.heading_tau_s},
+                             {a.acc_lowpass_tau_s, b.acc_lowpass_tau_s},
+                             {a.motion_bias_tau_s, b.motion_bias_tau_s},
+                             {a.shock_m_s2, b.shock_m_s2},
+                             {a.shock_hold_max_s, b.shock_hold_max_s},
+                             {a.mag_norm_tolerance, b.mag_norm_tolerance},
+                             {a.mag_dip_tolerance_rad, b.mag_dip_tolerance_rad},
+                             {a.mag_adopt_after_s, b.mag_adopt_after_s},
+                             {a.still_gain_boost, b.still_gain_boost}};
   for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; ++i) {
     // The ABI holds floats: equal to the float of the filter's default.
     EXPECT_EQ(pairs[i][0], static_cast<double>(static_cast<float>(pairs[i][1]))) << "field " << i;

@@ -76,8 +76,8 @@ TEST(HermiteGap, RecoversTheRotationTheTrapezoidMisses) {
                                                after.slope_oldest(), gap_s);
     Quaterniond trapezoid = paper::exp_pure(0.25 * gap_s * (rate_at(t0) + rate_at(t1)));
     double e_h = angle_deg(hermite, truth), e_t = angle_deg(trapezoid, truth);
-    EXPECT_LT(e_h, 0.25 * e_t + 0.01) << "gap " << gap_s << ": hermite " << e_h
-                                      << " deg, trapezoid " << e_t;
+    EXPECT_LT(e_h, 0.25 * e_t + 0.01)
+        << "gap " << gap_s << ": hermite " << e_h << " deg, trapezoid " << e_t;
     if (gap_s >= 0.2) {
       EXPECT_GT(e_t, 1.0) << "the case must be one the trapezoid misses";
     }

@@ -19,7 +19,8 @@ TEST(GloveModel, IntegratedTrueRateFollowsTheTrueOrientation) {
     std::array<Eigen::Quaterniond, kImuCount> q = t0.sensor_to_enu;
     for (int k = 1; k <= 10000; ++k) {  // 10 s
       GloveTruth t = model.truth_at((k - 0.5) * dt);
-      for (int i = 0; i < kImuCount; ++i) q[i] = OrientationFilter::integrate(q[i], t.rate_body_rad_s[i], dt);
+      for (int i = 0; i < kImuCount; ++i)
+        q[i] = OrientationFilter::integrate(q[i], t.rate_body_rad_s[i], dt);
     }
     GloveTruth end = model.truth_at(10.0);
     for (int i = 0; i < kImuCount; ++i) {

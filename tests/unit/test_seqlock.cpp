@@ -32,12 +32,14 @@ TEST(LatestValue, ReadersNeverSeeATornValue) {
         for (uint64_t w : s.words) {
           if (w != s.words[0]) {
             torn.fetch_add(1);
-            std::printf("torn: word %llu vs first %llu\n", (unsigned long long)w, (unsigned long long)s.words[0]);
+            std::printf("torn: word %llu vs first %llu\n", (unsigned long long)w,
+                        (unsigned long long)s.words[0]);
           }
         }
         if (s.words[0] < last) {
           torn.fetch_add(1);  // never goes back in time
-          std::printf("backwards: %llu after %llu\n", (unsigned long long)s.words[0], (unsigned long long)last);
+          std::printf("backwards: %llu after %llu\n", (unsigned long long)s.words[0],
+                      (unsigned long long)last);
         }
         if (s.words[0] != last) {
           fresh.fetch_add(1);
@@ -68,7 +70,8 @@ TEST(LatestValue, ReadersNeverSeeATornValue) {
   done = true;
   for (auto& t : readers) t.join();
   std::printf("reads %llu, fresh values seen %llu, torn %llu\n",
-              static_cast<unsigned long long>(reads.load()), static_cast<unsigned long long>(fresh.load()),
+              static_cast<unsigned long long>(reads.load()),
+              static_cast<unsigned long long>(fresh.load()),
               static_cast<unsigned long long>(torn.load()));
   EXPECT_EQ(torn.load(), 0u);
   for (auto& f : fresh_per_reader) EXPECT_GE(f.load(), 100u);  // each reader saw fresh values

@@ -36,14 +36,15 @@ TEST(Skeleton, DistalFlexesTwoThirdsOfTheIntermediate) {
     // Proximal flexed by 0.4, intermediate by theta more, with a small twist about -Z that the
     // swing-twist decomposition must ignore.
     Quaterniond prox = flexion_rotation(0.4);
-    Quaterniond inter = prox * flexion_rotation(theta) *
-                        Quaterniond(Eigen::AngleAxisd(0.1, Vector3d::UnitZ()));
+    Quaterniond inter =
+        prox * flexion_rotation(theta) * Quaterniond(Eigen::AngleAxisd(0.1, Vector3d::UnitZ()));
     in.segments[SH_SEGMENT_INDEX_PROXIMAL].orientation = prox;
     in.segments[SH_SEGMENT_INDEX_INTERMEDIATE].orientation = inter;
     HandOutput out;
     solve_hand(in, out);
     const JointPose& distal = out.joints[SH_SEGMENT_INDEX_DISTAL];
-    double dip = flexion_angle(out.joints[SH_SEGMENT_INDEX_INTERMEDIATE].orientation, distal.orientation);
+    double dip =
+        flexion_angle(out.joints[SH_SEGMENT_INDEX_INTERMEDIATE].orientation, distal.orientation);
     double pip = flexion_angle(prox, inter);
     EXPECT_NEAR(pip, theta, 1e-3);
     EXPECT_NEAR(dip, 2.0 / 3.0 * pip, 1e-9) << "theta " << theta;
@@ -92,13 +93,15 @@ TEST(Skeleton, ForwardKinematicsFollowsBoneLengths) {
   const auto& j = out.joints;
   EXPECT_LT((j[SH_SEGMENT_WRIST].position_m - in.position.wrist_m).norm(), 1e-12);
   double l_prox = in.geometry.bone_length_m[SH_SEGMENT_INDEX_PROXIMAL];
-  Vector3d d = j[SH_SEGMENT_INDEX_INTERMEDIATE].position_m - j[SH_SEGMENT_INDEX_PROXIMAL].position_m;
+  Vector3d d =
+      j[SH_SEGMENT_INDEX_INTERMEDIATE].position_m - j[SH_SEGMENT_INDEX_PROXIMAL].position_m;
   EXPECT_LT((d - Vector3d(0, 0, -l_prox)).norm(), 1e-12);
   // A 90 degree flexion of the proximal phalanx points the rest of the finger down (-Y).
   in.segments[SH_SEGMENT_INDEX_PROXIMAL].orientation = flexion_rotation(M_PI / 2);
   in.segments[SH_SEGMENT_INDEX_INTERMEDIATE].orientation = flexion_rotation(M_PI / 2);
   solve_hand(in, out);
-  d = out.joints[SH_SEGMENT_INDEX_INTERMEDIATE].position_m - out.joints[SH_SEGMENT_INDEX_PROXIMAL].position_m;
+  d = out.joints[SH_SEGMENT_INDEX_INTERMEDIATE].position_m -
+      out.joints[SH_SEGMENT_INDEX_PROXIMAL].position_m;
   EXPECT_LT((d - Vector3d(0, -l_prox, 0)).norm(), 1e-9);
   // Right hand: the thumb is on the -X side when the palm faces down.
   EXPECT_LT(out.joints[SH_SEGMENT_THUMB_METACARPAL].position_m.x(), in.position.wrist_m.x());

@@ -35,9 +35,20 @@ TEST(Uri, PercentDecoding) {
 }
 
 TEST(Uri, MalformedInputIsAnErrorThatSaysWhat) {
-  const char* bad[] = {"", "noscheme", ":x", "1abc:x", "sim:?=1", "sim:?a", "sim:?a=1&&b=2",
-                       "natnet://:1510", "natnet://h:0", "natnet://h:99999", "natnet://h:12x",
-                       "sim:%zz", "sim:%4", "natnet://[::1"};
+  const char* bad[] = {"",
+                       "noscheme",
+                       ":x",
+                       "1abc:x",
+                       "sim:?=1",
+                       "sim:?a",
+                       "sim:?a=1&&b=2",
+                       "natnet://:1510",
+                       "natnet://h:0",
+                       "natnet://h:99999",
+                       "natnet://h:12x",
+                       "sim:%zz",
+                       "sim:%4",
+                       "natnet://[::1"};
   for (const char* s : bad) {
     try {
       Uri::parse(s);

@@ -20,19 +20,14 @@ const Vec3 kOffsetsYUp[kRedCubes] = {{0, 0, -kCubeDistance_m},
 const char* const kResultsHeader = "subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s";
 }  // namespace
 
-const char* cube_name(int i) {
-  return i >= 0 && i < kRedCubes ? kCubeNames[i] : "?";
-}
+const char* cube_name(int i) { return i >= 0 && i < kRedCubes ? kCubeNames[i] : "?"; }
 
 Vec3 red_cube_offset(int i, sh_convention convention) {
   Vec3 v = kOffsetsYUp[std::clamp(i, 0, kRedCubes - 1)];
   switch (convention) {
-    case SH_CONVENTION_UNITY:
-      return {v.x, v.y, -v.z};
-    case SH_CONVENTION_ENU:
-      return {v.x, -v.z, v.y};
-    default:
-      return v;
+    case SH_CONVENTION_UNITY: return {v.x, v.y, -v.z};
+    case SH_CONVENTION_ENU: return {v.x, -v.z, v.y};
+    default: return v;
   }
 }
 

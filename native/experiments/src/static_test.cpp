@@ -15,9 +15,7 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-std::array<float, 4> to_array(const sh_quat& q) {
-  return {q.x, q.y, q.z, q.w};
-}
+std::array<float, 4> to_array(const sh_quat& q) { return {q.x, q.y, q.z, q.w}; }
 
 /// Angle between two orientations, degrees (0..180).
 double angle_deg(const std::array<float, 4>& a, const std::array<float, 4>& b) {
@@ -52,14 +50,10 @@ std::vector<sh_channel_info> imu_channels(const sh_tracker* t) {
 
 const char* mode_name(sh_filter_mode m) {
   switch (m) {
-    case SH_FILTER_MODE_OFF:
-      return "OFF";
-    case SH_FILTER_MODE_PAPER:
-      return "PAPER";
-    case SH_FILTER_MODE_IMPROVED:
-      return "IMPROVED";
-    default:
-      return "?";
+    case SH_FILTER_MODE_OFF: return "OFF";
+    case SH_FILTER_MODE_PAPER: return "PAPER";
+    case SH_FILTER_MODE_IMPROVED: return "IMPROVED";
+    default: return "?";
   }
 }
 

@@ -82,5 +82,4 @@ extern "C" {
 SH_API const char* SH_CALL sh_get_last_error_message(void) {
   return steadyhand::api::last_error_message();
 }
-
 }

@@ -7,15 +7,15 @@
 #include <new>
 #include <string>
 
-#include "filter/filter_params_map.hpp"
 #include "api/handle_registry.hpp"
 #include "api/struct_versions.hpp"
 #include "base/error.hpp"
 #include "base/names.hpp"
 #include "base/raw_enum.hpp"
 #include "core/tracker.hpp"
-#include "record/recording_tap.hpp"
+#include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
+#include "record/recording_tap.hpp"
 #include "steadyhand/steadyhand.h"
 
 /// A tracker and its recording, a tap attached for the tracker's lifetime. The recording is
@@ -37,7 +37,8 @@ struct sh_filter {
   uint64_t magic = kMagic;
   sh_filter_params abi;  ///< as the caller set them (sh_filter_get_params)
   steadyhand::OrientationFilter impl;
-  explicit sh_filter(const sh_filter_params& p) : abi(p), impl(steadyhand::filter_params_from_abi(p)) {
+  explicit sh_filter(const sh_filter_params& p)
+      : abi(p), impl(steadyhand::filter_params_from_abi(p)) {
     abi.struct_size = sizeof(sh_filter_params);
   }
 };

@@ -22,7 +22,8 @@ bool finite3(const float v[3]) {
 
 extern "C" {
 
-SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params, uint32_t struct_size) {
+SH_API sh_result SH_CALL sh_filter_params_init_sized(sh_filter_params* params,
+                                                     uint32_t struct_size) {
   return guard([&] {
     init_versioned(params, struct_size, steadyhand::default_abi_filter_params(), "params");
     return SH_OK;
@@ -59,8 +60,8 @@ SH_API void SH_CALL sh_filter_destroy(sh_filter* filter) {
   delete filter;
 }
 
-SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro[3], const float accel[3],
-                                          const float mag[3], double dt_s) {
+SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro[3],
+                                          const float accel[3], const float mag[3], double dt_s) {
   return guard([&] {
     auto& f = filter_of(filter);
     require(gyro, "gyro_rad_s");
@@ -103,7 +104,8 @@ SH_API sh_result SH_CALL sh_filter_set_params(sh_filter* filter, const sh_filter
   return guard([&] {
     auto& f = filter_of(filter);
     sh_filter_params p = read_versioned(params, "params", steadyhand::default_abi_filter_params());
-    f.set_params(steadyhand::filter_params_from_abi(p));  // validates first: nothing changes on error
+    f.set_params(
+        steadyhand::filter_params_from_abi(p));  // validates first: nothing changes on error
     filter->abi = p;
     filter->abi.struct_size = sizeof(sh_filter_params);
     return SH_OK;

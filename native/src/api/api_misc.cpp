@@ -7,7 +7,6 @@
 using steadyhand::Error;
 using namespace steadyhand::api;
 
-
 extern "C" {
 
 SH_API uint32_t SH_CALL sh_get_api_version(void) { return SH_API_VERSION; }

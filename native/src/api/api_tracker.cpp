@@ -90,8 +90,7 @@ SH_API void SH_CALL sh_tracker_destroy(sh_tracker* tracker) {
     if (tracker->magic != sh_tracker::kMagic) return;  // corrupt: leak rather than crash
     tracker->magic = 0;
     delete tracker;
-  } catch (...) {
-  }
+  } catch (...) {}
 }
 
 SH_API sh_result SH_CALL sh_tracker_add_source(sh_tracker* tracker, const char* uri,
@@ -175,7 +174,8 @@ SH_API sh_result SH_CALL sh_tracker_get_segment_truth(const sh_tracker* tracker,
     check_segment(segment);
     require(out_pose, "out_pose");
     t.segment_pose(hand, segment, *out_pose, true);
-    if (out_pose->flags == 0) throw Error(SH_ERROR_NOT_READY, "no ground truth is known for this hand");
+    if (out_pose->flags == 0)
+      throw Error(SH_ERROR_NOT_READY, "no ground truth is known for this hand");
     return SH_OK;
   });
 }
@@ -191,8 +191,9 @@ SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker
     // The array's stride is the caller's struct size: the first entry's struct_size (0 = this
     // library's), which every entry must repeat (or leave 0). Checked before anything is
     // written.
-    uint32_t stride = n > 0 && out[0].struct_size != 0 ? out[0].struct_size
-                                                       : static_cast<uint32_t>(sizeof(sh_channel_info));
+    uint32_t stride = n > 0 && out[0].struct_size != 0
+                          ? out[0].struct_size
+                          : static_cast<uint32_t>(sizeof(sh_channel_info));
     check_size_value<sh_channel_info>(stride, "out_channels[0]");
     if (stride % alignof(sh_channel_info) != 0) {
       throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[0]->struct_size " + std::to_string(stride) +
@@ -206,10 +207,9 @@ SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker
     for (size_t i = 1; i < n; ++i) {
       uint32_t s = entry(i)->struct_size;
       if (s != 0 && s != stride) {
-        throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[" + std::to_string(i) +
-                                              "]->struct_size is " + std::to_string(s) +
-                                              ", expected " + std::to_string(stride) +
-                                              " like out_channels[0] (or 0)");
+        throw Error(SH_ERROR_STRUCT_SIZE,
+                    "out_channels[" + std::to_string(i) + "]->struct_size is " + std::to_string(s) +
+                        ", expected " + std::to_string(stride) + " like out_channels[0] (or 0)");
       }
     }
     *out_count = static_cast<uint32_t>(list.size());
@@ -240,7 +240,8 @@ SH_API sh_result SH_CALL sh_tracker_bind_channel(sh_tracker* tracker, sh_channel
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker, sh_channel_id channel,
+SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
+                                                      sh_channel_id channel,
                                                       sh_channel_state* out) {
   return guard([&] {
     const auto& t = tracker_of(tracker);
@@ -253,8 +254,8 @@ SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker, sh_source_id source,
-                                                      sh_source_status* out) {
+SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
+                                                      sh_source_id source, sh_source_status* out) {
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_status");
@@ -277,7 +278,8 @@ SH_API sh_result SH_CALL sh_tracker_poll_event(sh_tracker* tracker, sh_event* ou
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_calibrate_flat_hand(sh_tracker* tracker, sh_hand hand, int set_heading) {
+SH_API sh_result SH_CALL sh_tracker_calibrate_flat_hand(sh_tracker* tracker, sh_hand hand,
+                                                        int set_heading) {
   return guard([&] {
     auto& t = tracker_of(tracker);
     check_hand(hand);
@@ -358,8 +360,8 @@ SH_API sh_result SH_CALL sh_tracker_load_calibration(sh_tracker* tracker, const 
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_set_bone_length(sh_tracker* tracker, sh_hand hand, sh_segment segment,
-                                                    float length_m) {
+SH_API sh_result SH_CALL sh_tracker_set_bone_length(sh_tracker* tracker, sh_hand hand,
+                                                    sh_segment segment, float length_m) {
   return guard([&] {
     auto& t = tracker_of(tracker);
     check_hand(hand);
@@ -381,7 +383,8 @@ SH_API sh_result SH_CALL sh_tracker_get_bone_length(const sh_tracker* tracker, s
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_set_hand_anchor(sh_tracker* tracker, sh_hand hand, const sh_vec3* p) {
+SH_API sh_result SH_CALL sh_tracker_set_hand_anchor(sh_tracker* tracker, sh_hand hand,
+                                                    const sh_vec3* p) {
   return guard([&] {
     auto& t = tracker_of(tracker);
     check_hand(hand);
@@ -391,14 +394,16 @@ SH_API sh_result SH_CALL sh_tracker_set_hand_anchor(sh_tracker* tracker, sh_hand
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_set_flex_thresholds(sh_tracker* tracker, float begin_rad, float end_rad) {
+SH_API sh_result SH_CALL sh_tracker_set_flex_thresholds(sh_tracker* tracker, float begin_rad,
+                                                        float end_rad) {
   return guard([&] {
     tracker_of(tracker).set_flex_thresholds(begin_rad, end_rad);
     return SH_OK;
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_set_timeouts(sh_tracker* tracker, double stale_s, double lost_s) {
+SH_API sh_result SH_CALL sh_tracker_set_timeouts(sh_tracker* tracker, double stale_s,
+                                                 double lost_s) {
   return guard([&] {
     tracker_of(tracker).set_timeouts(stale_s, lost_s);
     return SH_OK;
@@ -440,8 +445,8 @@ SH_API sh_result SH_CALL sh_tracker_get_recording_status(const sh_tracker* track
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* tracker, sh_source_id source,
-                                                         uint64_t* out) {
+SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* tracker,
+                                                         sh_source_id source, uint64_t* out) {
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_samples");
@@ -450,7 +455,8 @@ SH_API sh_result SH_CALL sh_tracker_get_recorded_samples(const sh_tracker* track
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker, const sh_filter_params* params) {
+SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker,
+                                                      const sh_filter_params* params) {
   return guard([&] {
     auto& t = tracker_of(tracker);
     sh_filter_params p = read_versioned(params, "params", steadyhand::default_abi_filter_params());
@@ -459,7 +465,8 @@ SH_API sh_result SH_CALL sh_tracker_set_filter_params(sh_tracker* tracker, const
   });
 }
 
-SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker, sh_filter_params* out) {
+SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker,
+                                                      sh_filter_params* out) {
   return guard([&] {
     const auto& t = tracker_of(tracker);
     require(out, "out_params");

@@ -16,9 +16,7 @@ constexpr uintptr_t kTombstone = 1;
 constexpr uintptr_t kKindBits = 7;
 constexpr size_t kMask = HandleRegistry::kSlots - 1;
 
-constexpr int log2_of(size_t n) {
-  return n <= 1 ? 0 : 1 + log2_of(n / 2);
-}
+constexpr int log2_of(size_t n) { return n <= 1 ? 0 : 1 + log2_of(n / 2); }
 constexpr int kBits = log2_of(HandleRegistry::kSlots);
 
 static_assert((HandleRegistry::kSlots & kMask) == 0, "kSlots must be a power of two");

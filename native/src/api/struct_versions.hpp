@@ -18,10 +18,10 @@ namespace steadyhand::api {
 /// sizeof, never kMin.
 template <typename T>
 struct StructVersion;
-#define SH_STRUCT_VERSION(T, min_size)                                                  \
-  template <>                                                                           \
-  struct StructVersion<T> {                                                             \
-    static constexpr uint32_t kMin = (min_size);                                        \
+#define SH_STRUCT_VERSION(T, min_size)                                                 \
+  template <>                                                                          \
+  struct StructVersion<T> {                                                            \
+    static constexpr uint32_t kMin = (min_size);                                       \
     static_assert(sizeof(T) >= kMin, #T " is smaller than its first released layout"); \
   }
 SH_STRUCT_VERSION(sh_tracker_desc, 40);

@@ -17,10 +17,10 @@ struct ChannelSnapshot {
   double q_truth_seg[4] = {0, 0, 0, 1};  ///< segment -> ENU, truth
   double position[3] = {0, 0, 0};        ///< tracking frame (Y-up): last tracked marker position
   double position_truth[3] = {0, 0, 0};
-  double rb_q[4] = {0, 0, 0, 1};         ///< rigid body orientation, tracking frame
-  int64_t last_tracked_ns = 0;           ///< position channels: time the marker was last seen
-  double prev_position[3] = {0, 0, 0};   ///< the tracked sample before (for time matching)
-  int64_t prev_tracked_ns = 0;           ///< its time; 0 = none
+  double rb_q[4] = {0, 0, 0, 1};        ///< rigid body orientation, tracking frame
+  int64_t last_tracked_ns = 0;          ///< position channels: time the marker was last seen
+  double prev_position[3] = {0, 0, 0};  ///< the tracked sample before (for time matching)
+  int64_t prev_tracked_ns = 0;          ///< its time; 0 = none
   float bias[3] = {0, 0, 0};
   float bias_truth[3] = {0, 0, 0};
   float gyro[3] = {0, 0, 0}, accel[3] = {0, 0, 0}, mag[3] = {0, 0, 0};

@@ -20,15 +20,15 @@ namespace steadyhand {
 
 /// One IMU sample in a right-handed sensor frame, in ABI units (DESIGN.md §4).
 struct ImuSample {
-  int64_t time_ns = 0;                 ///< sample time on the source's clock
-  int64_t device_time_ns = 0;          ///< the device's own time stamp, if it has one (else 0)
+  int64_t time_ns = 0;         ///< sample time on the source's clock
+  int64_t device_time_ns = 0;  ///< the device's own time stamp, if it has one (else 0)
   Eigen::Vector3f gyro_rad_s = Eigen::Vector3f::Zero();
   Eigen::Vector3f accel_m_s2 = Eigen::Vector3f::Zero();  ///< specific force (+g up at rest)
   Eigen::Vector3f mag_uT = Eigen::Vector3f::Zero();
   bool has_mag = true;
   // Ground truth, simulator only.
   bool has_truth = false;
-  Eigen::Quaternionf truth = Eigen::Quaternionf::Identity();  ///< sensor -> ENU
+  Eigen::Quaternionf truth = Eigen::Quaternionf::Identity();          ///< sensor -> ENU
   Eigen::Quaternionf truth_segment = Eigen::Quaternionf::Identity();  ///< segment -> ENU
   Eigen::Vector3f bias_truth_rad_s = Eigen::Vector3f::Zero();
 };
@@ -38,7 +38,7 @@ struct ImuSample {
 struct PositionSample {
   int64_t time_ns = 0;
   int64_t device_time_ns = 0;  ///< the server's own frame time stamp, if known (else 0)
-  bool tracked = true;  ///< false: occluded in this frame (the value is not used)
+  bool tracked = true;         ///< false: occluded in this frame (the value is not used)
   Eigen::Vector3f position_m = Eigen::Vector3f::Zero();
   bool has_orientation = false;
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
@@ -48,9 +48,9 @@ struct PositionSample {
 
 struct ChannelDesc {
   sh_channel_kind kind = SH_CHANNEL_IMU;
-  std::string name;    ///< "imu0", a rigid body's name
-  std::string serial;  ///< calibration key, "" if unknown
-  sh_hand hand = SH_HAND_COUNT;           ///< default binding (SH_HAND_COUNT = none)
+  std::string name;              ///< "imu0", a rigid body's name
+  std::string serial;            ///< calibration key, "" if unknown
+  sh_hand hand = SH_HAND_COUNT;  ///< default binding (SH_HAND_COUNT = none)
   sh_segment segment = SH_SEGMENT_NONE;
   /// Position channels: the wrist joint relative to the marker, in the wrist (palm) segment
   /// frame, metres. The core applies it with the hand's current orientation.
@@ -114,8 +114,8 @@ class SourceContext {
 /// attempt up to max_s; reset() after a success (the one back-off of every driver).
 class ReconnectBackoff {
  public:
-  ReconnectBackoff(double initial_s, double max_s) : initial_s_(initial_s), max_s_(max_s),
-                                                      delay_s_(initial_s) {}
+  ReconnectBackoff(double initial_s, double max_s)
+      : initial_s_(initial_s), max_s_(max_s), delay_s_(initial_s) {}
   double delay_s() const { return delay_s_; }
   void reset() { delay_s_ = initial_s_; }
   /// Waits the current delay, then doubles it. Returns true if a stop was requested meanwhile.

@@ -8,13 +8,32 @@
 
 namespace steadyhand {
 namespace {
-const char* const kSegmentNames[SH_SEGMENT_COUNT] = {
-    "palm", "wrist",
-    "thumb_metacarpal", "thumb_proximal", "thumb_distal", "thumb_tip",
-    "index_metacarpal", "index_proximal", "index_intermediate", "index_distal", "index_tip",
-    "middle_metacarpal", "middle_proximal", "middle_intermediate", "middle_distal", "middle_tip",
-    "ring_metacarpal", "ring_proximal", "ring_intermediate", "ring_distal", "ring_tip",
-    "little_metacarpal", "little_proximal", "little_intermediate", "little_distal", "little_tip"};
+const char* const kSegmentNames[SH_SEGMENT_COUNT] = {"palm",
+                                                     "wrist",
+                                                     "thumb_metacarpal",
+                                                     "thumb_proximal",
+                                                     "thumb_distal",
+                                                     "thumb_tip",
+                                                     "index_metacarpal",
+                                                     "index_proximal",
+                                                     "index_intermediate",
+                                                     "index_distal",
+                                                     "index_tip",
+                                                     "middle_metacarpal",
+                                                     "middle_proximal",
+                                                     "middle_intermediate",
+                                                     "middle_distal",
+                                                     "middle_tip",
+                                                     "ring_metacarpal",
+                                                     "ring_proximal",
+                                                     "ring_intermediate",
+                                                     "ring_distal",
+                                                     "ring_tip",
+                                                     "little_metacarpal",
+                                                     "little_proximal",
+                                                     "little_intermediate",
+                                                     "little_distal",
+                                                     "little_tip"};
 }  // namespace
 
 const char* segment_name(int segment) {
@@ -34,7 +53,7 @@ const char* source_state_name(int state) {
   static const char* const kNames[] = {"stopped",      "connecting", "connected",
                                        "disconnected", "failed",     "finished"};
   return state >= 0 && state < static_cast<int>(sizeof kNames / sizeof kNames[0]) ? kNames[state]
-                                                                               : nullptr;
+                                                                                  : nullptr;
 }
 
 void check_hand(const sh_hand& hand) {

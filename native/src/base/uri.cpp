@@ -10,7 +10,9 @@
 namespace steadyhand {
 namespace {
 
-[[noreturn]] void fail(const std::string& uri, const std::string& what) { throw_bad_uri(uri, what); }
+[[noreturn]] void fail(const std::string& uri, const std::string& what) {
+  throw_bad_uri(uri, what);
+}
 
 int hex_value(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -51,8 +53,8 @@ Uri Uri::parse(const std::string& text) {
   for (size_t i = 0; i < colon; ++i) {
     char c = text[i];
     bool ok = std::isalpha(static_cast<unsigned char>(c)) ||
-              (i > 0 && (std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' ||
-                         c == '.'));
+              (i > 0 &&
+               (std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.'));
     if (!ok) fail(text, "invalid scheme character '" + std::string(1, c) + "'");
     u.scheme.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
   }
@@ -76,7 +78,7 @@ Uri Uri::parse(const std::string& text) {
       if (close == std::string::npos) fail(text, "unterminated [ in host");
       host = authority.substr(1, close - 1);
       pc = authority.size() > close + 1 && authority[close + 1] == ':' ? close + 1
-                                                                        : std::string::npos;
+                                                                       : std::string::npos;
     } else if (pc != std::string::npos) {
       host = authority.substr(0, pc);
     }
@@ -98,8 +100,8 @@ Uri Uri::parse(const std::string& text) {
     size_t start = 0;
     while (start <= query.size()) {
       size_t amp = query.find('&', start);
-      std::string item = query.substr(start, amp == std::string::npos ? std::string::npos
-                                                                       : amp - start);
+      std::string item =
+          query.substr(start, amp == std::string::npos ? std::string::npos : amp - start);
       if (item.empty()) fail(text, "empty query item");
       size_t eq = item.find('=');
       if (eq == std::string::npos || eq == 0) {
@@ -145,8 +147,8 @@ double UriOptions::get_double(const std::string& key, double fallback, double mi
     fail(uri_.text, "key '" + key + "': '" + *v + "' is not a number");
   }
   if (d < min || d > max) {
-    fail(uri_.text, "key '" + key + "': " + *v + " is out of range [" + std::to_string(min) +
-                        ", " + std::to_string(max) + "]");
+    fail(uri_.text, "key '" + key + "': " + *v + " is out of range [" + std::to_string(min) + ", " +
+                        std::to_string(max) + "]");
   }
   return d;
 }
@@ -161,8 +163,8 @@ int64_t UriOptions::get_int(const std::string& key, int64_t fallback, int64_t mi
     fail(uri_.text, "key '" + key + "': '" + *v + "' is not an integer");
   }
   if (i < min || i > max) {
-    fail(uri_.text, "key '" + key + "': " + *v + " is out of range [" + std::to_string(min) +
-                        ", " + std::to_string(max) + "]");
+    fail(uri_.text, "key '" + key + "': " + *v + " is out of range [" + std::to_string(min) + ", " +
+                        std::to_string(max) + "]");
   }
   return i;
 }
@@ -197,8 +199,8 @@ std::vector<double> UriOptions::get_doubles(const std::string& key,
   size_t start = 0;
   while (true) {
     size_t comma = v->find(',', start);
-    std::string item = v->substr(start, comma == std::string::npos ? std::string::npos
-                                                                    : comma - start);
+    std::string item =
+        v->substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     char* end = nullptr;
     errno = 0;
     double d = std::strtod(item.c_str(), &end);

@@ -12,12 +12,12 @@
 namespace steadyhand {
 
 struct Uri {
-  std::string text;       ///< the URI as given
-  std::string scheme;     ///< lowercase, e.g. "yost"
+  std::string text;    ///< the URI as given
+  std::string scheme;  ///< lowercase, e.g. "yost"
   bool has_authority = false;
-  std::string host;       ///< authority host (natnet://HOST:PORT)
+  std::string host;  ///< authority host (natnet://HOST:PORT)
   std::optional<uint16_t> port;
-  std::string path;       ///< percent-decoded
+  std::string path;                                        ///< percent-decoded
   std::vector<std::pair<std::string, std::string>> query;  ///< in order, percent-decoded
 
   /// Parses; throws Error(SH_ERROR_URI) naming the offending part.

@@ -123,7 +123,8 @@ Quaterniond Calibration::mounting(sh_channel_id channel) const {
 
 void Calibration::set_heading(double yaw_rad) {
   if (!std::isfinite(yaw_rad)) throw Error(SH_ERROR_INVALID_ARGUMENT, "heading must be finite");
-  config_.update_global([&](GlobalConfig& g) { g.heading_rad = std::remainder(yaw_rad, 2.0 * M_PI); });
+  config_.update_global(
+      [&](GlobalConfig& g) { g.heading_rad = std::remainder(yaw_rad, 2.0 * M_PI); });
   describe();
 }
 

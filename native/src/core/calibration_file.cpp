@@ -67,11 +67,13 @@ void Calibration::load(const std::string& path) {
     throw Error(SH_ERROR_FORMAT, "calibration file '" + path + "': " + why);
   };
   if (j.is_discarded() || !j.is_object()) bad("not a JSON object");
-  if (!j.contains("format") || j["format"] != kFormat) bad("missing \"format\": \"" + std::string(kFormat) + "\"");
-  if (!j.contains("version") || !j["version"].is_number_integer()) bad("missing integer \"version\"");
+  if (!j.contains("format") || j["format"] != kFormat)
+    bad("missing \"format\": \"" + std::string(kFormat) + "\"");
+  if (!j.contains("version") || !j["version"].is_number_integer())
+    bad("missing integer \"version\"");
   if (j["version"].get<int>() > kVersion) {
-    bad("version " + std::to_string(j["version"].get<int>()) + " is newer than this library reads (" +
-        std::to_string(kVersion) + ")");
+    bad("version " + std::to_string(j["version"].get<int>()) +
+        " is newer than this library reads (" + std::to_string(kVersion) + ")");
   }
   double heading_rad = 0;
   if (j.contains("heading_alignment_rad")) {
@@ -89,7 +91,8 @@ void Calibration::load(const std::string& path) {
       }
       double v[4];
       for (size_t i = 0; i < 4; ++i) {
-        if (!e["mounting_xyzw"][i].is_number()) bad("sensor '" + serial + "': non-numeric mounting");
+        if (!e["mounting_xyzw"][i].is_number())
+          bad("sensor '" + serial + "': non-numeric mounting");
         v[i] = e["mounting_xyzw"][i].get<double>();
       }
       Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);

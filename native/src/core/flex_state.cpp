@@ -9,8 +9,7 @@ namespace steadyhand {
 void FlexState::set_thresholds(double begin_rad, double end_rad) {
   if (!std::isfinite(begin_rad) || !std::isfinite(end_rad) || end_rad < 0.0 ||
       end_rad >= begin_rad || begin_rad > M_PI * 2.0) {
-    throw Error(SH_ERROR_INVALID_ARGUMENT,
-                "flex thresholds need 0 <= end_rad < begin_rad <= 2 pi");
+    throw Error(SH_ERROR_INVALID_ARGUMENT, "flex thresholds need 0 <= end_rad < begin_rad <= 2 pi");
   }
   begin_rad_.store(begin_rad);
   end_rad_.store(end_rad);

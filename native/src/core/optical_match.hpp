@@ -16,7 +16,7 @@ struct OpticalTrack {
   Eigen::Vector3d last_m = Eigen::Vector3d::Zero();
   int64_t last_ns = 0;
   Eigen::Vector3d prev_m = Eigen::Vector3d::Zero();
-  int64_t prev_ns = 0;  ///< 0: there is no frame before the last
+  int64_t prev_ns = 0;    ///< 0: there is no frame before the last
   bool occluded = false;  ///< the marker is not seen in the newest frame
 };
 

@@ -133,8 +133,7 @@ void PoseReader::channel_state(int slot, sh_channel_id channel, sh_channel_kind 
   st.samples = snap.samples;
   const Quaterniond align = heading_rotation(g.heading_rad);
   st.orientation = to_sh(orientation_from_enu(align * q_from(snap.q), convention_));
-  st.orientation_uncorrected =
-      to_sh(orientation_from_enu(align * q_from(snap.q_off), convention_));
+  st.orientation_uncorrected = to_sh(orientation_from_enu(align * q_from(snap.q_off), convention_));
   st.orientation_truth = to_sh(orientation_from_enu(q_from(snap.q_truth), convention_));
   if (kind != SH_CHANNEL_IMU) {
     st.position_m = to_sh(position_from_yup(v_from(snap.position), convention_));

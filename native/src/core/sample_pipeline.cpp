@@ -33,8 +33,8 @@ void SamplePipeline::push_position(int source_index, int slot, const PositionSam
 
 bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters) {
   if (!s.filter) return false;
-  bool finite = x.gyro_rad_s.allFinite() && x.accel_m_s2.allFinite() &&
-                (!x.has_mag || x.mag_uT.allFinite());
+  bool finite =
+      x.gyro_rad_s.allFinite() && x.accel_m_s2.allFinite() && (!x.has_mag || x.mag_uT.allFinite());
   if (!finite) {
     counters.malformed_packets.fetch_add(1, std::memory_order_relaxed);
     counters.errors.fetch_add(1, std::memory_order_relaxed);
@@ -119,9 +119,9 @@ void SamplePipeline::update_flexion(int slot, int64_t t_ns) {
   poses_.hand_pose(hand, pose);
   auto change = flex_.update(hand, pose.index_flexion_rad);
   if (change == skeleton::FlexDetector::Change::None) return;
-  sh_event e = make_event(change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN
-                                                                          : SH_EVENT_FLEX_END,
-                          t_ns, hand);
+  sh_event e = make_event(
+      change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN : SH_EVENT_FLEX_END,
+      t_ns, hand);
   e.value = pose.index_flexion_rad;
   events_.push(e);
 }

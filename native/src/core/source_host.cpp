@@ -9,8 +9,8 @@
 
 namespace steadyhand {
 
-SourceHost::SourceHost(const SourceParts& parts, int index, sh_source_id id,
-                       const std::string& uri, std::unique_ptr<Driver> driver)
+SourceHost::SourceHost(const SourceParts& parts, int index, sh_source_id id, const std::string& uri,
+                       std::unique_ptr<Driver> driver)
     : parts_(parts), index_(index), id_(id), uri_(uri), driver_(std::move(driver)) {}
 
 SourceHost::~SourceHost() { stop(); }

@@ -61,7 +61,7 @@ class SourceHost final : public SourceContext {
 
   void declare();
   void start();  ///< starts the driver's thread (none for a stepped source)
-  void stop();  ///< joins the thread; idempotent
+  void stop();   ///< joins the thread; idempotent
   bool stepped() const { return driver_->stepped(); }
   /// A stepped source, started: pushes up to max_samples samples on the calling thread
   /// (Driver::step); returns how many. A driver failure sets SH_SOURCE_FAILED and rethrows.

@@ -4,13 +4,13 @@
 #include "drivers/driver_registry.hpp"
 #include "drivers/sim/sim_driver.hpp"
 #ifdef SH_WITH_YOST
-#include "drivers/yost/yost_driver.hpp"
+#  include "drivers/yost/yost_driver.hpp"
 #endif
 #ifdef SH_WITH_NATNET
-#include "drivers/natnet/natnet_driver.hpp"
+#  include "drivers/natnet/natnet_driver.hpp"
 #endif
 #ifdef SH_WITH_REPLAY
-#include "drivers/replay/replay_driver.hpp"
+#  include "drivers/replay/replay_driver.hpp"
 #endif
 
 namespace steadyhand {

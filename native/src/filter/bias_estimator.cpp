@@ -65,7 +65,8 @@ bool BiasEstimator::SteadyRun::add(const Eigen::Vector3d& gyro, const Eigen::Vec
     return d > 0 && d * d >= cos2 * u.squaredNorm() * v.squaredNorm();
   };
   const double thr = p.still_gyro_rad_s;
-  bool ok = gyro.squaredNorm() < thr * thr && near_gravity(accel, p.gravity_m_s2, p.still_accel_m_s2);
+  bool ok =
+      gyro.squaredNorm() < thr * thr && near_gravity(accel, p.gravity_m_s2, p.still_accel_m_s2);
   if (ok && n > 0) {
     double inv = 1.0 / static_cast<double>(n);
     ok = (gyro - gyro_sum * inv).squaredNorm() < 0.0625 * thr * thr &&
@@ -106,7 +107,8 @@ void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& a
     // of the threshold would never be still again. A run that is still by the raw rate and
     // steady (its rate, accelerometer and magnetometer directions constant: no rotation) for
     // kSteadyRun_s is taken as still whatever the estimate says.
-    if (steady_.add(gyro, accel, mag, dt_s, p_) && steady_.s >= std::max(kSteadyRun_s, p_.window_s)) {
+    if (steady_.add(gyro, accel, mag, dt_s, p_) &&
+        steady_.s >= std::max(kSteadyRun_s, p_.window_s)) {
       still_sample = true;
     }
   }
@@ -141,8 +143,8 @@ void BiasEstimator::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& a
   }
 
   if (!still() || !estimate) return;
-  Eigen::Vector3d e = p_.window_average ? window_mean()
-                                        : Eigen::Vector3d(run_gyro_ / static_cast<double>(run_n_));
+  Eigen::Vector3d e =
+      p_.window_average ? window_mean() : Eigen::Vector3d(run_gyro_ / static_cast<double>(run_n_));
   if (p_.refine && valid_) {
     // A run of length T counts T / (T + tau) against the estimate it started from.
     if (run_n_ == 1 || !have_run_start_) {

@@ -14,10 +14,10 @@
 namespace steadyhand {
 
 struct BiasEstimatorParams {
-  bool window_average = false;     ///< SH_BIAS_AVERAGE_WINDOW (else the whole run)
-  double window_s = 0.25;          ///< still time before an estimate, s
-  double still_gyro_rad_s = 0.1;   ///< rate threshold of a still sample, rad/s
-  double still_accel_m_s2 = 0.5;   ///< | |a| - g | threshold of a still sample, m/s^2
+  bool window_average = false;    ///< SH_BIAS_AVERAGE_WINDOW (else the whole run)
+  double window_s = 0.25;         ///< still time before an estimate, s
+  double still_gyro_rad_s = 0.1;  ///< rate threshold of a still sample, rad/s
+  double still_accel_m_s2 = 0.5;  ///< | |a| - g | threshold of a still sample, m/s^2
   double gravity_m_s2 = 9.81;
   /// IMPROVED: once a bias is known, test the unbiased rate against a quarter of the
   /// threshold (slow motion is not stillness); a run still by the raw rate and steady for 1 s
@@ -96,8 +96,8 @@ class BiasEstimator {
     uint64_t n = 0, mag_n = 0;
     double s = 0;
     /// Adds a sample; false (and the run restarts) when it is not still and steady.
-    bool add(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
-             const Eigen::Vector3d* mag, double dt_s, const BiasEstimatorParams& p);
+    bool add(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, const Eigen::Vector3d* mag,
+             double dt_s, const BiasEstimatorParams& p);
   };
   SteadyRun steady_;
   int head_ = 0, filled_ = 0;  ///< filled_: complete blocks behind head_ (at most kBlocks)

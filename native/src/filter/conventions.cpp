@@ -20,43 +20,32 @@ Eigen::Quaterniond orientation_from_yup(const Eigen::Quaterniond& q, sh_conventi
     case SH_CONVENTION_UNITY:
       // Mirror z: R -> M R M with M = diag(1, 1, -1).
       return Eigen::Quaterniond(q.w(), -q.x(), -q.y(), q.z());
-    case SH_CONVENTION_ENU:
-      return yup_from_enu().conjugate() * q;
-    default:
-      return q;
+    case SH_CONVENTION_ENU: return yup_from_enu().conjugate() * q;
+    default: return q;
   }
 }
 
 Eigen::Vector3d position_from_yup(const Eigen::Vector3d& p, sh_convention convention) {
   switch (convention) {
-    case SH_CONVENTION_UNITY:
-      return Eigen::Vector3d(p.x(), p.y(), -p.z());
-    case SH_CONVENTION_ENU:
-      return yup_from_enu().conjugate() * p;
-    default:
-      return p;
+    case SH_CONVENTION_UNITY: return Eigen::Vector3d(p.x(), p.y(), -p.z());
+    case SH_CONVENTION_ENU: return yup_from_enu().conjugate() * p;
+    default: return p;
   }
 }
 
 Eigen::Quaterniond orientation_to_yup(const Eigen::Quaterniond& q, sh_convention convention) {
   switch (convention) {
-    case SH_CONVENTION_UNITY:
-      return Eigen::Quaterniond(q.w(), -q.x(), -q.y(), q.z());
-    case SH_CONVENTION_ENU:
-      return yup_from_enu() * q;
-    default:
-      return q;
+    case SH_CONVENTION_UNITY: return Eigen::Quaterniond(q.w(), -q.x(), -q.y(), q.z());
+    case SH_CONVENTION_ENU: return yup_from_enu() * q;
+    default: return q;
   }
 }
 
 Eigen::Vector3d position_to_yup(const Eigen::Vector3d& p, sh_convention convention) {
   switch (convention) {
-    case SH_CONVENTION_UNITY:
-      return Eigen::Vector3d(p.x(), p.y(), -p.z());
-    case SH_CONVENTION_ENU:
-      return yup_from_enu() * p;
-    default:
-      return p;
+    case SH_CONVENTION_UNITY: return Eigen::Vector3d(p.x(), p.y(), -p.z());
+    case SH_CONVENTION_ENU: return yup_from_enu() * p;
+    default: return p;
   }
 }
 

@@ -33,7 +33,9 @@ inline sh_quat to_sh(const Eigen::Quaterniond& q) {
 inline sh_vec3 to_sh(const Eigen::Vector3d& v) {
   return sh_vec3{static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
-inline Eigen::Quaterniond from_sh(const sh_quat& q) { return Eigen::Quaterniond(q.w, q.x, q.y, q.z); }
+inline Eigen::Quaterniond from_sh(const sh_quat& q) {
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z);
+}
 inline Eigen::Vector3d from_sh(const sh_vec3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
 
 /// Rotation angle of a unit quaternion, radians in [0, pi].

@@ -19,10 +19,10 @@ struct FilterParams {
   BiasEstimatorParams bias = {false, 0.25, 0.1, 0.5, 9.81, true, 1.0};
 
   // Stillness alpha (Eqs. 15-16; IMPROVED's smooth stillness uses the two scales).
-  double alpha_still = 0.98;                 ///< SLERP weight of q_GA when fully still
-  double alpha_moving = 0.0;                 ///< ... in rapid motion
-  double stillness_gyro_scale_rad_s = 1.0;   ///< |w_B| at which stillness reaches 0 (PAPER)
-  double stillness_accel_scale_m_s2 = 2.0;   ///< | |a| - g | at which stillness reaches 0
+  double alpha_still = 0.98;                ///< SLERP weight of q_GA when fully still
+  double alpha_moving = 0.0;                ///< ... in rapid motion
+  double stillness_gyro_scale_rad_s = 1.0;  ///< |w_B| at which stillness reaches 0 (PAPER)
+  double stillness_accel_scale_m_s2 = 2.0;  ///< | |a| - g | at which stillness reaches 0
 
   // IMPROVED.
   double tilt_tau_s = 1.5;          ///< tilt correction time constant

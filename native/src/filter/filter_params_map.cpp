@@ -53,9 +53,9 @@ sh_filter_params default_abi_filter_params() {
 void validate_filter_params(const sh_filter_params& p) {
   // The enums may hold any 32-bit value a caller put there: compared as integers.
   const int32_t mode = raw_enum(p.mode), bias_average = raw_enum(p.bias_average);
-  check(mode == SH_FILTER_MODE_OFF || mode == SH_FILTER_MODE_PAPER ||
-            mode == SH_FILTER_MODE_IMPROVED,
-        "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
+  check(
+      mode == SH_FILTER_MODE_OFF || mode == SH_FILTER_MODE_PAPER || mode == SH_FILTER_MODE_IMPROVED,
+      "mode", "SH_FILTER_MODE_OFF, _PAPER or _IMPROVED");
   check(convention_is_valid(raw_enum(p.earth_frame)), "earth_frame", "a valid sh_convention");
   check(bias_average == SH_BIAS_AVERAGE_RUN || bias_average == SH_BIAS_AVERAGE_WINDOW,
         "bias_average", "SH_BIAS_AVERAGE_RUN or _WINDOW");

@@ -48,7 +48,7 @@ class RateSlope {
            w_[2] * ((2 * t - a - b) / ((c - a) * (c - b)));
   }
   Eigen::Vector3d w_[3] = {Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
-                          Eigen::Vector3d::Zero()};
+                           Eigen::Vector3d::Zero()};
   double t_[3] = {0, 0, 0};
   double t_s_ = 0;
   int n_ = 0;

@@ -14,9 +14,9 @@
 #include <Eigen/Geometry>
 
 #include "filter/bias_estimator.hpp"
-#include "filter/gap_bridge.hpp"
 #include "filter/conventions.hpp"
 #include "filter/filter_params.hpp"
+#include "filter/gap_bridge.hpp"
 #include "filter/paper_equations.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -50,8 +50,8 @@ class BasicOrientationFilter {
 
   /// One sample: gyro rad/s, accel m/s^2 (specific force), mag uT or nullptr, dt in s.
   /// Callers validate finiteness and dt (the C shim does).
-  void update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel,
-              const Eigen::Vector3d* mag, double dt_s);
+  void update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& accel, const Eigen::Vector3d* mag,
+              double dt_s);
 
   bool initialised() const { return initialised_; }
   /// Sensor -> ENU. Identity before initialisation.
@@ -121,16 +121,14 @@ class BasicOrientationFilter {
   void step_improved(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                      const Eigen::Vector3d* mag, double dt_s);
   void improved_start(const Eigen::Vector3d& accel);
-  bool improved_active() const {
-    return params_.mode == FilterMode::Improved && improved_ready_;
-  }
+  bool improved_active() const { return params_.mode == FilterMode::Improved && improved_ready_; }
   /// The tilt correction over dt_s (a rotation in ENU, applied on the left of q); `shock`:
   /// this sample is one.
   Eigen::Quaterniond improved_tilt(const Eigen::Vector3d& accel, double dt_s, double stillness,
                                    bool shock, double tilt_tau_s);
   /// The heading correction over dt_s (about ENU's up); corr_tilted is q_corr after the tilt.
-  Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s,
-                                      double heading_tau_s, const Eigen::Quaterniond& corr_tilted);
+  Eigen::Quaterniond improved_heading(const Eigen::Vector3d* mag, double dt_s, double heading_tau_s,
+                                      const Eigen::Quaterniond& corr_tilted);
 
   FilterParams params_;
   FilterFault fault_ = FilterFault::None;  ///< read only when kFaultInjection
@@ -156,7 +154,7 @@ class BasicOrientationFilter {
   Eigen::Quaterniond q_ins_ = Eigen::Quaterniond::Identity();
   Eigen::Quaterniond q_corr_ = Eigen::Quaterniond::Identity();
   Eigen::Vector3d acc_lp1_ = Eigen::Vector3d(0, 0, 9.81), acc_lp2_ = Eigen::Vector3d(0, 0, 9.81);
-  Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();  ///< the last unbiased rate, rad/s
+  Eigen::Vector3d w_prev_ = Eigen::Vector3d::Zero();         ///< the last unbiased rate, rad/s
   Eigen::Quaterniond r_a_ = Eigen::Quaterniond::Identity();  ///< this sample's tilt correction, ENU
   Eigen::Quaterniond r_m_ = Eigen::Quaterniond::Identity();  ///< and heading correction, ENU
   /// The corrections run every kCorrectionPeriod_s of samples (every sample at 100 Hz and

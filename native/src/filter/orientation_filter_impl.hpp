@@ -145,12 +145,11 @@ void BasicOrientationFilter<F>::update(const Eigen::Vector3d& gyro, const Eigen:
 }
 
 template <bool F>
-void BasicOrientationFilter<F>::step_paper(const Eigen::Vector3d& w_b,
-                                           const Eigen::Vector3d& accel,
+void BasicOrientationFilter<F>::step_paper(const Eigen::Vector3d& w_b, const Eigen::Vector3d& accel,
                                            const Eigen::Vector3d* mag, double dt_s) {
   using namespace paper;
-  q_gyro_ = integrate(q_, w_b, dt_s);                              // Eqs. 3-4
-  dq_a_ = correction(accel, predict(q_gyro_, a_int_));             // Eqs. 5-8
+  q_gyro_ = integrate(q_, w_b, dt_s);                                         // Eqs. 3-4
+  dq_a_ = correction(accel, predict(q_gyro_, a_int_));                        // Eqs. 5-8
   dq_m_ = (mag && has_mag_ref_) ? correction(*mag, predict(q_gyro_, m_int_))  // Eqs. 10-13
                                 : Eigen::Quaterniond::Identity();
   if (fault(FilterFault::NoCorrections)) {
@@ -209,8 +208,9 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   // there; then the gap is re-integrated along the cubic matching the rate and its slope at
   // both ends, and q_ins takes the difference (docs/filter.md "Sample gaps").
   bool gap = dt_usual_s_ > 0 && dt_s > 4.0 * dt_usual_s_;
-  dt_usual_s_ = dt_usual_s_ > 0 ? dt_usual_s_ + 0.01 * (std::min(dt_s, 2.0 * dt_usual_s_) - dt_usual_s_)
-                                : dt_s;
+  dt_usual_s_ = dt_usual_s_ > 0
+                    ? dt_usual_s_ + 0.01 * (std::min(dt_s, 2.0 * dt_usual_s_) - dt_usual_s_)
+                    : dt_s;
   // The gyro samples the rate at the sample instants: the rotation over the step is the
   // trapezoid of the last two (the rectangle of the newest alone lags by half a step, an
   // error that rectifies with linear acceleration in the same rhythm, as in shaking).
@@ -231,10 +231,10 @@ void BasicOrientationFilter<F>::step_improved(const Eigen::Vector3d& w_b,
   } else {
     slope_.add(w_b, dt_s);
     if (gap_.active && slope_.valid()) {
-      Eigen::Quaterniond h = hermite_gap_rotation(gap_.w0, gap_.m0, gap_.w1, slope_.slope_oldest(),
-                                                  gap_.gap_s);
-      Eigen::Quaterniond c = gap_.q_before * h * gap_.trapezoid.conjugate() *
-                             gap_.q_before.conjugate();
+      Eigen::Quaterniond h =
+          hermite_gap_rotation(gap_.w0, gap_.m0, gap_.w1, slope_.slope_oldest(), gap_.gap_s);
+      Eigen::Quaterniond c =
+          gap_.q_before * h * gap_.trapezoid.conjugate() * gap_.q_before.conjugate();
       q_ins_ = filter_detail::renormalised(c * q_ins_);
       gap_.active = false;
     }
@@ -363,8 +363,7 @@ Eigen::Quaterniond BasicOrientationFilter<F>::improved_heading(
   } else {
     mag_rejected_s_ += dt_s;
     // Bounded: a field that has been steady long enough becomes the reference.
-    if (mag_rejected_s_ > p.mag_adopt_after_s &&
-        agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
+    if (mag_rejected_s_ > p.mag_adopt_after_s && agrees(mag_cand_norm_, mag_cand_sin_dip_)) {
       mag_ref_norm_ = mag_cand_norm_;
       mag_ref_sin_dip_ = mag_cand_sin_dip_;
       mag_ref_cos_dip_ = -1;

@@ -6,7 +6,9 @@
 namespace steadyhand::paper {
 namespace {
 constexpr double kTiny = 1e-12;
-Eigen::Quaterniond pure(const Eigen::Vector3d& v) { return Eigen::Quaterniond(0, v.x(), v.y(), v.z()); }
+Eigen::Quaterniond pure(const Eigen::Vector3d& v) {
+  return Eigen::Quaterniond(0, v.x(), v.y(), v.z());
+}
 }  // namespace
 
 Eigen::Quaterniond exp_pure(const Eigen::Vector3d& v) {
@@ -60,8 +62,9 @@ Eigen::Quaterniond slerp(const Eigen::Quaterniond& q_gm, const Eigen::Quaternion
   if (s < 1e-9) {
     out.coeffs() = (1.0 - alpha) * q_gm.coeffs() + alpha * ga.coeffs();
   } else {  // Eq. 15
-    out.coeffs() = (std::sin((1.0 - alpha) * omega) * q_gm.coeffs() +
-                    std::sin(alpha * omega) * ga.coeffs()) / s;
+    out.coeffs() =
+        (std::sin((1.0 - alpha) * omega) * q_gm.coeffs() + std::sin(alpha * omega) * ga.coeffs()) /
+        s;
   }
   return out.normalized();
 }

@@ -60,8 +60,8 @@ constexpr size_t kPosPayloadTruth = 12;
 constexpr size_t kMaxSamplePayload = kImuPayloadBase + kImuPayloadTruth;
 
 struct ImuRecord {
-  uint32_t channel = 0;     ///< tracker channel id at recording time
-  int64_t arrival_ns = 0;   ///< the tracker clock of the sample's source when it was pushed
+  uint32_t channel = 0;    ///< tracker channel id at recording time
+  int64_t arrival_ns = 0;  ///< the tracker clock of the sample's source when it was pushed
   ImuSample sample;
 };
 
@@ -90,9 +90,7 @@ inline void put_u32(uint8_t* p, uint32_t v) {
 inline void put_u64(uint8_t* p, uint64_t v) {
   for (int i = 0; i < 8; ++i) p[i] = static_cast<uint8_t>(v >> (8 * i));
 }
-inline uint16_t get_u16(const uint8_t* p) {
-  return static_cast<uint16_t>(p[0] | (p[1] << 8));
-}
+inline uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 inline uint32_t get_u32(const uint8_t* p) {
   uint32_t v = 0;
   for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(p[i]) << (8 * i);

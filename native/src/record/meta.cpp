@@ -2,9 +2,9 @@
 
 #include <cstring>
 
-#include "filter/filter_params_map.hpp"
 #include "base/error.hpp"
 #include "filter/conventions.hpp"
+#include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
 
 namespace steadyhand::record {
@@ -40,7 +40,8 @@ const FloatField kFloats[] = {
 // the struct is 4 leading 32-bit fields and then floats only. (Not in the ABI test's build
 // from a "future" header, tests/abi, whose appended fields no release has.)
 #ifndef SH_ABI_FUTURE
-static_assert(sizeof(kFloats) / sizeof(kFloats[0]) == (sizeof(sh_filter_params) - 16) / sizeof(float),
+static_assert(sizeof(kFloats) / sizeof(kFloats[0]) ==
+                  (sizeof(sh_filter_params) - 16) / sizeof(float),
               "a field of sh_filter_params is missing from the recording's filter parameters");
 #endif
 const char* kModes[] = {"off", "paper", "improved"};
@@ -79,7 +80,9 @@ nlohmann::json filter_params_to_json(const sh_filter_params& p) {
 }
 
 sh_filter_params filter_params_from_json(const nlohmann::json& j) {
-  auto bad = [](const std::string& why) { throw Error(SH_ERROR_FORMAT, "filter parameters: " + why); };
+  auto bad = [](const std::string& why) {
+    throw Error(SH_ERROR_FORMAT, "filter parameters: " + why);
+  };
   if (!j.is_object()) bad("not a JSON object");
   sh_filter_params p = default_abi_filter_params();
   if (j.contains("mode")) {

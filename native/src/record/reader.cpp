@@ -65,7 +65,8 @@ size_t Reader::fill(size_t n) {
     buf_.resize(at + got);
     if (got < want) {
       if (std::ferror(file_)) {
-        throw Error(SH_ERROR_IO, "read error in recording '" + path_ + "': " + std::strerror(errno));
+        throw Error(SH_ERROR_IO,
+                    "read error in recording '" + path_ + "': " + std::strerror(errno));
       }
       eof_ = true;
     }
@@ -154,12 +155,12 @@ bool Reader::next(Record& out) {
 
 std::string Reader::describe(const ReadIssue& issue) {
   if (issue.at_end) {
-    return "damaged or incomplete data at byte " + std::to_string(issue.offset) + " (" + issue.message +
-           "): the last " + std::to_string(issue.length) +
+    return "damaged or incomplete data at byte " + std::to_string(issue.offset) + " (" +
+           issue.message + "): the last " + std::to_string(issue.length) +
            " bytes of the file hold no complete record (an interrupted recording?)";
   }
-  return "corrupt record at byte " + std::to_string(issue.offset) + " (" + issue.message + "): " +
-         std::to_string(issue.length) + " bytes skipped to the next intact record";
+  return "corrupt record at byte " + std::to_string(issue.offset) + " (" + issue.message +
+         "): " + std::to_string(issue.length) + " bytes skipped to the next intact record";
 }
 
 namespace {

@@ -64,8 +64,8 @@ class Reader {
   std::FILE* file_ = nullptr;
   uint32_t version_ = 0;
   std::vector<uint8_t> buf_;
-  size_t start_ = 0;       ///< index in buf_ of the first unconsumed byte
-  uint64_t base_ = 0;      ///< file offset of buf_[0]
+  size_t start_ = 0;   ///< index in buf_ of the first unconsumed byte
+  uint64_t base_ = 0;  ///< file offset of buf_[0]
   bool eof_ = false;
   std::vector<ReadIssue> issues_;
 };

@@ -22,7 +22,8 @@ bool Recorder::open_or_active() const {
 void Recorder::open(const std::string& path, ErrorFn on_error) {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    if (fd_ >= 0) throw Error(SH_ERROR_INVALID_STATE, "a recording is already running ('" + path_ + "')");
+    if (fd_ >= 0)
+      throw Error(SH_ERROR_INVALID_STATE, "a recording is already running ('" + path_ + "')");
   }
   int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
@@ -130,7 +131,8 @@ bool Recorder::write_batch(const std::vector<uint8_t>& batch) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = SH_ERROR_IO;
       last_error_ = "writing recording '" + path_ + "' failed after " + std::to_string(good) +
-                    " bytes: " + std::strerror(e) + "; the recording stopped, everything before is kept";
+                    " bytes: " + std::strerror(e) +
+                    "; the recording stopped, everything before is kept";
       return false;
     }
     done += static_cast<size_t>(w);

@@ -31,9 +31,7 @@ class RecordingTap final : public SampleTap {
   /// Writes the end record, drains, fsyncs and closes. Idempotent.
   void stop();
   void status(sh_recording_status& out) const { recorder_.status(out); }
-  uint64_t source_samples(int source_index) const {
-    return recorder_.source_samples(source_index);
-  }
+  uint64_t source_samples(int source_index) const { return recorder_.source_samples(source_index); }
 
   // SampleTap
   bool active() const override { return recorder_.active(); }

@@ -113,15 +113,17 @@ void solve_hand(const HandInput& in, HandOutput& out) {
   // Palm orientation.
   const SegmentInput& palm_in = seg[SH_SEGMENT_PALM];
   Quaterniond palm = palm_in.valid ? palm_in.orientation : Quaterniond::Identity();
-  uint32_t palm_flags = SH_POSE_ORIENTATION_VALID |
-                        (palm_in.valid ? uint32_t{SH_POSE_ORIENTATION_TRACKED} : uint32_t{SH_POSE_INFERRED}) |
-                        (palm_in.stale ? uint32_t{SH_POSE_STALE} : 0u);
+  uint32_t palm_flags =
+      SH_POSE_ORIENTATION_VALID |
+      (palm_in.valid ? uint32_t{SH_POSE_ORIENTATION_TRACKED} : uint32_t{SH_POSE_INFERRED}) |
+      (palm_in.stale ? uint32_t{SH_POSE_STALE} : 0u);
   if (!any_imu) palm_flags = 0;  // position only: no orientation at all
 
   // Wrist position.
   const PositionInput& pos = in.position;
   Vector3d wrist = pos.valid ? pos.wrist_m : in.geometry.anchor_m;
-  uint32_t pos_flags = SH_POSE_POSITION_VALID | (pos.valid && pos.tracked ? uint32_t{SH_POSE_POSITION_TRACKED} : 0u) |
+  uint32_t pos_flags = SH_POSE_POSITION_VALID |
+                       (pos.valid && pos.tracked ? uint32_t{SH_POSE_POSITION_TRACKED} : 0u) |
                        (pos.valid && pos.stale ? uint32_t{SH_POSE_STALE} : 0u);
 
   int64_t t_common = std::max(palm_in.timestamp_ns, pos.timestamp_ns);

@@ -22,7 +22,7 @@ namespace steadyhand::skeleton {
 constexpr int kSegments = SH_SEGMENT_COUNT;
 
 struct SegmentInput {
-  bool valid = false;   ///< a bound channel with a valid orientation
+  bool valid = false;  ///< a bound channel with a valid orientation
   bool stale = false;
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< segment -> Y-up
   int64_t timestamp_ns = 0;

@@ -101,16 +101,21 @@ json defs_json(const ModelDefinitions& d) {
   for (const auto& r : d.rigid_bodies) {
     json markers = json::array();
     for (const auto& m : r.markers) {
-      markers.push_back(json{{"offset_m", vec(m.offset_m)}, {"active_label", m.active_label}, {"name", m.name}});
+      markers.push_back(
+          json{{"offset_m", vec(m.offset_m)}, {"active_label", m.active_label}, {"name", m.name}});
     }
-    json rb{{"name", r.name}, {"id", r.id}, {"parent_id", r.parent_id}, {"offset_m", vec(r.offset_m)},
+    json rb{{"name", r.name},
+            {"id", r.id},
+            {"parent_id", r.parent_id},
+            {"offset_m", vec(r.offset_m)},
             {"markers", markers}};
     if (r.has_rotation_offset) rb["rotation_offset_xyzw"] = quat(r.rotation_offset);
     rbs.push_back(rb);
   }
   j["rigid_bodies"] = rbs;
   json sets = json::array();
-  for (const auto& s : d.marker_sets) sets.push_back(json{{"name", s.name}, {"marker_names", s.marker_names}});
+  for (const auto& s : d.marker_sets)
+    sets.push_back(json{{"name", s.name}, {"marker_names", s.marker_names}});
   j["marker_sets"] = sets;
   j["skipped_types"] = d.skipped_types;
   j["incomplete"] = d.incomplete;
@@ -200,7 +205,8 @@ int cmd_decode(int argc, char** argv) {
       }
       break;
     case kEchoResponse:
-      j["echo"] = json{{"request_stamp", m.echo.request_stamp}, {"server_ticks", m.echo.server_ticks}};
+      j["echo"] =
+          json{{"request_stamp", m.echo.request_stamp}, {"server_ticks", m.echo.server_ticks}};
       break;
     case kMessageString:
     case kRequest: j["text"] = m.text; break;

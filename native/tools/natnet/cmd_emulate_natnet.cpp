@@ -177,8 +177,8 @@ void serve(natnet_emu::Emulator& emu, const std::vector<FaultStep>& steps, const
     }
     if (!sc.quiet && t >= next_status) {
       natnet_emu::EmulatorStats st = emu.stats();
-      std::printf("t=%.0f s frames %llu clients %zu connects %llu keep-alives %llu faults %llu\n", t,
-                  static_cast<unsigned long long>(st.frames_sent), st.clients,
+      std::printf("t=%.0f s frames %llu clients %zu connects %llu keep-alives %llu faults %llu\n",
+                  t, static_cast<unsigned long long>(st.frames_sent), st.clients,
                   static_cast<unsigned long long>(st.connects),
                   static_cast<unsigned long long>(st.keep_alives),
                   static_cast<unsigned long long>(st.faults_sent));
@@ -191,11 +191,11 @@ void serve(natnet_emu::Emulator& emu, const std::vector<FaultStep>& steps, const
 }  // namespace
 
 int cmd_emulate_natnet(int argc, char** argv) {
-  Args a = parse_args(argc, argv,
-                      {"bind", "port", "data-port", "version", "app-version", "group", "rate",
-                       "duration", "motion", "hand", "seed", "rigid-body", "id", "markers",
-                       "fault", "fault-period", "fault-duration"},
-                      {"multicast", "fixed", "no-eod", "precision-4-0", "quiet", "help"});
+  Args a = parse_args(
+      argc, argv,
+      {"bind", "port", "data-port", "version", "app-version", "group", "rate", "duration", "motion",
+       "hand", "seed", "rigid-body", "id", "markers", "fault", "fault-period", "fault-duration"},
+      {"multicast", "fixed", "no-eod", "precision-4-0", "quiet", "help"});
   if (!a.ok) return usage_error(a.error);
   if (a.has("help")) {
     std::printf("%s", kUsage);
@@ -228,8 +228,9 @@ int cmd_emulate_natnet(int argc, char** argv) {
   const auto& cfg = emu->config();
   std::printf("NatNet emulator: %s %d.%d, NatNet %d.%d, command %s:%u, data port %u, %s, %.0f Hz\n",
               cfg.app_name.c_str(), cfg.app_version[0], cfg.app_version[1], cfg.natnet_version[0],
-              cfg.natnet_version[1], cfg.bind_address.c_str(), emu->command_port(), emu->data_port(),
-              cfg.multicast ? ("multicast " + cfg.group).c_str() : "unicast", cfg.rate_hz);
+              cfg.natnet_version[1], cfg.bind_address.c_str(), emu->command_port(),
+              emu->data_port(), cfg.multicast ? ("multicast " + cfg.group).c_str() : "unicast",
+              cfg.rate_hz);
   std::printf("client URI: natnet://%s:%u\n", cfg.bind_address.c_str(), emu->command_port());
   std::fflush(stdout);
   serve(*emu, steps, sc);

@@ -1,11 +1,11 @@
 #include "natnet/natnet_emulator.hpp"
 
+#include <time.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-#include <time.h>
 
 #include "drivers/natnet/natnet_udp.hpp"
 
@@ -87,8 +87,10 @@ struct Emulator::Sockets {
 Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
   app_version_configured_ = config_.app_version != Ver{0, 0, 0, 0};
   if (!app_version_configured_) config_.app_version = default_app_version(config_.natnet_version);
-  if (!(config_.rate_hz > 0 && config_.rate_hz <= 10000)) throw std::invalid_argument("rate_hz out of range");
-  if (config_.markers < 0 || config_.markers > 1000) throw std::invalid_argument("markers out of range");
+  if (!(config_.rate_hz > 0 && config_.rate_hz <= 10000))
+    throw std::invalid_argument("rate_hz out of range");
+  if (config_.markers < 0 || config_.markers > 1000)
+    throw std::invalid_argument("markers out of range");
   if (!natnet::parse_ipv4(config_.bind_address, bind_be_)) {
     throw std::invalid_argument("bind address must be a dotted IPv4 address");
   }
@@ -395,10 +397,10 @@ void Emulator::handle_command(const uint8_t* data, size_t size, uint32_t addr, u
         send_reply(addr, port, encode_response_int(1));
       } else if (cmd == "Bitstream") {
         const Ver& v = natnet_version_;
-        send_reply(addr, port, encode_response_string("Bitstream," + std::to_string(v[0]) + "." +
-                                                      std::to_string(v[1]) + "." +
-                                                      std::to_string(v[2]) + "." +
-                                                      std::to_string(v[3])));
+        send_reply(addr, port,
+                   encode_response_string("Bitstream," + std::to_string(v[0]) + "." +
+                                          std::to_string(v[1]) + "." + std::to_string(v[2]) + "." +
+                                          std::to_string(v[3])));
       } else if (cmd.rfind("Bitstream,", 0) == 0) {
         send_reply(addr, port, encode_response_int(1));  // switching is not emulated
       } else if (cmd == "TimelinePlay" || cmd == "TimelineStop" || cmd == "LiveMode" ||

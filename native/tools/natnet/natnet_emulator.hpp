@@ -58,17 +58,17 @@ struct EmulatorConfig {
 };
 
 enum class Fault {
-  Truncate,             ///< datagram cut in half, header still declares the full size
-  TruncateConsistent,   ///< cut, header patched to match (the frame body is incomplete)
-  Oversize,             ///< 512 junk bytes appended, header unchanged
-  OversizeConsistent,   ///< junk appended and counted in the header
-  WrongVersion,         ///< frame encoded in the other layout (3.1 <-> 4.1)
-  LyingCount,           ///< rigid-body count 0x7fffffff
-  NegativeCount,        ///< rigid-body count -1
-  BadSectionSize,       ///< 4.1: rigid-body section size off by +7
-  UnknownMessage,       ///< a datagram with message id 77
-  Garbage,              ///< 64 random bytes
-  Empty,                ///< a zero-length datagram
+  Truncate,            ///< datagram cut in half, header still declares the full size
+  TruncateConsistent,  ///< cut, header patched to match (the frame body is incomplete)
+  Oversize,            ///< 512 junk bytes appended, header unchanged
+  OversizeConsistent,  ///< junk appended and counted in the header
+  WrongVersion,        ///< frame encoded in the other layout (3.1 <-> 4.1)
+  LyingCount,          ///< rigid-body count 0x7fffffff
+  NegativeCount,       ///< rigid-body count -1
+  BadSectionSize,      ///< 4.1: rigid-body section size off by +7
+  UnknownMessage,      ///< a datagram with message id 77
+  Garbage,             ///< 64 random bytes
+  Empty,               ///< a zero-length datagram
 };
 const char* fault_name(Fault f);
 bool parse_fault(const std::string& name, Fault& out);
@@ -116,8 +116,8 @@ class Emulator {
   std::array<double, 3> marker_truth_at(int k, double t_s) const;
 
   // Fault injection.
-  void set_occluded(bool occluded);   ///< rigid body params 0, markers flagged occluded
-  void set_streaming(bool streaming); ///< false: a stopped stream (commands still answered)
+  void set_occluded(bool occluded);         ///< rigid body params 0, markers flagged occluded
+  void set_streaming(bool streaming);       ///< false: a stopped stream (commands still answered)
   void inject(Fault fault, int count = 1);  ///< replaces the next `count` frames
   /// Closes both sockets, forgets every client and the frame numbering, stays silent for
   /// `down_s`, then comes back on the same ports.

@@ -9,7 +9,10 @@ namespace {
 // Little-endian byte writer with a message header whose size is filled in at the end.
 class Out {
  public:
-  explicit Out(uint16_t id) { u16(id); u16(0); }
+  explicit Out(uint16_t id) {
+    u16(id);
+    u16(0);
+  }
 
   void u8(uint8_t v) { b_.push_back(v); }
   void u16(uint16_t v) { raw(&v, 2); }

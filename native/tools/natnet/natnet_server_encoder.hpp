@@ -15,10 +15,9 @@ using Bytes = std::vector<uint8_t>;
 using Ver = std::array<uint8_t, 4>;  ///< major, minor, build, revision
 
 constexpr uint16_t kIdConnect = 0, kIdServerInfo = 1, kIdRequest = 2, kIdResponse = 3,
-                   kIdRequestModelDef = 4, kIdModelDef = 5, kIdRequestFrame = 6,
-                   kIdFrame = 7, kIdMessageString = 8, kIdDisconnect = 9, kIdKeepAlive = 10,
-                   kIdEchoRequest = 12, kIdEchoResponse = 13, kIdDiscovery = 14,
-                   kIdUnrecognized = 100;
+                   kIdRequestModelDef = 4, kIdModelDef = 5, kIdRequestFrame = 6, kIdFrame = 7,
+                   kIdMessageString = 8, kIdDisconnect = 9, kIdKeepAlive = 10, kIdEchoRequest = 12,
+                   kIdEchoResponse = 13, kIdDiscovery = 14, kIdUnrecognized = 100;
 
 inline bool ver_at_least(const Ver& v, int major, int minor) {
   return v[0] > major || (v[0] == major && v[1] >= minor);

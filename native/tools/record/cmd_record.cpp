@@ -1,7 +1,7 @@
 // `steadyhand record URI... -o FILE`: records every raw sample of the sources, with a live
 // progress line, until Ctrl-C, --duration or the end of every source.
-#include <csignal>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -28,9 +28,12 @@ const char* kUsage =
 
 std::string human_bytes(uint64_t b) {
   char buf[32];
-  if (b < 10 * 1024) std::snprintf(buf, sizeof(buf), "%llu B", static_cast<unsigned long long>(b));
-  else if (b < 10ull * 1024 * 1024) std::snprintf(buf, sizeof(buf), "%.1f kB", static_cast<double>(b) / 1024.0);
-  else std::snprintf(buf, sizeof(buf), "%.1f MB", static_cast<double>(b) / (1024.0 * 1024.0));
+  if (b < 10 * 1024)
+    std::snprintf(buf, sizeof(buf), "%llu B", static_cast<unsigned long long>(b));
+  else if (b < 10ull * 1024 * 1024)
+    std::snprintf(buf, sizeof(buf), "%.1f kB", static_cast<double>(b) / 1024.0);
+  else
+    std::snprintf(buf, sizeof(buf), "%.1f MB", static_cast<double>(b) / (1024.0 * 1024.0));
   return buf;
 }
 }  // namespace
@@ -39,9 +42,10 @@ int cmd_record(int argc, char** argv) {
   // "-o" is accepted as a synonym of --output.
   std::vector<char*> args;
   std::string output_flag = "--output";
-  for (int i = 0; i < argc; ++i) args.push_back(std::string(argv[i]) == "-o" ? &output_flag[0] : argv[i]);
-  Args a = parse_args(static_cast<int>(args.size()), args.data(), {"output", "duration", "subject", "notes", "mode"},
-                      {"quiet", "help"});
+  for (int i = 0; i < argc; ++i)
+    args.push_back(std::string(argv[i]) == "-o" ? &output_flag[0] : argv[i]);
+  Args a = parse_args(static_cast<int>(args.size()), args.data(),
+                      {"output", "duration", "subject", "notes", "mode"}, {"quiet", "help"});
   if (a.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -87,7 +91,8 @@ int cmd_record(int argc, char** argv) {
   }
   volatile int* stop = install_interrupt_flag();
   const bool quiet = a.has("quiet");
-  std::fprintf(stderr, "recording %zu source(s) to %s (Ctrl-C stops)\n", sources.size(), path.c_str());
+  std::fprintf(stderr, "recording %zu source(s) to %s (Ctrl-C stops)\n", sources.size(),
+               path.c_str());
   auto start = std::chrono::steady_clock::now();
   int rc = 0;
   sh_recording_status rs{};
@@ -135,9 +140,10 @@ int cmd_record(int argc, char** argv) {
       std::fprintf(stderr, "steadyhand: source %u (%s) failed: %s\n", id, st.uri, st.last_error);
     }
   }
-  std::fprintf(stderr, "%s: %llu records, %llu samples, %llu dropped, %s\n", path.c_str(),
-               static_cast<unsigned long long>(rs.records), static_cast<unsigned long long>(rs.samples),
-               static_cast<unsigned long long>(rs.dropped_samples), human_bytes(rs.bytes_written).c_str());
+  std::fprintf(
+      stderr, "%s: %llu records, %llu samples, %llu dropped, %s\n", path.c_str(),
+      static_cast<unsigned long long>(rs.records), static_cast<unsigned long long>(rs.samples),
+      static_cast<unsigned long long>(rs.dropped_samples), human_bytes(rs.bytes_written).c_str());
   if (rs.dropped_samples) rc = 1;
   sh_tracker_destroy(t);
   return rc;

@@ -213,10 +213,10 @@ void serve_yost(yost_emu::Emulator& emu, const yost_emu::Faults& f, const YostTi
 void print_yost_stats(const yost_emu::Emulator& emu, bool mute) {
   for (int i = 0; i < emu.sensor_count(); ++i) {
     yost_emu::Stats s = emu.stats(i);
-    std::printf("sensor %d: %llu commands, %llu packets, %llu faults", i,
-                static_cast<unsigned long long>(s.commands),
-                static_cast<unsigned long long>(s.packets),
-                static_cast<unsigned long long>(s.garbage_bursts + s.checksum_faults + s.drop_faults));
+    std::printf(
+        "sensor %d: %llu commands, %llu packets, %llu faults", i,
+        static_cast<unsigned long long>(s.commands), static_cast<unsigned long long>(s.packets),
+        static_cast<unsigned long long>(s.garbage_bursts + s.checksum_faults + s.drop_faults));
     if (mute) {
       std::printf(", %llu bytes ignored while mute",
                   static_cast<unsigned long long>(s.ignored_bytes));
@@ -228,12 +228,12 @@ void print_yost_stats(const yost_emu::Emulator& emu, bool mute) {
 }  // namespace
 
 int cmd_emulate_yost(int argc, char** argv) {
-  Args a = parse_args(argc, argv,
-                      {"sensors", "rate", "motion", "seed", "link-dir", "serial", "firmware",
-                       "hardware", "clock-start", "fault-every", "garbage-max", "fault-limit",
-                       "stall-every-ms", "stall-ms", "reply-delay-ms", "unplug-at", "replug-at",
-                       "unmute-at", "duration", "accel-sign"},
-                      {"help", "stream-at-open", "garbage", "checksum", "drop", "v3", "mute"});
+  Args a = parse_args(
+      argc, argv, {"sensors",     "rate",        "motion",         "seed",        "link-dir",
+                   "serial",      "firmware",    "hardware",       "clock-start", "fault-every",
+                   "garbage-max", "fault-limit", "stall-every-ms", "stall-ms",    "reply-delay-ms",
+                   "unplug-at",   "replug-at",   "unmute-at",      "duration",    "accel-sign"},
+      {"help", "stream-at-open", "garbage", "checksum", "drop", "v3", "mute"});
   if (!a.ok || a.has("help") || !a.positional.empty()) {
     if (!a.ok) std::fprintf(stderr, "steadyhand emulate yost: %s\n", a.error.c_str());
     std::fprintf(a.has("help") ? stdout : stderr, "%s", kEmulateYostUsage);
@@ -254,7 +254,8 @@ int cmd_emulate_yost(int argc, char** argv) {
       std::printf("sensor %d: %s  serial %08X  %s\n", i, emu.slave_path(i).c_str(), emu.serial(i),
                   emu.link_path(i).c_str());
       static const char* const kSeg[] = {"palm", "index_proximal", "index_intermediate"};
-      std::printf("  source: yost:%s?segment=%s\n", path.c_str(), kSeg[yost_emu::Emulator::imu_of(i)]);
+      std::printf("  source: yost:%s?segment=%s\n", path.c_str(),
+                  kSeg[yost_emu::Emulator::imu_of(i)]);
     }
     std::fflush(stdout);
     serve_yost(emu, cfg.faults, tl);

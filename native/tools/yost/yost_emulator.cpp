@@ -9,6 +9,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <time.h>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,7 +18,6 @@
 #include <deque>
 #include <random>
 #include <stdexcept>
-#include <time.h>
 
 namespace steadyhand::yost_emu {
 namespace {
@@ -275,7 +275,8 @@ void Emulator::power_on(Sensor& s, int64_t now) {
   s.pending.clear();
   s.text_line.clear();
   s.frozen = false;
-  s.next_stall = s.faults.stall_every_ms ? now + int64_t{s.faults.stall_every_ms} * 1000000 : kNever;
+  s.next_stall =
+      s.faults.stall_every_ms ? now + int64_t{s.faults.stall_every_ms} * 1000000 : kNever;
 }
 
 void Emulator::unplug(int i) {
@@ -398,7 +399,10 @@ std::vector<uint8_t> Emulator::command_data(Sensor& s, uint8_t c, int64_t at_ns,
     return d;
   };
   auto quat = [&](const Eigen::Quaterniond& q) {
-    o.f32(q.x()); o.f32(q.y()); o.f32(q.z()); o.f32(q.w());
+    o.f32(q.x());
+    o.f32(q.y());
+    o.f32(q.z());
+    o.f32(q.w());
   };
   const uint8_t ax = s.set.axis;
   auto gyro = [&](const sim::GloveReading& r) { return to_device(r.gyro_rad_s, ax); };
@@ -409,11 +413,24 @@ std::vector<uint8_t> Emulator::command_data(Sensor& s, uint8_t c, int64_t at_ns,
   switch (c) {
     case 0x00: quat(s.set.tare.conjugate() * orientation()); break;
     case 0x06: quat(orientation()); break;
-    case 0x20: { auto r = reading(); o.vec(gyro(r)); o.vec(accel(r).normalized()); o.vec(mag(r).normalized()); break; }
-    case 0x21: case 0x26: o.vec(gyro(reading())); break;
+    case 0x20: {
+      auto r = reading();
+      o.vec(gyro(r));
+      o.vec(accel(r).normalized());
+      o.vec(mag(r).normalized());
+      break;
+    }
+    case 0x21:
+    case 0x26: o.vec(gyro(reading())); break;
     case 0x22: o.vec(accel(reading()).normalized()); break;
     case 0x23: o.vec(mag(reading()).normalized()); break;
-    case 0x25: { auto r = reading(); o.vec(gyro(r)); o.vec(accel(r)); o.vec(mag(r)); break; }
+    case 0x25: {
+      auto r = reading();
+      o.vec(gyro(r));
+      o.vec(accel(r));
+      o.vec(mag(r));
+      break;
+    }
     case 0x27: o.vec(accel(reading())); break;
     case 0x28: o.vec(mag(reading())); break;
     case 0x29: {
@@ -531,7 +548,8 @@ void Emulator::emit_due(Sensor& s, int64_t now) {
           for (size_t k = 0; k < d.size(); ++k) {
             if (d[k] != 0) nz.push_back(k);
           }
-          if (!nz.empty()) d.erase(d.begin() + static_cast<std::ptrdiff_t>(nz[s.rng() % nz.size()]));
+          if (!nz.empty())
+            d.erase(d.begin() + static_cast<std::ptrdiff_t>(nz[s.rng() % nz.size()]));
         }
         ++s.fault_count;
         // Counted below once the packet is really handed to the pty.
@@ -544,7 +562,10 @@ void Emulator::emit_due(Sensor& s, int64_t now) {
         ++s.st.overflow_drops;
         continue;
       }
-      if (nk == -1) { ++s.st.garbage_bursts; s.st.garbage_bytes += garbage.size(); }
+      if (nk == -1) {
+        ++s.st.garbage_bursts;
+        s.st.garbage_bytes += garbage.size();
+      }
       if (nk == -2) ++s.st.checksum_faults;
       if (nk == -3) ++s.st.drop_faults;
     } else {
@@ -590,10 +611,11 @@ void Emulator::parse(Sensor& s, int64_t now) {
       size_t nl = i;
       while (nl < s.rx.size() && s.rx[nl] != '\n') ++nl;
       if (nl == s.rx.size()) break;  // wait for the end of the line
-      std::string line(s.rx.begin() + static_cast<std::ptrdiff_t>(i), s.rx.begin() + static_cast<std::ptrdiff_t>(nl));
+      std::string line(s.rx.begin() + static_cast<std::ptrdiff_t>(i),
+                       s.rx.begin() + static_cast<std::ptrdiff_t>(nl));
       i = nl + 1;
-      std::string answer = b == '?' ? "0,1,2,3,4,5,6,7,8,9,10,16,17,38,39,40,84,85,86,94,95\r\n"
-                                    : "0\r\n";
+      std::string answer =
+          b == '?' ? "0,1,2,3,4,5,6,7,8,9,10,16,17,38,39,40,84,85,86,94,95\r\n" : "0\r\n";
       reply(s, std::vector<uint8_t>(answer.begin(), answer.end()), now);
       continue;
     }
@@ -688,8 +710,8 @@ bool Emulator::identity_command(Sensor& s, uint8_t c, const uint8_t* a, Answer& 
   return true;
 }
 
-bool Emulator::streaming_command(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a,
-                                 int64_t now, Answer& out) {
+bool Emulator::streaming_command(Sensor& s, uint8_t start, uint8_t c, const uint8_t* a, int64_t now,
+                                 Answer& out) {
   Settings& st = s.set;
   Out d;
   switch (c) {
@@ -716,13 +738,19 @@ bool Emulator::streaming_command(Sensor& s, uint8_t start, uint8_t c, const uint
       out.ok = ok;
       return true;
     }
-    case 0x51: for (uint8_t sl : st.slots) d.u8(sl); break;
+    case 0x51:
+      for (uint8_t sl : st.slots) d.u8(sl);
+      break;
     case 0x52:
       st.interval = be32(a);
       st.duration = be32(a + 4);
       st.delay = be32(a + 8);
       return true;
-    case 0x53: d.u32(st.interval); d.u32(st.duration); d.u32(st.delay); break;
+    case 0x53:
+      d.u32(st.interval);
+      d.u32(st.duration);
+      d.u32(st.delay);
+      break;
     case 0x54:
       for (uint8_t sl : st.slots) {
         if (sl == 0xFF) continue;
@@ -769,8 +797,10 @@ bool Emulator::configuration_command(Sensor& s, uint8_t c, const uint8_t* a, int
   Out d;
   // A setting within its range is taken; one outside fails the command.
   auto ranged = [&](uint8_t& field, uint8_t max) {
-    if (a[0] <= max) field = a[0];
-    else out.ok = false;
+    if (a[0] <= max)
+      field = a[0];
+    else
+      out.ok = false;
   };
   switch (c) {
     case 0x60: {  // tare with the current orientation
@@ -782,7 +812,12 @@ bool Emulator::configuration_command(Sensor& s, uint8_t c, const uint8_t* a, int
     case 0x61:
       st.tare = Eigen::Quaterniond(bef(a + 12), bef(a), bef(a + 4), bef(a + 8)).normalized();
       return true;
-    case 0x80: d.f32(st.tare.x()); d.f32(st.tare.y()); d.f32(st.tare.z()); d.f32(st.tare.w()); break;
+    case 0x80:
+      d.f32(st.tare.x());
+      d.f32(st.tare.y());
+      d.f32(st.tare.z());
+      d.f32(st.tare.w());
+      break;
     case 0x74: st.axis = a[0]; return true;
     case 0x8F: d.u8(st.axis); break;
     case 0x78: return true;  // reset the Kalman filter: nothing to do
@@ -805,7 +840,9 @@ bool Emulator::configuration_command(Sensor& s, uint8_t c, const uint8_t* a, int
     case 0xC4: st.led_mode = a[0]; return true;
     case 0xC8: d.u8(st.led_mode); break;
     case 0xEE: st.led = {{bef(a), bef(a + 4), bef(a + 8)}}; return true;
-    case 0xEF: for (float v : st.led) d.f32(v); break;
+    case 0xEF:
+      for (float v : st.led) d.f32(v);
+      break;
     default: return false;
   }
   out.with(d);
@@ -886,7 +923,8 @@ void Emulator::thread_main() {
       if (wait > 100000000) wait = 100000000;
       deadline = wait;
     }
-    timespec ts{static_cast<time_t>(deadline / 1000000000), static_cast<long>(deadline % 1000000000)};
+    timespec ts{static_cast<time_t>(deadline / 1000000000),
+                static_cast<long>(deadline % 1000000000)};
     int n = ppoll(fds.data(), fds.size(), &ts, nullptr);
     if (n <= 0) continue;
     std::lock_guard<std::mutex> lk(mu_);

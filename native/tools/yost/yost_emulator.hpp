@@ -20,17 +20,17 @@ namespace steadyhand::yost_emu {
 /// cycling through the enabled kinds (garbage, checksum, drop) so faults never touch
 /// neighbouring packets; `fault_limit` caps their total (0 = no cap).
 struct Faults {
-  bool stream_at_open = false;   ///< already streaming headerless 0x25 at 100 Hz when created
-  uint32_t fault_every = 0;      ///< 0 = no packet faults
-  bool garbage = false;          ///< a burst of 1..garbage_max random bytes after a packet
+  bool stream_at_open = false;  ///< already streaming headerless 0x25 at 100 Hz when created
+  uint32_t fault_every = 0;     ///< 0 = no packet faults
+  bool garbage = false;         ///< a burst of 1..garbage_max random bytes after a packet
   uint32_t garbage_max = 24;
-  bool checksum = false;         ///< one flipped bit in a packet's data (bad checksum)
-  bool drop = false;             ///< one non-zero data byte of a packet left out
+  bool checksum = false;  ///< one flipped bit in a packet's data (bad checksum)
+  bool drop = false;      ///< one non-zero data byte of a packet left out
   uint32_t fault_limit = 0;
-  uint32_t stall_every_ms = 0;   ///< output stops for stall_ms every stall_every_ms (0 = off)
+  uint32_t stall_every_ms = 0;  ///< output stops for stall_ms every stall_every_ms (0 = off)
   uint32_t stall_ms = 0;
-  uint32_t reply_delay_ms = 0;   ///< every command reply comes this late (<= 500 ms)
-  bool v3_firmware = false;      ///< answers as a 3-Space 3.0 device instead
+  uint32_t reply_delay_ms = 0;  ///< every command reply comes this late (<= 500 ms)
+  bool v3_firmware = false;     ///< answers as a 3-Space 3.0 device instead
   /// A sensor that never answers: the pty is there and takes bytes, but every byte is read
   /// and thrown away (counted in Stats::ignored_bytes), no command is executed, no reply and
   /// no stream packet goes out (a stream already running is held, like a stall; replies not
@@ -40,36 +40,36 @@ struct Faults {
 
 struct Config {
   int sensors = 3;
-  sim::GloveConfig glove;               ///< motion, seed, hand, noise
-  uint32_t first_serial = 0x12345678;   ///< sensor i: first_serial + i
+  sim::GloveConfig glove;              ///< motion, seed, hand, noise
+  uint32_t first_serial = 0x12345678;  ///< sensor i: first_serial + i
   std::string firmware = "01Jan2016E00";
-  std::string hardware = "TSS-USB";     ///< padded with spaces to 32
-  std::string link_dir;                 ///< if set: symlinks link_dir/imu0, imu1, ...
-  uint32_t clock_start_us = 0;          ///< preload the µs clocks (e.g. near 0xFFFFFFFF)
-  double accel_sign = 1.0;              ///< +1: +1 g up at rest (specific force); -1: gravity
-  uint32_t reset_silence_ms = 2000;     ///< silence after 0xE2 software reset
+  std::string hardware = "TSS-USB";  ///< padded with spaces to 32
+  std::string link_dir;              ///< if set: symlinks link_dir/imu0, imu1, ...
+  uint32_t clock_start_us = 0;       ///< preload the µs clocks (e.g. near 0xFFFFFFFF)
+  double accel_sign = 1.0;           ///< +1: +1 g up at rest (specific force); -1: gravity
+  uint32_t reset_silence_ms = 2000;  ///< silence after 0xE2 software reset
   Faults faults;
 };
 
 /// Counts per sensor (cumulative since creation).
 struct Stats {
-  uint64_t commands = 0;          ///< well-formed commands executed
-  uint64_t bad_commands = 0;      ///< start bytes whose packet failed the checksum
-  uint64_t packets = 0;           ///< stream packets handed to the pty (faulty ones included)
-  uint64_t session_packets = 0;   ///< ... since the last start-streaming command
+  uint64_t commands = 0;         ///< well-formed commands executed
+  uint64_t bad_commands = 0;     ///< start bytes whose packet failed the checksum
+  uint64_t packets = 0;          ///< stream packets handed to the pty (faulty ones included)
+  uint64_t session_packets = 0;  ///< ... since the last start-streaming command
   uint64_t garbage_bursts = 0, garbage_bytes = 0;
   uint64_t checksum_faults = 0;
   uint64_t drop_faults = 0;
   uint64_t stalls = 0;
-  uint64_t overflow_drops = 0;    ///< packets not written because nobody read the pty
-  uint64_t starts = 0;            ///< start-streaming commands
-  uint64_t ignored_bytes = 0;     ///< host bytes read and thrown away while mute
+  uint64_t overflow_drops = 0;  ///< packets not written because nobody read the pty
+  uint64_t starts = 0;          ///< start-streaming commands
+  uint64_t ignored_bytes = 0;   ///< host bytes read and thrown away while mute
   bool streaming = false;
   bool plugged = true;
 };
 
 /// Raw counts per unit for 0x40..0x43 (documented; the driver must be told them).
-inline constexpr double kRawPerRadS = 939.65;   ///< 16.4 LSB per deg/s
+inline constexpr double kRawPerRadS = 939.65;  ///< 16.4 LSB per deg/s
 inline constexpr double kRawPerG = 8192.0;
 inline constexpr double kRawPerGauss = 1090.0;
 
@@ -128,8 +128,7 @@ class Emulator {
   bool identity_command(Sensor& s, uint8_t cmd, const uint8_t* args, Answer& out);
   bool streaming_command(Sensor& s, uint8_t start, uint8_t cmd, const uint8_t* args, int64_t now,
                          Answer& out);
-  bool configuration_command(Sensor& s, uint8_t cmd, const uint8_t* args, int64_t now,
-                             Answer& out);
+  bool configuration_command(Sensor& s, uint8_t cmd, const uint8_t* args, int64_t now, Answer& out);
   bool system_command(Sensor& s, uint8_t cmd, const uint8_t* args, int64_t now, Answer& out);
   void answer_as_v3(Sensor& s, uint8_t cmd, int64_t now);
   void respond(Sensor& s, uint8_t start, uint8_t cmd, Answer& answer, int64_t now);

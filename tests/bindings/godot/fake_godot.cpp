@@ -132,13 +132,13 @@ Dict* share_dict(void* slot) {
 Var* V(void* p) { return static_cast<Var*>(p); }
 const Var* CV(const void* p) { return static_cast<const Var*>(p); }
 
-#define FROM(NAME, TYPE, BODY)                                                        \
-  void NAME(GDExtensionUninitializedVariantPtr r, GDExtensionTypePtr value) {          \
-    Var* v = V(r);                                                                    \
-    std::memset(v, 0, sizeof *v);                                                     \
-    v->type = TYPE;                                                                   \
-    void* src = value;                                                                \
-    BODY;                                                                             \
+#define FROM(NAME, TYPE, BODY)                                                \
+  void NAME(GDExtensionUninitializedVariantPtr r, GDExtensionTypePtr value) { \
+    Var* v = V(r);                                                            \
+    std::memset(v, 0, sizeof *v);                                             \
+    v->type = TYPE;                                                           \
+    void* src = value;                                                        \
+    BODY;                                                                     \
   }
 FROM(from_bool, GDEXTENSION_VARIANT_TYPE_BOOL, v->b = *static_cast<uint8_t*>(src))
 FROM(from_int, GDEXTENSION_VARIANT_TYPE_INT, v->i = *static_cast<int64_t*>(src))
@@ -177,7 +177,8 @@ void to_float(GDExtensionUninitializedTypePtr r, GDExtensionVariantPtr v) {
 }
 void to_string(GDExtensionUninitializedTypePtr r, GDExtensionVariantPtr v) {
   const Var* x = CV(v);
-  bool text = x->type == GDEXTENSION_VARIANT_TYPE_STRING || x->type == GDEXTENSION_VARIANT_TYPE_STRING_NAME;
+  bool text =
+      x->type == GDEXTENSION_VARIANT_TYPE_STRING || x->type == GDEXTENSION_VARIANT_TYPE_STRING_NAME;
   str_slot(r) = new std::string(text ? *static_cast<std::string*>(x->p) : std::string());
 }
 GDExtensionTypeFromVariantConstructorFunc get_variant_to_type_constructor(T t) {
@@ -228,7 +229,8 @@ void variant_call(GDExtensionVariantPtr self, GDExtensionConstStringNamePtr meth
     }
     auto sig = engine.signals.find(e.signal);
     if (sig == engine.signals.end() || sig->second.size() != e.args.size()) {
-      engine.errors.push_back("fake: emit_signal of an unregistered signal or wrong arity: " + e.signal);
+      engine.errors.push_back("fake: emit_signal of an unregistered signal or wrong arity: " +
+                              e.signal);
       err->error = GDEXTENSION_CALL_ERROR_INVALID_ARGUMENT;
       return;
     }
@@ -239,11 +241,13 @@ void variant_call(GDExtensionVariantPtr self, GDExtensionConstStringNamePtr meth
   err->error = GDEXTENSION_CALL_ERROR_INVALID_METHOD;
 }
 
-GDExtensionVariantPtr dictionary_operator_index(GDExtensionTypePtr self, GDExtensionConstVariantPtr key) {
+GDExtensionVariantPtr dictionary_operator_index(GDExtensionTypePtr self,
+                                                GDExtensionConstVariantPtr key) {
   Dict* d = dict_slot(self);
   std::string k = variant_text_key(CV(key));
   for (auto& e : d->entries)
-    if (variant_text_key(&e.first) == k) return static_cast<GDExtensionVariantPtr>(static_cast<void*>(&e.second));
+    if (variant_text_key(&e.first) == k)
+      return static_cast<GDExtensionVariantPtr>(static_cast<void*>(&e.second));
   d->entries.emplace_back();
   var_copy(&d->entries.back().first, CV(key));
   var_nil(&d->entries.back().second);
@@ -268,7 +272,8 @@ GDExtensionObjectPtr global_get_singleton(GDExtensionConstStringNamePtr name) {
 }
 
 void register_class2(GDExtensionClassLibraryPtr, GDExtensionConstStringNamePtr cls,
-                     GDExtensionConstStringNamePtr parent, const GDExtensionClassCreationInfo2* info) {
+                     GDExtensionConstStringNamePtr parent,
+                     const GDExtensionClassCreationInfo2* info) {
   engine.class_name = *str_slot(cls);
   engine.parent_name = *str_slot(parent);
   engine.creation = *info;
@@ -283,7 +288,8 @@ void register_method(GDExtensionClassLibraryPtr, GDExtensionConstStringNamePtr c
                      const GDExtensionClassMethodInfo* info) {
   Method m;
   m.name = *str_slot(info->name);
-  if (*str_slot(cls) != engine.class_name) engine.errors.push_back("fake: method for another class");
+  if (*str_slot(cls) != engine.class_name)
+    engine.errors.push_back("fake: method for another class");
   m.info = *info;
   m.info.name = nullptr;  // not valid after the call
   m.info.return_value_info = nullptr;
@@ -298,7 +304,8 @@ void register_method(GDExtensionClassLibraryPtr, GDExtensionConstStringNamePtr c
   }
   m.return_type = GDEXTENSION_VARIANT_TYPE_NIL;
   if (info->has_return_value) {
-    if (!info->return_value_info) engine.errors.push_back("fake: NULL return info for " + m.name);
+    if (!info->return_value_info)
+      engine.errors.push_back("fake: NULL return info for " + m.name);
     else {
       check_property_info(*info->return_value_info, m.name);
       m.return_type = info->return_value_info->type;
@@ -317,8 +324,8 @@ void register_property(GDExtensionClassLibraryPtr, GDExtensionConstStringNamePtr
                        const GDExtensionPropertyInfo* info, GDExtensionConstStringNamePtr setter,
                        GDExtensionConstStringNamePtr getter) {
   check_property_info(*info, "property");
-  engine.properties[*str_slot(info->name)] = {info->type, info->hint, info->usage, *str_slot(setter),
-                                              *str_slot(getter)};
+  engine.properties[*str_slot(info->name)] = {info->type, info->hint, info->usage,
+                                              *str_slot(setter), *str_slot(getter)};
 }
 void register_signal(GDExtensionClassLibraryPtr, GDExtensionConstStringNamePtr,
                      GDExtensionConstStringNamePtr name, const GDExtensionPropertyInfo* args,
@@ -420,7 +427,9 @@ void var_free(Var* v) {
   switch (v->type) {
     case GDEXTENSION_VARIANT_TYPE_STRING:
     case GDEXTENSION_VARIANT_TYPE_STRING_NAME: delete static_cast<std::string*>(v->p); break;
-    case GDEXTENSION_VARIANT_TYPE_TRANSFORM3D: delete static_cast<std::array<float, 12>*>(v->p); break;
+    case GDEXTENSION_VARIANT_TYPE_TRANSFORM3D:
+      delete static_cast<std::array<float, 12>*>(v->p);
+      break;
     case GDEXTENSION_VARIANT_TYPE_DICTIONARY: dict_unref(static_cast<Dict*>(v->p)); break;
     default: break;
   }
@@ -435,7 +444,8 @@ const Var* dict_find(const Dict* d, int64_t key) {
 }
 const Var* dict_find(const Dict* d, const std::string& key) {
   for (auto& e : d->entries)
-    if (e.first.type == GDEXTENSION_VARIANT_TYPE_STRING && *static_cast<std::string*>(e.first.p) == key)
+    if (e.first.type == GDEXTENSION_VARIANT_TYPE_STRING &&
+        *static_cast<std::string*>(e.first.p) == key)
       return &e.second;
   return nullptr;
 }

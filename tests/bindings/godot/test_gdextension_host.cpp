@@ -24,7 +24,8 @@ using fakegd::Var;
 
 // The boundary structs the binding passes to and from the C API have the documented layout.
 #define SH_ABI_SIZE(type, bytes) static_assert(sizeof(type) == (bytes), #type " size");
-#define SH_ABI_FIELD(type, field, off) static_assert(offsetof(type, field) == (off), #type "." #field);
+#define SH_ABI_FIELD(type, field, off) \
+  static_assert(offsetof(type, field) == (off), #type "." #field);
 #include "api/abi_layout.h"
 #undef SH_ABI_SIZE
 #undef SH_ABI_FIELD
@@ -83,8 +84,9 @@ Loaded load(uint32_t minor) {
   EXPECT_NE(fn, nullptr) << "entry symbol " << entry << " not found";
   if (!fn) return l;
   static int library_token;
-  l.ok = fn(fakegd::get_proc_address,
-            static_cast<GDExtensionClassLibraryPtr>(static_cast<void*>(&library_token)), &l.init) != 0;
+  l.ok =
+      fn(fakegd::get_proc_address,
+         static_cast<GDExtensionClassLibraryPtr>(static_cast<void*>(&library_token)), &l.init) != 0;
   return l;
 }
 
@@ -169,7 +171,8 @@ std::array<float, 12> ptr_transform(Instance& i, int64_t hand, int64_t seg) {
 }
 
 /// call_func with Variants; returns the result Variant (caller frees) and the CallError.
-Var call(Instance& i, const std::string& m, std::vector<Var> args, GDExtensionCallError* err_out = nullptr) {
+Var call(Instance& i, const std::string& m, std::vector<Var> args,
+         GDExtensionCallError* err_out = nullptr) {
   std::vector<GDExtensionConstVariantPtr> a;
   for (auto& v : args) a.push_back(static_cast<GDExtensionConstVariantPtr>(static_cast<void*>(&v)));
   Var r;
@@ -179,8 +182,10 @@ Var call(Instance& i, const std::string& m, std::vector<Var> args, GDExtensionCa
                            static_cast<GDExtensionInt>(a.size()),
                            static_cast<GDExtensionVariantPtr>(static_cast<void*>(&r)), &err);
   for (auto& v : args) fakegd::var_free(&v);
-  if (err_out) *err_out = err;
-  else EXPECT_EQ(err.error, GDEXTENSION_CALL_OK) << m;
+  if (err_out)
+    *err_out = err;
+  else
+    EXPECT_EQ(err.error, GDEXTENSION_CALL_OK) << m;
   return r;
 }
 Var vint(int64_t x) {
@@ -205,7 +210,8 @@ void expect_matches(const float* t, const sh_pose& p, const std::string& what) {
     std::array<double, 3> e{0, 0, 0};
     e[j] = 1;
     auto r = rotate(p.orientation, e);
-    for (int i = 0; i < 3; ++i) EXPECT_NEAR(t[i * 3 + j], r[i], 1e-5) << what << " basis " << i << j;
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(t[i * 3 + j], r[i], 1e-5) << what << " basis " << i << j;
   }
   EXPECT_FLOAT_EQ(t[9], p.position_m.x) << what;
   EXPECT_FLOAT_EQ(t[10], p.position_m.y) << what;
@@ -254,17 +260,26 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   const auto I = GDEXTENSION_VARIANT_TYPE_INT, B = GDEXTENSION_VARIANT_TYPE_BOOL,
              S = GDEXTENSION_VARIANT_TYPE_STRING, D = GDEXTENSION_VARIANT_TYPE_DICTIONARY,
              X = GDEXTENSION_VARIANT_TYPE_TRANSFORM3D, N = GDEXTENSION_VARIANT_TYPE_NIL;
-  std::vector<Want> want = {
-      {"get_segment_pose", X, {I, I}, true}, {"get_hand_pose", D, {I}, true},
-      {"get_segment_flags", I, {I, I}, true}, {"get_hand_state", D, {I}, true},
-      {"start", B, {}, false}, {"stop", B, {}, false}, {"is_running", B, {}, true},
-      {"calibrate", B, {I}, false}, {"reset_calibration", B, {I}, false},
-      {"add_source", I, {S}, false}, {"remove_source", B, {I}, false},
-      {"get_source_status", D, {I}, true}, {"get_source_count", I, {}, true},
-      {"get_source_id", I, {I}, true}, {"poll_events", I, {}, false},
-      {"set_sources", N, {S}, false}, {"get_sources", S, {}, true},
-      {"set_autostart", N, {B}, false}, {"get_autostart", B, {}, true},
-      {"get_version", S, {}, true}};
+  std::vector<Want> want = {{"get_segment_pose", X, {I, I}, true},
+                            {"get_hand_pose", D, {I}, true},
+                            {"get_segment_flags", I, {I, I}, true},
+                            {"get_hand_state", D, {I}, true},
+                            {"start", B, {}, false},
+                            {"stop", B, {}, false},
+                            {"is_running", B, {}, true},
+                            {"calibrate", B, {I}, false},
+                            {"reset_calibration", B, {I}, false},
+                            {"add_source", I, {S}, false},
+                            {"remove_source", B, {I}, false},
+                            {"get_source_status", D, {I}, true},
+                            {"get_source_count", I, {}, true},
+                            {"get_source_id", I, {I}, true},
+                            {"poll_events", I, {}, false},
+                            {"set_sources", N, {S}, false},
+                            {"get_sources", S, {}, true},
+                            {"set_autostart", N, {B}, false},
+                            {"get_autostart", B, {}, true},
+                            {"get_version", S, {}, true}};
   for (const Want& w : want) {
     SCOPED_TRACE(w.name);
     ASSERT_EQ(engine.methods.count(w.name), 1u);
@@ -274,7 +289,8 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
     EXPECT_EQ(m.arg_types, w.args);
     EXPECT_EQ((m.info.method_flags & GDEXTENSION_METHOD_FLAG_CONST) != 0, w.is_const);
   }
-  EXPECT_EQ(engine.methods["get_segment_pose"].arg_names, (std::vector<std::string>{"hand", "segment"}));
+  EXPECT_EQ(engine.methods["get_segment_pose"].arg_names,
+            (std::vector<std::string>{"hand", "segment"}));
 
   EXPECT_EQ(engine.properties["sources"].type, GDEXTENSION_VARIANT_TYPE_STRING);
   EXPECT_EQ(engine.properties["sources"].setter, "set_sources");
@@ -301,8 +317,10 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   EXPECT_TRUE(engine.constants["POSE_STALE"].bitfield);
 
   using Sig = std::vector<std::pair<std::string, GDExtensionVariantType>>;
-  EXPECT_EQ(engine.signals["flex_began"], (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
-  EXPECT_EQ(engine.signals["flex_ended"], (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
+  EXPECT_EQ(engine.signals["flex_began"],
+            (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
+  EXPECT_EQ(engine.signals["flex_ended"],
+            (Sig{{"hand", I}, {"flexion_rad", GDEXTENSION_VARIANT_TYPE_FLOAT}}));
   EXPECT_EQ(engine.signals["source_connected"], (Sig{{"source_id", I}}));
   EXPECT_EQ(engine.signals["source_disconnected"], (Sig{{"source_id", I}}));
 }
@@ -365,9 +383,11 @@ TEST_F(GodotHost, PosesMatchTheCApiThroughPtrcallAndCall) {
   *reinterpret_cast<fakegd::Dict**>(dslot) = new fakegd::Dict;
   {
     int64_t hand = SH_HAND_RIGHT;
-    GDExtensionConstTypePtr a[1] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&hand))};
+    GDExtensionConstTypePtr a[1] = {
+        static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&hand))};
     const auto& m = method("get_hand_pose");
-    m.info.ptrcall_func(m.info.method_userdata, i.inst, a, static_cast<GDExtensionTypePtr>(static_cast<void*>(dslot)));
+    m.info.ptrcall_func(m.info.method_userdata, i.inst, a,
+                        static_cast<GDExtensionTypePtr>(static_cast<void*>(dslot)));
   }
   fakegd::Dict* hand_dict = fakegd::dict_of(dslot);
   ASSERT_EQ(hand_dict->entries.size(), static_cast<size_t>(SH_SEGMENT_COUNT));
@@ -535,7 +555,8 @@ TEST(GodotVersions, Godot43EditorLoadsAClassReferenceOfTheRegisteredSurface) {
   ASSERT_NE(xml.find("<class name=\"SteadyhandTracker\" inherits=\"Node\""), std::string::npos);
   for (auto& [name, m] : engine.methods) {
     bool accessor = false;
-    for (auto& [p, prop] : engine.properties) accessor |= prop.setter == name || prop.getter == name;
+    for (auto& [p, prop] : engine.properties)
+      accessor |= prop.setter == name || prop.getter == name;
     std::string tag = accessor ? "=\"" + name + "\"" : "<method name=\"" + name + "\"";
     EXPECT_NE(xml.find(tag), std::string::npos) << "undocumented method " << name;
   }

@@ -105,11 +105,13 @@ void run_api(Ver v) {
   auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
   while (std::chrono::steady_clock::now() < end) {
     sh_channel_state s = channel_state(tr.t, ch);
-    if (s.samples != last_samples && (s.flags & SH_CHANNEL_VALID) && !(s.flags & SH_CHANNEL_OCCLUDED)) {
+    if (s.samples != last_samples && (s.flags & SH_CHANNEL_VALID) &&
+        !(s.flags & SH_CHANNEL_OCCLUDED)) {
       last_samples = s.samples;
       double t = static_cast<double>(s.timestamp_ns - emu.start_ns()) * 1e-9;
       auto truth = emu.truth_at(t).position_m;
-      double e = std::sqrt(std::pow(s.position_m.x - truth[0], 2) + std::pow(s.position_m.y - truth[1], 2) +
+      double e = std::sqrt(std::pow(s.position_m.x - truth[0], 2) +
+                           std::pow(s.position_m.y - truth[1], 2) +
                            std::pow(s.position_m.z - truth[2], 2));
       max_err = std::max(max_err, e);
       sum_err += e;
@@ -120,20 +122,22 @@ void run_api(Ver v) {
   sh_source_status st = status_of(tr.t, src);
   sh_pose wrist{};
   sh_tracker_get_segment_pose(tr.t, SH_HAND_RIGHT, SH_SEGMENT_WRIST, &wrist);
-  std::printf("C API, NatNet %d.%d: %d channel reads, position error mean %.4f mm max %.4f mm; "
-              "status: state %d, %.1f Hz, packets %llu, malformed %llu, dropped %llu, device '%s', "
-              "firmware '%s'; wrist pose (%.3f, %.3f, %.3f) flags 0x%x\n",
-              v[0], v[1], n, n ? sum_err / n * 1e3 : 0.0, max_err * 1e3, st.state,
-              st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
-              static_cast<unsigned long long>(st.malformed_packets),
-              static_cast<unsigned long long>(st.dropped_frames), st.device, st.firmware,
-              wrist.position_m.x, wrist.position_m.y, wrist.position_m.z, wrist.flags);
+  std::printf(
+      "C API, NatNet %d.%d: %d channel reads, position error mean %.4f mm max %.4f mm; "
+      "status: state %d, %.1f Hz, packets %llu, malformed %llu, dropped %llu, device '%s', "
+      "firmware '%s'; wrist pose (%.3f, %.3f, %.3f) flags 0x%x\n",
+      v[0], v[1], n, n ? sum_err / n * 1e3 : 0.0, max_err * 1e3, st.state, st.sample_rate_hz,
+      static_cast<unsigned long long>(st.packets),
+      static_cast<unsigned long long>(st.malformed_packets),
+      static_cast<unsigned long long>(st.dropped_frames), st.device, st.firmware,
+      wrist.position_m.x, wrist.position_m.y, wrist.position_m.z, wrist.flags);
   EXPECT_GE(n, 100);
   EXPECT_LT(max_err, 0.001);
   EXPECT_EQ(st.state, SH_SOURCE_CONNECTED);
   EXPECT_GT(st.packets, 200u);
   EXPECT_EQ(st.malformed_packets, 0u);
-  EXPECT_EQ(std::string(st.firmware), "NatNet " + std::to_string(v[0]) + "." + std::to_string(v[1]) + ".0.0");
+  EXPECT_EQ(std::string(st.firmware),
+            "NatNet " + std::to_string(v[0]) + "." + std::to_string(v[1]) + ".0.0");
   EXPECT_EQ(std::string(st.device).rfind("Motive ", 0), 0u) << st.device;
   EXPECT_GT(st.sample_rate_hz, 100);
   EXPECT_LT(st.sample_rate_hz, 140);
@@ -247,8 +251,10 @@ TEST(NatNetApi, OcclusionFaultsAndServerStop) {
 
 TEST(NatNetApi, BadUrisAreRejectedWithTheKey) {
   Tracker tr;
-  EXPECT_EQ(sh_tracker_add_source(tr.t, "natnet://127.0.0.1?rigidbody=Hand", nullptr), SH_ERROR_URI);
+  EXPECT_EQ(sh_tracker_add_source(tr.t, "natnet://127.0.0.1?rigidbody=Hand", nullptr),
+            SH_ERROR_URI);
   EXPECT_NE(std::string(sh_get_last_error_message()).find("rigidbody"), std::string::npos)
       << sh_get_last_error_message();
-  EXPECT_EQ(sh_tracker_add_source(tr.t, "natnet://127.0.0.1?mode=broadcast", nullptr), SH_ERROR_URI);
+  EXPECT_EQ(sh_tracker_add_source(tr.t, "natnet://127.0.0.1?mode=broadcast", nullptr),
+            SH_ERROR_URI);
 }

@@ -14,8 +14,8 @@
 #include "drivers/natnet/natnet_golden.hpp"
 #include "drivers/natnet/natnet_udp.hpp"
 
-using nlohmann::json;
 using natnet_test::golden_path;
+using nlohmann::json;
 
 namespace {
 
@@ -50,7 +50,8 @@ CliRun run_cli(const std::string& args) {
 }
 
 json decode(const std::string& file, const std::string& version) {
-  CliRun r = run_cli("decode natnet '" + golden_path(file) + "'" + (version.empty() ? "" : " --version " + version));
+  CliRun r = run_cli("decode natnet '" + golden_path(file) + "'" +
+                     (version.empty() ? "" : " --version " + version));
   EXPECT_EQ(r.exit_code, 0) << file << ": " << r.out;
   try {
     return json::parse(r.out);
@@ -99,9 +100,11 @@ TEST(NatNetCli, DecodesEveryGoldenVector) {
   json b = decode("frame_v41_1rb_1lm_no_eod.bin", "4.1");
   expect_golden_frame(b["frame"], true);
   EXPECT_EQ(b["frame"]["has_eod"], false);
-  for (const char* v : {"3.0", "3.1", "4.0"}) expect_golden_frame(decode("frame_v31_1rb_1lm.bin", v)["frame"], false);
+  for (const char* v : {"3.0", "3.1", "4.0"})
+    expect_golden_frame(decode("frame_v31_1rb_1lm.bin", v)["frame"], false);
 
-  for (const char* f : {"serverinfo_motive310_natnet41_multicast.bin", "serverinfo_motive310_natnet41_unicast.bin"}) {
+  for (const char* f : {"serverinfo_motive310_natnet41_multicast.bin",
+                        "serverinfo_motive310_natnet41_unicast.bin"}) {
     json s = decode(f, "")["server_info"];
     EXPECT_EQ(s["app_name"], "Motive");
     EXPECT_EQ(s["app_version"], "3.1.0.0");
@@ -152,12 +155,14 @@ TEST(NatNetCli, DecodeErrors) {
   EXPECT_EQ(run_cli("decode natnet /nonexistent/file.bin --version 4.1").exit_code, 1);
   EXPECT_EQ(run_cli("decode natnet").exit_code, 2);
   EXPECT_EQ(run_cli("decode vmc x").exit_code, 2);
-  EXPECT_EQ(run_cli("decode natnet '" + golden_path("keepalive.bin") + "' --version four").exit_code, 2);
+  EXPECT_EQ(
+      run_cli("decode natnet '" + golden_path("keepalive.bin") + "' --version four").exit_code, 2);
 }
 
 TEST(NatNetCli, EmulatorProcessAnswersConnect) {
   ASSERT_FALSE(cli().empty());
-  std::string cmd = "'" + cli() + "' emulate natnet --port 0 --data-port 0 --version 3.1 --duration 3 --quiet";
+  std::string cmd =
+      "'" + cli() + "' emulate natnet --port 0 --data-port 0 --version 3.1 --duration 3 --quiet";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   char line[512];
@@ -171,7 +176,8 @@ TEST(NatNetCli, EmulatorProcessAnswersConnect) {
   s.open();
   s.bind(ipv4_be(127, 0, 0, 1), 0);
   auto c = encode_connect(default_connect_request());
-  ASSERT_TRUE(s.send_to(Endpoint{ipv4_be(127, 0, 0, 1), static_cast<uint16_t>(port)}, c.data(), c.size()));
+  ASSERT_TRUE(
+      s.send_to(Endpoint{ipv4_be(127, 0, 0, 1), static_cast<uint16_t>(port)}, c.data(), c.size()));
   bool ready[1];
   const UdpSocket* socks[1] = {&s};
   std::vector<uint8_t> buf(65536);
@@ -181,10 +187,10 @@ TEST(NatNetCli, EmulatorProcessAnswersConnect) {
     n = s.receive(buf.data(), buf.size(), nullptr);
   }
   ASSERT_EQ(n, 283);
-  EXPECT_EQ(buf[0], 1);           // NAT_SERVERINFO
-  EXPECT_EQ(buf[4 + 260], 3);     // NatNet 3.1
+  EXPECT_EQ(buf[0], 1);        // NAT_SERVERINFO
+  EXPECT_EQ(buf[4 + 260], 3);  // NatNet 3.1
   EXPECT_EQ(buf[4 + 261], 1);
-  EXPECT_EQ(buf[4 + 256], 2);     // Motive 2.3
+  EXPECT_EQ(buf[4 + 256], 2);  // Motive 2.3
   int frames = 0;
   for (int i = 0; i < 50; ++i) {
     wait_readable(socks, 1, 20, ready);
@@ -192,8 +198,7 @@ TEST(NatNetCli, EmulatorProcessAnswersConnect) {
     if (k > 0 && buf[0] == 7) ++frames;
   }
   EXPECT_GT(frames, 10);
-  while (fgets(line, sizeof line, p)) {
-  }
+  while (fgets(line, sizeof line, p)) {}
   int st = pclose(p);
   EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
   EXPECT_EQ(run_cli("emulate natnet --version x").exit_code, 2);

@@ -24,36 +24,35 @@
 #include <string>
 #include <thread>
 
-#include "common/robustness_log.hpp"
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "common/robustness_log.hpp"
 #include "drivers/natnet/natnet_driver.hpp"
 #include "drivers/natnet/natnet_test_util.hpp"
 #include "drivers/natnet/natnet_udp.hpp"
 #include "natnet/natnet_emulator.hpp"
 
 using namespace steadyhand;
-using natnet_test::RecordingContext;
 using natnet_emu::Emulator;
 using natnet_emu::EmulatorConfig;
 using natnet_emu::Fault;
 using natnet_emu::ScenePose;
 using natnet_emu::Ver;
+using natnet_test::RecordingContext;
 
 using steadyhand::testing::fmt;
 using steadyhand::testing::LedgerLine;
 
 namespace {
 
-double since_s(int64_t t_ns) {
-  return static_cast<double>(monotonic_ns() - t_ns) * 1e-9;
-}
+double since_s(int64_t t_ns) { return static_cast<double>(monotonic_ns() - t_ns) * 1e-9; }
 
 // A moving wrist: a 0.2 m circle at 0.5 Hz (0.63 m/s) plus a slow yaw.
 ScenePose circle(double t) {
   ScenePose p;
   const double w = 2 * 3.14159265358979 * 0.5;
-  p.position_m = {0.2 * std::cos(w * t), 1.0 + 0.05 * std::sin(2 * w * t), -0.3 + 0.2 * std::sin(w * t)};
+  p.position_m = {0.2 * std::cos(w * t), 1.0 + 0.05 * std::sin(2 * w * t),
+                  -0.3 + 0.2 * std::sin(w * t)};
   const double yaw = 0.3 * t;
   p.orientation = {0, std::sin(yaw / 2), 0, std::cos(yaw / 2)};
   return p;
@@ -106,8 +105,8 @@ std::string uri_for(const Emulator& emu, const std::string& extra = "") {
 
 struct Accuracy {
   size_t n = 0;
-  size_t worst_index = 0;       ///< tracked-sample index of the largest error
-  double max_err_all_m = 0;     ///< including the clock-sync warm-up
+  size_t worst_index = 0;    ///< tracked-sample index of the largest error
+  double max_err_all_m = 0;  ///< including the clock-sync warm-up
   double max_err_m = 0, mean_err_m = 0;
   double mean_latency_ms = 0, max_latency_ms = 0;
   double rate_hz = 0;
@@ -129,7 +128,8 @@ Accuracy measure(const std::vector<RecordingContext::Sample>& samples, const Emu
     if (!s.s.tracked) continue;
     ++index;
     double t = static_cast<double>(s.s.time_ns - emu.start_ns()) * 1e-9;
-    std::array<double, 3> truth = marker < 0 ? emu.truth_at(t).position_m : emu.marker_truth_at(marker, t);
+    std::array<double, 3> truth =
+        marker < 0 ? emu.truth_at(t).position_m : emu.marker_truth_at(marker, t);
     double e = std::sqrt(std::pow(s.s.position_m.x() - truth[0], 2) +
                          std::pow(s.s.position_m.y() - truth[1], 2) +
                          std::pow(s.s.position_m.z() - truth[2], 2));
@@ -149,23 +149,25 @@ Accuracy measure(const std::vector<RecordingContext::Sample>& samples, const Emu
     a.mean_err_m /= static_cast<double>(a.n);
     a.mean_latency_ms /= static_cast<double>(a.n);
   }
-  if (a.n > 1) a.rate_hz = static_cast<double>(a.n - 1) / (static_cast<double>(last - first) * 1e-9);
+  if (a.n > 1)
+    a.rate_hz = static_cast<double>(a.n - 1) / (static_cast<double>(last - first) * 1e-9);
   return a;
 }
 
 void print(const char* what, const Accuracy& a) {
-  std::printf("%s: %zu samples at %.1f Hz, position error mean %.4f mm max %.4f mm (sample %zu; "
-              "%.4f mm including the first 0.25 s), exposure->push latency mean %.2f ms max %.2f ms\n",
-              what, a.n, a.rate_hz, a.mean_err_m * 1e3, a.max_err_m * 1e3, a.worst_index,
-              a.max_err_all_m * 1e3, a.mean_latency_ms, a.max_latency_ms);
+  std::printf(
+      "%s: %zu samples at %.1f Hz, position error mean %.4f mm max %.4f mm (sample %zu; "
+      "%.4f mm including the first 0.25 s), exposure->push latency mean %.2f ms max %.2f ms\n",
+      what, a.n, a.rate_hz, a.mean_err_m * 1e3, a.max_err_m * 1e3, a.worst_index,
+      a.max_err_all_m * 1e3, a.mean_latency_ms, a.max_latency_ms);
 }
 
 void end_to_end(Ver v, const std::string& extra, int marker = -1) {
   Emulator emu(emu_config(v));
   emu.start();
   DriverRun run(uri_for(emu, extra));
-  ASSERT_TRUE(run.wait_samples(300, 10)) << "samples: " << run.ctx.sample_count()
-                                         << ", last error: " << run.ctx.last_error();
+  ASSERT_TRUE(run.wait_samples(300, 10))
+      << "samples: " << run.ctx.sample_count() << ", last error: " << run.ctx.last_error();
   run.stop();
   EXPECT_TRUE(run.failure.empty()) << run.failure;
   Accuracy a = measure(run.ctx.samples(), emu, marker);
@@ -177,8 +179,10 @@ void end_to_end(Ver v, const std::string& extra, int marker = -1) {
   EXPECT_LT(a.rate_hz, 140);
   EXPECT_EQ(run.ctx.counters().malformed_packets.load(), 0u);
   EXPECT_EQ(run.ctx.counters().dropped_frames.load(), 0u);
-  EXPECT_EQ(run.ctx.device(), v[0] == 3 ? "Motive 2.3.0.0" : (v[1] == 1 ? "Motive 3.1.0.0" : run.ctx.device()));
-  EXPECT_EQ(run.ctx.firmware(), "NatNet " + std::to_string(v[0]) + "." + std::to_string(v[1]) + ".0.0");
+  EXPECT_EQ(run.ctx.device(),
+            v[0] == 3 ? "Motive 2.3.0.0" : (v[1] == 1 ? "Motive 3.1.0.0" : run.ctx.device()));
+  EXPECT_EQ(run.ctx.firmware(),
+            "NatNet " + std::to_string(v[0]) + "." + std::to_string(v[1]) + ".0.0");
   auto states = run.ctx.states();
   ASSERT_GE(states.size(), 2u);
   EXPECT_EQ(states[0], SH_SOURCE_CONNECTING);
@@ -199,7 +203,8 @@ TEST(NatNetUri, DefaultsAndKeys) {
   EXPECT_EQ(o.target, natnet::NatNetOptions::Target::FirstRigidBody);
   EXPECT_EQ(o.hand, SH_HAND_RIGHT);
   auto p = natnet::parse_natnet_options(Uri::parse(
-      "natnet://motive.local:1600?mode=multicast&group=239.1.2.3&data_port=1600&interface=192.168.1.4"
+      "natnet://"
+      "motive.local:1600?mode=multicast&group=239.1.2.3&data_port=1600&interface=192.168.1.4"
       "&marker=0x00010002&hand=left&offset=0.01,-0.02,0.03&up=z&timeout_s=5"));
   EXPECT_EQ(p.command_port, 1600);
   EXPECT_EQ(p.mode, natnet::NatNetOptions::Mode::Multicast);
@@ -210,7 +215,8 @@ TEST(NatNetUri, DefaultsAndKeys) {
   EXPECT_FLOAT_EQ(p.offset_m.y(), -0.02f);
   EXPECT_TRUE(p.z_up);
   EXPECT_EQ(natnet::parse_natnet_options(Uri::parse("natnet://h?rigid_body=7")).target_id, 7);
-  EXPECT_EQ(natnet::parse_natnet_options(Uri::parse("natnet://h?rigid_body=Hand")).target_name, "Hand");
+  EXPECT_EQ(natnet::parse_natnet_options(Uri::parse("natnet://h?rigid_body=Hand")).target_name,
+            "Hand");
 }
 
 TEST(NatNetUri, ErrorsNameTheKey) {
@@ -244,7 +250,8 @@ TEST(NatNetUri, ErrorsNameTheKey) {
 
 TEST(NatNetUri, DeclaresOneWristChannel) {
   RecordingContext ctx;
-  auto d = natnet::make_natnet_driver(Uri::parse("natnet://h?marker=65537&hand=left&offset=0,0,0.05"));
+  auto d =
+      natnet::make_natnet_driver(Uri::parse("natnet://h?marker=65537&hand=left&offset=0,0,0.05"));
   d->declare(ctx);
   auto ch = ctx.channels();
   ASSERT_EQ(ch.size(), 1u);
@@ -296,10 +303,12 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
   emu.start();
   DriverRun run(uri_for(emu));
   ASSERT_TRUE(run.wait_samples(30, 10));
-  const Fault faults[] = {Fault::Truncate, Fault::TruncateConsistent, Fault::Oversize,
-                          Fault::OversizeConsistent, Fault::WrongVersion, Fault::LyingCount,
-                          Fault::NegativeCount, Fault::BadSectionSize, Fault::UnknownMessage,
-                          Fault::Garbage, Fault::Empty};
+  const Fault faults[] = {Fault::Truncate,       Fault::TruncateConsistent,
+                          Fault::Oversize,       Fault::OversizeConsistent,
+                          Fault::WrongVersion,   Fault::LyingCount,
+                          Fault::NegativeCount,  Fault::BadSectionSize,
+                          Fault::UnknownMessage, Fault::Garbage,
+                          Fault::Empty};
   // One kind at a time, three datagrams each: counted, and good frames decode right after.
   for (Fault f : faults) {
     LedgerLine led("natnet");
@@ -334,13 +343,14 @@ TEST(NatNetRobustness, EveryFaultIsCountedAndStreamingContinues) {
   size_t before = run.ctx.sample_count();
   ASSERT_TRUE(run.wait_samples(before + 60, 5)) << "no samples after the faults";
   run.stop();
-  std::printf("faults sent %llu, malformed counted %llu, errors %llu, dropped frames %llu; "
-              "last error: %s\n",
-              static_cast<unsigned long long>(emu.stats().faults_sent),
-              static_cast<unsigned long long>(run.ctx.counters().malformed_packets.load()),
-              static_cast<unsigned long long>(run.ctx.counters().errors.load()),
-              static_cast<unsigned long long>(run.ctx.counters().dropped_frames.load()),
-              run.ctx.last_error().c_str());
+  std::printf(
+      "faults sent %llu, malformed counted %llu, errors %llu, dropped frames %llu; "
+      "last error: %s\n",
+      static_cast<unsigned long long>(emu.stats().faults_sent),
+      static_cast<unsigned long long>(run.ctx.counters().malformed_packets.load()),
+      static_cast<unsigned long long>(run.ctx.counters().errors.load()),
+      static_cast<unsigned long long>(run.ctx.counters().dropped_frames.load()),
+      run.ctx.last_error().c_str());
   EXPECT_EQ(run.ctx.counters().malformed_packets.load(), expected);
   EXPECT_GE(run.ctx.counters().errors.load(), expected);
   // Faulty frames replace good ones: they show as gaps in the frame numbering.
@@ -370,12 +380,14 @@ TEST(NatNetRobustness, OcclusionReportsUntrackedAndResumes) {
     ASSERT_TRUE(run.ctx.wait_until(
         [&] {
           auto s = run.ctx.samples();
-          return std::count_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; }) >= 20;
+          return std::count_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; }) >=
+                 20;
         },
         5));
     const double occ_s = since_s(t_occ);
     auto s = run.ctx.samples();
-    auto first_untracked = std::find_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; });
+    auto first_untracked =
+        std::find_if(s.begin(), s.end(), [](const auto& x) { return !x.s.tracked; });
     ASSERT_NE(first_untracked, s.begin());
     // The held position is the last tracked one, never the origin.
     const bool held = first_untracked->s.position_m == (first_untracked - 1)->s.position_m &&
@@ -762,8 +774,9 @@ int multicast_child(int out_fd) {
     DriverRun run("natnet://127.0.0.1?timeout_s=1&interface=127.0.0.1");
     bool got = run.wait_samples(300, 15);
     // A second client sharing the data port (SO_REUSEADDR), explicit multicast keys.
-    DriverRun run2("natnet://127.0.0.1:1510?mode=multicast&group=239.255.42.99&data_port=1511"
-                   "&interface=127.0.0.1&timeout_s=1");
+    DriverRun run2(
+        "natnet://127.0.0.1:1510?mode=multicast&group=239.255.42.99&data_port=1511"
+        "&interface=127.0.0.1&timeout_s=1");
     bool got2 = run2.wait_samples(60, 10);
     run.stop();
     run2.stop();

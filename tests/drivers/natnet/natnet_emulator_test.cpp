@@ -127,8 +127,8 @@ TEST(NatNetServerEncoder, Responses) {
 // Raw-socket client: no steadyhand client code, so this checks the emulator alone.
 namespace {
 using steadyhand::natnet::Endpoint;
-using steadyhand::natnet::UdpSocket;
 using steadyhand::natnet::ipv4_be;
+using steadyhand::natnet::UdpSocket;
 
 struct RawClient {
   UdpSocket s;
@@ -218,8 +218,7 @@ TEST(NatNetEmulator, AnswersAndStreamsUnicastFromItsDataPort) {
 
   // Without keep-alives the emulator drops the client after client_timeout_s.
   std::this_thread::sleep_for(std::chrono::milliseconds(1300));
-  while (!c.recv(10).empty()) {
-  }
+  while (!c.recv(10).empty()) {}
   EXPECT_EQ(emu.stats().clients, 0u);
   EXPECT_TRUE(c.recv(300).empty()) << "still streaming to a silent client";
   emu.stop();

@@ -3,13 +3,13 @@
 // the bone lengths, matches optical and IMU samples by time, holds the position when the
 // marker is occluded (stale, then not tracked; never at the origin), and aligns heading to
 // the rigid body.
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
-#include <vector>
 #include <cstdio>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,7 +44,8 @@ double dist(const sh_vec3& a, const sh_vec3& b) {
 }
 
 /// Adds the optical wrist (bound to the right wrist) and the simulated IMUs (no sim marker).
-sh_source_id add_glove(sh_tracker* t, const Emulator& emu, const char* imu_motion, sh_source_id* imu) {
+sh_source_id add_glove(sh_tracker* t, const Emulator& emu, const char* imu_motion,
+                       sh_source_id* imu) {
   std::string uri = "natnet://127.0.0.1:" + std::to_string(emu.command_port()) +
                     "?rigid_body=Hand&hand=right&timeout_s=1";
   sh_source_id src = SH_INVALID_ID;
@@ -94,17 +95,19 @@ void wrist_and_fingers_follow_the_marker(Ver v) {
                         std::pair{SH_SEGMENT_INDEX_DISTAL, SH_SEGMENT_INDEX_TIP}}) {
       float len;
       ASSERT_EQ(sh_tracker_get_bone_length(t, SH_HAND_RIGHT, a, &len), SH_OK);
-      max_geom = std::max(max_geom, std::abs(dist(hp.segments[a].position_m, hp.segments[b].position_m) - len));
+      max_geom = std::max(
+          max_geom, std::abs(dist(hp.segments[a].position_m, hp.segments[b].position_m) - len));
     }
     ++n;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   std::sort(errors.begin(), errors.end());
   double p99 = errors.empty() ? 1.0 : errors[errors.size() * 99 / 100];
-  std::printf("NatNet %d.%d + sim IMUs: %d hand reads, wrist vs emulator truth p50 %.3f mm, p99 %.3f mm, "
-              "max %.3f mm; bone-length residual max %.4f mm\n",
-              v[0], v[1], n, errors.empty() ? 0 : errors[errors.size() / 2] * 1e3, p99 * 1e3, max_err * 1e3,
-              max_geom * 1e3);
+  std::printf(
+      "NatNet %d.%d + sim IMUs: %d hand reads, wrist vs emulator truth p50 %.3f mm, p99 %.3f mm, "
+      "max %.3f mm; bone-length residual max %.4f mm\n",
+      v[0], v[1], n, errors.empty() ? 0 : errors[errors.size() / 2] * 1e3, p99 * 1e3, max_err * 1e3,
+      max_geom * 1e3);
   EXPECT_GT(n, 50);
   // Within 1 mm. A frame the emulator sends late on a loaded machine (the position is then
   // held, not extrapolated far) can exceed it once; the maximum is printed above.
@@ -117,8 +120,12 @@ void wrist_and_fingers_follow_the_marker(Ver v) {
 
 }  // namespace
 
-TEST(NatNetHand, WristAndFingersFollowTheMarker41) { wrist_and_fingers_follow_the_marker(Ver{4, 1, 0, 0}); }
-TEST(NatNetHand, WristAndFingersFollowTheMarker31) { wrist_and_fingers_follow_the_marker(Ver{3, 1, 0, 0}); }
+TEST(NatNetHand, WristAndFingersFollowTheMarker41) {
+  wrist_and_fingers_follow_the_marker(Ver{4, 1, 0, 0});
+}
+TEST(NatNetHand, WristAndFingersFollowTheMarker31) {
+  wrist_and_fingers_follow_the_marker(Ver{3, 1, 0, 0});
+}
 
 TEST(NatNetHand, OcclusionHoldsThenLosesThenResumes) {
   Emulator emu = make_emulator(Ver{4, 1, 0, 0}, sim::Motion::Demo);
@@ -136,24 +143,30 @@ TEST(NatNetHand, OcclusionHoldsThenLosesThenResumes) {
   ASSERT_TRUE(wait_until([&] { return (wrist().flags & SH_POSE_POSITION_TRACKED) != 0; }));
   emu.set_occluded(true);
   auto t0 = std::chrono::steady_clock::now();
-  ASSERT_TRUE(wait_until([&] { return (wrist().flags & SH_POSE_STALE) != 0; }, std::chrono::seconds(3)));
+  ASSERT_TRUE(
+      wait_until([&] { return (wrist().flags & SH_POSE_STALE) != 0; }, std::chrono::seconds(3)));
   sh_pose stale = wrist();
   double stale_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(stale.flags & SH_POSE_POSITION_TRACKED);  // held and flagged, still counted tracked
-  ASSERT_TRUE(wait_until([&] { return (wrist().flags & SH_POSE_POSITION_TRACKED) == 0; }, std::chrono::seconds(3)));
+  ASSERT_TRUE(wait_until([&] { return (wrist().flags & SH_POSE_POSITION_TRACKED) == 0; },
+                         std::chrono::seconds(3)));
   sh_pose lost = wrist();
   double lost_after = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("occluded: stale after %.2f s, not tracked after %.2f s; held at (%.3f, %.3f, %.3f)\n", stale_after,
-              lost_after, lost.position_m.x, lost.position_m.y, lost.position_m.z);
+  std::printf(
+      "occluded: stale after %.2f s, not tracked after %.2f s; held at (%.3f, %.3f, %.3f)\n",
+      stale_after, lost_after, lost.position_m.x, lost.position_m.y, lost.position_m.z);
   EXPECT_TRUE(lost.flags & SH_POSE_POSITION_VALID);
-  EXPECT_LT(dist(lost.position_m, stale.position_m), 0.02);  // held where last seen (IMU still moves it a little)
-  EXPECT_GT(std::abs(lost.position_m.y), 0.5f);              // never at the origin
-  EXPECT_TRUE(lost.flags & SH_POSE_ORIENTATION_VALID);       // the IMUs still give orientation
+  EXPECT_LT(dist(lost.position_m, stale.position_m),
+            0.02);  // held where last seen (IMU still moves it a little)
+  EXPECT_GT(std::abs(lost.position_m.y), 0.5f);         // never at the origin
+  EXPECT_TRUE(lost.flags & SH_POSE_ORIENTATION_VALID);  // the IMUs still give orientation
   emu.set_occluded(false);
-  ASSERT_TRUE(wait_until([&] {
-    sh_pose w = wrist();
-    return (w.flags & SH_POSE_POSITION_TRACKED) && !(w.flags & SH_POSE_STALE);
-  }, std::chrono::seconds(3)));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        sh_pose w = wrist();
+        return (w.flags & SH_POSE_POSITION_TRACKED) && !(w.flags & SH_POSE_STALE);
+      },
+      std::chrono::seconds(3)));
   sh_tracker_destroy(t);
 }
 
@@ -175,7 +188,8 @@ TEST(NatNetHand, HeadingAlignsToTheRigidBody) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   sh_pose before;
   ASSERT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_PALM, &before), SH_OK);
-  ASSERT_EQ(sh_tracker_align_heading_to_rigid_body(t, SH_HAND_RIGHT), SH_OK) << sh_get_last_error_message();
+  ASSERT_EQ(sh_tracker_align_heading_to_rigid_body(t, SH_HAND_RIGHT), SH_OK)
+      << sh_get_last_error_message();
   float yaw;
   ASSERT_EQ(sh_tracker_get_heading_alignment(t, &yaw), SH_OK);
   sh_pose after;

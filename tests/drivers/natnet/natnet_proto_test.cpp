@@ -30,8 +30,7 @@ std::atomic<size_t> g_total_alloc{0};
 void* operator new(size_t n) {
   if (g_track.load(std::memory_order_relaxed)) {
     size_t m = g_max_alloc.load();
-    while (n > m && !g_max_alloc.compare_exchange_weak(m, n)) {
-    }
+    while (n > m && !g_max_alloc.compare_exchange_weak(m, n)) {}
     g_total_alloc.fetch_add(n);
   }
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -288,9 +287,12 @@ struct Case {
   Version v;
 };
 const Case kCases[] = {
-    {"frame_v41_1rb_1lm.bin", Version(4, 1)}, {"frame_v31_1rb_1lm.bin", Version(3, 1)},
-    {"frame_v31_1rb_1lm.bin", Version(4, 0)}, {"frame_v41_1rb_1lm_no_eod.bin", Version(4, 1)},
-    {"modeldef_v41_hand.bin", Version(4, 1)}, {"modeldef_v31_hand.bin", Version(3, 1)},
+    {"frame_v41_1rb_1lm.bin", Version(4, 1)},
+    {"frame_v31_1rb_1lm.bin", Version(3, 1)},
+    {"frame_v31_1rb_1lm.bin", Version(4, 0)},
+    {"frame_v41_1rb_1lm_no_eod.bin", Version(4, 1)},
+    {"modeldef_v41_hand.bin", Version(4, 1)},
+    {"modeldef_v31_hand.bin", Version(3, 1)},
     {"modeldef_v42_hand.bin", Version(4, 2)},
     {"serverinfo_motive310_natnet41_unicast.bin", Version(4, 1)},
 };
@@ -437,8 +439,8 @@ TEST(NatNetHostile, RandomMutationsNeverCrashOrAllocateUnboundedly) {
       (r.ok ? ok : bad)++;
     }
   }
-  std::printf("mutations: %zu accepted, %zu rejected; largest single allocation %zu bytes\n",
-              ok, bad, worst);
+  std::printf("mutations: %zu accepted, %zu rejected; largest single allocation %zu bytes\n", ok,
+              bad, worst);
   steadyhand::testing::log_fault(
       "natnet", "random mutations of 8 golden packets (bytes, bit flips, extreme ints, cuts)",
       ok + bad, bounded,
@@ -501,8 +503,8 @@ TEST(NatNetClock, RecoversOffsetFromJitteredArrivals) {
   for (int i = 0; i < 2000; ++i) {
     uint64_t tx = 1000000 + static_cast<uint64_t>(i) * hz / 120;
     uint64_t mid = tx - 35000;
-    int64_t arrival = OpticalClock::ticks_to_ns(tx, hz) + offset + min_delay +
-                      static_cast<int64_t>(jitter(rng));
+    int64_t arrival =
+        OpticalClock::ticks_to_ns(tx, hz) + offset + min_delay + static_cast<int64_t>(jitter(rng));
     int64_t t = c.align(mid, tx, hz, arrival);
     int64_t truth = OpticalClock::ticks_to_ns(mid, hz) + offset;
     if (i > 120) worst = std::max(worst, std::abs(static_cast<double>(t - truth)));

@@ -1,8 +1,8 @@
 #include "drivers/natnet/natnet_test_util.hpp"
 
+#include <time.h>
 #include <cstdio>
 #include <cstdlib>
-#include <time.h>
 
 #include <gtest/gtest.h>
 
@@ -37,7 +37,9 @@ void RecordingContext::set_state(sh_source_state state, std::string_view error) 
     states_.push_back(state);
     if (!error.empty()) last_error_ = std::string(error);
   }
-  if (verbose) std::printf("[ctx] state %d %.*s\n", static_cast<int>(state), static_cast<int>(error.size()), error.data());
+  if (verbose)
+    std::printf("[ctx] state %d %.*s\n", static_cast<int>(state), static_cast<int>(error.size()),
+                error.data());
   cv_.notify_all();
 }
 
@@ -58,7 +60,8 @@ void RecordingContext::set_error(std::string_view message, bool count) {
 
 void RecordingContext::log(sh_log_level level, std::string_view message) {
   if (verbose || level >= SH_LOG_ERROR) {
-    std::printf("[log %d] %.*s\n", static_cast<int>(level), static_cast<int>(message.size()), message.data());
+    std::printf("[log %d] %.*s\n", static_cast<int>(level), static_cast<int>(message.size()),
+                message.data());
   }
 }
 

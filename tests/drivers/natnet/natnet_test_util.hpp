@@ -15,7 +15,6 @@
 
 namespace natnet_test {
 
-
 /// A SourceContext that records everything a driver reports. Thread safe.
 class RecordingContext : public steadyhand::SourceContext {
  public:

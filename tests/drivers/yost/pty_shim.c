@@ -20,7 +20,9 @@ typedef int (*ioctl_fn)(int, unsigned long, ...);
 static int fake_modem_bits = 0x002 | 0x004 | 0x100; /* DTR, RTS, DSR */
 static unsigned long shim_hits = 0;
 
-unsigned long steadyhand_pty_shim_hits(void) { return __atomic_load_n(&shim_hits, __ATOMIC_RELAXED); }
+unsigned long steadyhand_pty_shim_hits(void) {
+  return __atomic_load_n(&shim_hits, __ATOMIC_RELAXED);
+}
 
 int ioctl(int fd, unsigned long request, ...) {
   static ioctl_fn real = NULL;

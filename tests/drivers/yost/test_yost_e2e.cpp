@@ -95,11 +95,12 @@ void accuracy_and_rate(Via via, uint32_t clock_start_us) {
   for (int i = 0; i < 3; ++i) {
     sh_source_status s = r.status(i);
     double rate = static_cast<double>(s.packets - p0[static_cast<size_t>(i)]) / w;
-    std::printf("  source %d: %.2f packets/s over %.2f s (core's figure %.2f Hz); errors %llu, "
-                "checksum %llu, resyncs %llu\n",
-                i, rate, w, s.sample_rate_hz, static_cast<unsigned long long>(s.errors),
-                static_cast<unsigned long long>(s.checksum_errors),
-                static_cast<unsigned long long>(s.resyncs));
+    std::printf(
+        "  source %d: %.2f packets/s over %.2f s (core's figure %.2f Hz); errors %llu, "
+        "checksum %llu, resyncs %llu\n",
+        i, rate, w, s.sample_rate_hz, static_cast<unsigned long long>(s.errors),
+        static_cast<unsigned long long>(s.checksum_errors),
+        static_cast<unsigned long long>(s.resyncs));
     if (kTimingBounds) {
       EXPECT_NEAR(rate, 200.0, 4.0);
       EXPECT_NEAR(s.sample_rate_hz, 200.0, 4.0);
@@ -107,9 +108,10 @@ void accuracy_and_rate(Via via, uint32_t clock_start_us) {
     EXPECT_EQ(s.checksum_errors, 0u);
     EXPECT_EQ(s.resyncs, 0u);
   }
-  std::printf("orientation error vs emulator truth over %d reads: channel max %.3f deg, mean "
-              "%.3f deg; segment pose max %.3f deg\n",
-              acc.samples, acc.max_channel, acc.mean_channel, acc.max_segment);
+  std::printf(
+      "orientation error vs emulator truth over %d reads: channel max %.3f deg, mean "
+      "%.3f deg; segment pose max %.3f deg\n",
+      acc.samples, acc.max_channel, acc.mean_channel, acc.max_segment);
   if (!kTimingBounds) {
     std::printf("(ThreadSanitizer build: rate and accuracy bounds not asserted)\n");
     return;
@@ -146,12 +148,13 @@ TEST(YostEndToEnd, RecoversFromStreamAlreadyRunningAtOpen) {
   for (int i = 0; i < 3; ++i) {
     sh_source_status s = r.status(i);
     Stats es = r.emu->stats(i);
-    std::printf("sensor %d: connected in %.3f s despite a running stream; %llu packets, "
-                "resyncs %llu, dropped bytes %llu, emulator starts %llu\n",
-                i, t, static_cast<unsigned long long>(s.packets),
-                static_cast<unsigned long long>(s.resyncs),
-                static_cast<unsigned long long>(s.dropped_bytes),
-                static_cast<unsigned long long>(es.starts));
+    std::printf(
+        "sensor %d: connected in %.3f s despite a running stream; %llu packets, "
+        "resyncs %llu, dropped bytes %llu, emulator starts %llu\n",
+        i, t, static_cast<unsigned long long>(s.packets),
+        static_cast<unsigned long long>(s.resyncs),
+        static_cast<unsigned long long>(s.dropped_bytes),
+        static_cast<unsigned long long>(es.starts));
     EXPECT_GT(s.packets, 50u);
     EXPECT_EQ(s.checksum_errors, 0u);
     EXPECT_EQ(es.starts, 1u);

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <string>
 
-#include "common/robustness_log.hpp"
 #include "base/error.hpp"
 #include "base/uri.hpp"
+#include "common/robustness_log.hpp"
 #include "drivers/yost/yost_driver.hpp"
 #include "yost_rig.hpp"
 
@@ -133,17 +133,28 @@ TEST(YostFaults, GarbageDroppedBytesBadChecksumsCountedExactly) {
   ASSERT_GE(wait_until([&] { return r.all_in_state(SH_SOURCE_CONNECTED); }, 10), 0);
   // Sensor 0: garbage only; 1: checksums + drops; 2: all three kinds.
   Faults f[3];
-  f[0].fault_every = 15; f[0].garbage = true; f[0].fault_limit = 20;
-  f[1].fault_every = 15; f[1].checksum = true; f[1].drop = true; f[1].fault_limit = 20;
-  f[2].fault_every = 10; f[2].garbage = f[2].checksum = f[2].drop = true; f[2].fault_limit = 30;
+  f[0].fault_every = 15;
+  f[0].garbage = true;
+  f[0].fault_limit = 20;
+  f[1].fault_every = 15;
+  f[1].checksum = true;
+  f[1].drop = true;
+  f[1].fault_limit = 20;
+  f[2].fault_every = 10;
+  f[2].garbage = f[2].checksum = f[2].drop = true;
+  f[2].fault_limit = 30;
   for (int i = 0; i < 3; ++i) r.emu->set_faults(i, f[i]);
-  ASSERT_GE(wait_until([&] {
-              for (int i = 0; i < 3; ++i) {
-                Stats s = r.emu->stats(i);
-                if (s.garbage_bursts + s.checksum_faults + s.drop_faults < f[i].fault_limit) return false;
-              }
-              return true;
-            }, 20), 0);
+  ASSERT_GE(wait_until(
+                [&] {
+                  for (int i = 0; i < 3; ++i) {
+                    Stats s = r.emu->stats(i);
+                    if (s.garbage_bursts + s.checksum_faults + s.drop_faults < f[i].fault_limit)
+                      return false;
+                  }
+                  return true;
+                },
+                20),
+            0);
   // A few clean packets after the last fault end its resync; then hold the output and let
   // the driver catch up, so both sides can be compared at a quiet moment.
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -154,15 +165,15 @@ TEST(YostFaults, GarbageDroppedBytesBadChecksumsCountedExactly) {
     sh_source_status s = r.status(i);
     const uint64_t faults = e.garbage_bursts + e.checksum_faults + e.drop_faults;
     const uint64_t lost = e.packets - s.packets;
-    std::printf("sensor %d: injected %llu garbage bursts (%llu bytes), %llu bad checksums, %llu "
-                "dropped bytes; driver: %llu packets of %llu sent (lost %llu), checksum errors "
-                "%llu, resyncs %llu, dropped bytes %llu, errors %llu\n",
-                i, (unsigned long long)e.garbage_bursts, (unsigned long long)e.garbage_bytes,
-                (unsigned long long)e.checksum_faults, (unsigned long long)e.drop_faults,
-                (unsigned long long)s.packets, (unsigned long long)e.packets,
-                (unsigned long long)lost, (unsigned long long)s.checksum_errors,
-                (unsigned long long)s.resyncs, (unsigned long long)s.dropped_bytes,
-                (unsigned long long)s.errors);
+    std::printf(
+        "sensor %d: injected %llu garbage bursts (%llu bytes), %llu bad checksums, %llu "
+        "dropped bytes; driver: %llu packets of %llu sent (lost %llu), checksum errors "
+        "%llu, resyncs %llu, dropped bytes %llu, errors %llu\n",
+        i, (unsigned long long)e.garbage_bursts, (unsigned long long)e.garbage_bytes,
+        (unsigned long long)e.checksum_faults, (unsigned long long)e.drop_faults,
+        (unsigned long long)s.packets, (unsigned long long)e.packets, (unsigned long long)lost,
+        (unsigned long long)s.checksum_errors, (unsigned long long)s.resyncs,
+        (unsigned long long)s.dropped_bytes, (unsigned long long)s.errors);
     // One ledger line per sensor (each carries its own mix of kinds). A fault survived when
     // its framing loss ended on a good packet (one resync each) with the sensor connected.
     static const char* const kMix[] = {"garbage bursts in the stream",
@@ -184,8 +195,8 @@ TEST(YostFaults, GarbageDroppedBytesBadChecksumsCountedExactly) {
             (unsigned long long)s.resyncs, (unsigned long long)s.checksum_errors,
             (unsigned long long)s.dropped_bytes, (unsigned long long)e.garbage_bytes,
             (unsigned long long)s.errors, (unsigned long long)lost, (unsigned long long)e.packets);
-    EXPECT_LE(lost, faults);                                   // at most one per fault
-    EXPECT_EQ(lost, e.checksum_faults + e.drop_faults);        // garbage costs nothing
+    EXPECT_LE(lost, faults);                             // at most one per fault
+    EXPECT_EQ(lost, e.checksum_faults + e.drop_faults);  // garbage costs nothing
     EXPECT_EQ(s.checksum_errors, e.checksum_faults + e.drop_faults);
     EXPECT_EQ(s.resyncs, faults);
     EXPECT_EQ(s.dropped_bytes, e.garbage_bytes + 44 * e.checksum_faults + 43 * e.drop_faults);
@@ -392,7 +403,8 @@ TEST(YostFaults, RawDataWithScale) {
   sh_channel_state st = r.channel_state(0);
   double g = std::sqrt(st.accel_m_s2.x * st.accel_m_s2.x + st.accel_m_s2.y * st.accel_m_s2.y +
                        st.accel_m_s2.z * st.accel_m_s2.z);
-  double m = std::sqrt(st.mag_uT.x * st.mag_uT.x + st.mag_uT.y * st.mag_uT.y + st.mag_uT.z * st.mag_uT.z);
+  double m =
+      std::sqrt(st.mag_uT.x * st.mag_uT.x + st.mag_uT.y * st.mag_uT.y + st.mag_uT.z * st.mag_uT.z);
   std::printf("raw path: |accel| %.3f m/s^2, |mag| %.2f uT\n", g, m);
   EXPECT_NEAR(g, 9.81, 0.1);
   EXPECT_NEAR(m, 48.0, 1.5);

@@ -89,8 +89,8 @@ struct Rig {
   }
 
   std::string uri(int i, Via via, const std::string& extra = "") const {
-    std::string u = "yost:" + port(i, via) + "?hand=right&segment=" +
-                    kSegName[Emulator::imu_of(i)] + "&rate_hz=200";
+    std::string u = "yost:" + port(i, via) +
+                    "?hand=right&segment=" + kSegName[Emulator::imu_of(i)] + "&rate_hz=200";
     u += via == Via::SerialPort ? "&transport=serialport" : "&transport=auto";
     return u + extra;
   }

@@ -9,8 +9,8 @@ int64_t OpticalClock::ticks_to_ns(uint64_t ticks, uint64_t clock_hz) {
   return static_cast<int64_t>(sec * 1000000000ULL + rem * 1000000000ULL / clock_hz);
 }
 
-int64_t OpticalClock::align(uint64_t mid_exposure_ticks, uint64_t transmit_ticks,
-                            uint64_t clock_hz, int64_t arrival_ns) {
+int64_t OpticalClock::align(uint64_t mid_exposure_ticks, uint64_t transmit_ticks, uint64_t clock_hz,
+                            int64_t arrival_ns) {
   if (clock_hz == 0) return arrival_ns;
   const int64_t tx_ns = ticks_to_ns(transmit_ticks, clock_hz);
   const int64_t mid_ns = ticks_to_ns(mid_exposure_ticks, clock_hz);

@@ -27,7 +27,7 @@ bool all_digits(const std::string& s) {
 }
 
 constexpr int64_t kMs = 1000000;
-constexpr int kPollMs = 100;               // never block longer (Driver::run contract)
+constexpr int kPollMs = 100;                 // never block longer (Driver::run contract)
 constexpr int64_t kKeepAliveNs = 500 * kMs;  // unicast keep-alive period (<= 1 s)
 constexpr int64_t kConnectRetryNs = 500 * kMs;
 constexpr int64_t kModelRetryNs = 1000 * kMs;
@@ -171,10 +171,10 @@ void NatNetDriver::resolve_target(SourceContext& ctx) {
   if (warned_missing_ != opt_.target_name) {
     std::string known;
     for (const RigidBodyDesc& d : rbs) known += (known.empty() ? "" : ", ") + d.name;
-    ctx.set_error("natnet: no rigid body named '" + opt_.target_name +
-                      "' in the server's model definitions (known: " +
-                      (known.empty() ? "none" : known) + ")",
-                  false);
+    ctx.set_error(
+        "natnet: no rigid body named '" + opt_.target_name +
+            "' in the server's model definitions (known: " + (known.empty() ? "none" : known) + ")",
+        false);
     warned_missing_ = opt_.target_name;
   }
 }
@@ -305,17 +305,15 @@ void NatNetDriver::handle(SourceContext& ctx, const uint8_t* data, size_t size, 
     case kFrameOfData:
       if (have_info_) handle_frame(ctx, msg_.frame, now);
       break;
-    case kMessageString:
-      ctx.log(SH_LOG_INFO, "natnet: server says: " + msg_.text);
-      break;
+    case kMessageString: ctx.log(SH_LOG_INFO, "natnet: server says: " + msg_.text); break;
     default: break;  // responses, echo, unrecognized: nothing to do
   }
 }
 
 Outcome NatNetDriver::session(SourceContext& ctx, uint32_t server_be) {
   const bool loopback_server = (reinterpret_cast<const uint8_t*>(&server_be))[0] == 127;
-  const uint32_t iface = opt_.interface_be ? *opt_.interface_be
-                                           : (loopback_server ? ipv4_be(127, 0, 0, 1) : 0);
+  const uint32_t iface =
+      opt_.interface_be ? *opt_.interface_be : (loopback_server ? ipv4_be(127, 0, 0, 1) : 0);
   server_ = Endpoint{server_be, opt_.command_port};
   have_info_ = false;
   have_defs_ = false;
@@ -379,17 +377,16 @@ std::string NatNetDriver::open_data_path(uint32_t iface) {
   multicast_ = opt_.mode == M::Multicast || (opt_.mode == M::Auto && info_.multicast);
   std::string route = "unicast";
   if (multicast_) {
-    uint16_t port = opt_.data_port ? *opt_.data_port
-                                   : (info_.data_port ? info_.data_port : kDefaultDataPort);
+    uint16_t port =
+        opt_.data_port ? *opt_.data_port : (info_.data_port ? info_.data_port : kDefaultDataPort);
     uint32_t group = 0;
     if (opt_.group_be) {
       group = *opt_.group_be;
-    } else if (info_.has_connection_info && is_multicast(ipv4_be(info_.multicast_group[0],
-                                                                  info_.multicast_group[1],
-                                                                  info_.multicast_group[2],
-                                                                  info_.multicast_group[3]))) {
-      group = ipv4_be(info_.multicast_group[0], info_.multicast_group[1],
-                      info_.multicast_group[2], info_.multicast_group[3]);
+    } else if (info_.has_connection_info &&
+               is_multicast(ipv4_be(info_.multicast_group[0], info_.multicast_group[1],
+                                    info_.multicast_group[2], info_.multicast_group[3]))) {
+      group = ipv4_be(info_.multicast_group[0], info_.multicast_group[1], info_.multicast_group[2],
+                      info_.multicast_group[3]);
     } else {
       group = ipv4_be(kDefaultGroup[0], kDefaultGroup[1], kDefaultGroup[2], kDefaultGroup[3]);
     }
@@ -502,7 +499,8 @@ NatNetOptions parse_natnet_options(const Uri& uri) {
   o.host = uri.host;
   if (uri.port) o.command_port = *uri.port;
   UriOptions q(uri);
-  o.mode = static_cast<NatNetOptions::Mode>(q.get_choice("mode", 0, {"auto", "unicast", "multicast"}));
+  o.mode =
+      static_cast<NatNetOptions::Mode>(q.get_choice("mode", 0, {"auto", "unicast", "multicast"}));
   if (q.has("group")) {
     std::string g = q.get_string("group", "");
     uint32_t be = 0;
@@ -511,12 +509,14 @@ NatNetOptions parse_natnet_options(const Uri& uri) {
     }
     o.group_be = be;
   }
-  if (q.has("data_port")) o.data_port = static_cast<uint16_t>(q.get_int("data_port", 1511, 1, 65535));
+  if (q.has("data_port"))
+    o.data_port = static_cast<uint16_t>(q.get_int("data_port", 1511, 1, 65535));
   if (q.has("interface")) {
     std::string i = q.get_string("interface", "");
     uint32_t be = 0;
     if (!parse_ipv4(i, be)) {
-      uri_fail(uri, "key 'interface': '" + i + "' is not an IPv4 address (the local NIC facing Motive)");
+      uri_fail(uri,
+               "key 'interface': '" + i + "' is not an IPv4 address (the local NIC facing Motive)");
     }
     o.interface_be = be;
   }
@@ -528,7 +528,8 @@ NatNetOptions parse_natnet_options(const Uri& uri) {
     if (v.empty()) uri_fail(uri, "key 'rigid_body': empty (give a name or a streaming id)");
     if (all_digits(v)) {
       long long id = std::strtoll(v.c_str(), nullptr, 10);
-      if (v.size() > 10 || id > 0x7fffffffLL) uri_fail(uri, "key 'rigid_body': id " + v + " out of range");
+      if (v.size() > 10 || id > 0x7fffffffLL)
+        uri_fail(uri, "key 'rigid_body': id " + v + " out of range");
       o.target = NatNetOptions::Target::RigidBodyId;
       o.target_id = static_cast<int32_t>(id);
     } else {
@@ -542,7 +543,8 @@ NatNetOptions parse_natnet_options(const Uri& uri) {
     char* end = nullptr;
     long long id = std::strtoll(v.c_str(), &end, 0);
     if (v.empty() || *end != '\0' || errno != 0 || id < 0 || id > 0xffffffffLL) {
-      uri_fail(uri, "key 'marker': '" + v + "' is not a marker id (decimal or 0x hex, e.g. 0x00010001)");
+      uri_fail(uri,
+               "key 'marker': '" + v + "' is not a marker id (decimal or 0x hex, e.g. 0x00010001)");
     }
     o.target = NatNetOptions::Target::Marker;
     o.target_id = static_cast<int32_t>(static_cast<uint32_t>(id));
@@ -550,7 +552,8 @@ NatNetOptions parse_natnet_options(const Uri& uri) {
   o.hand = q.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
   std::vector<double> off = q.get_doubles("offset", {0, 0, 0}, 3);
   for (double d : off) {
-    if (!(d >= -1.0 && d <= 1.0)) uri_fail(uri, "key 'offset': each component must be within [-1, 1] m");
+    if (!(d >= -1.0 && d <= 1.0))
+      uri_fail(uri, "key 'offset': each component must be within [-1, 1] m");
   }
   o.offset_m = Eigen::Vector3f(static_cast<float>(off[0]), static_cast<float>(off[1]),
                                static_cast<float>(off[2]));

@@ -24,12 +24,12 @@ struct NatNetOptions {
   std::optional<uint16_t> data_port;     ///< override of the server-info data port
   std::optional<uint32_t> interface_be;  ///< local interface address
   Target target = Target::FirstRigidBody;
-  int32_t target_id = 0;                 ///< rigid body streaming id or labeled marker id
+  int32_t target_id = 0;  ///< rigid body streaming id or labeled marker id
   std::string target_name;
   sh_hand hand = SH_HAND_RIGHT;
   Eigen::Vector3f offset_m = Eigen::Vector3f::Zero();  ///< marker -> wrist, wrist frame
-  bool z_up = false;                     ///< Motive "Up Axis = Z": convert to Y up
-  double timeout_s = 2.0;                ///< silence before the server counts as gone
+  bool z_up = false;                                   ///< Motive "Up Axis = Z": convert to Y up
+  double timeout_s = 2.0;                              ///< silence before the server counts as gone
 };
 
 /// Parses and validates the URI (throws Error(SH_ERROR_URI) naming the key).

@@ -9,8 +9,8 @@ namespace steadyhand::natnet {
 // ---- Version ----------------------------------------------------------------------------
 
 std::string Version::to_string() const {
-  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(build) +
-         "." + std::to_string(revision);
+  return std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(build) + "." +
+         std::to_string(revision);
 }
 
 bool Version::parse(const std::string& text, Version& out) {
@@ -176,7 +176,7 @@ class Reader {
     count_failed(n, what, min_entry);
   }
   [[noreturn]] __attribute__((noinline, cold)) void count_failed(int32_t n, const char* what,
-                                                                  size_t min_entry) const {
+                                                                 size_t min_entry) const {
     if (n < 0) fail(std::string(what) + " " + std::to_string(n) + " is negative");
     if (n > kMaxCount) {
       fail(std::string(what) + " " + std::to_string(n) + " exceeds the limit " +
@@ -243,7 +243,8 @@ Section open_section(Reader& r, bool sized, const char* what, size_t min_entry) 
   int32_t n = r.i32(what);
   if (sized) {
     int32_t bytes = r.i32(what);
-    if (bytes < 0) r.fail(std::string(what) + " byte size " + std::to_string(bytes) + " is negative");
+    if (bytes < 0)
+      r.fail(std::string(what) + " byte size " + std::to_string(bytes) + " is negative");
     Reader body = r.sub(static_cast<size_t>(bytes), "frame");
     size_t count = body.check_count(n, what, min_entry);
     return Section{count, true, body};
@@ -356,7 +357,8 @@ void read_frame(Reader& r, const Version& v, Frame& f) {
   const size_t left = r.remaining();
   bool precision;
   if (v.at_least(4, 1)) {
-    if (left != 10 && left != 14) r.fail("expected 10 or 14 bytes after the stamps, got " + std::to_string(left));
+    if (left != 10 && left != 14)
+      r.fail("expected 10 or 14 bytes after the stamps, got " + std::to_string(left));
     precision = true;
   } else if (v.major == 4) {
     if (left != 2 && left != 6 && left != 10 && left != 14) {
@@ -364,7 +366,8 @@ void read_frame(Reader& r, const Version& v, Frame& f) {
     }
     precision = left >= 10;
   } else {
-    if (left != 2 && left != 6) r.fail("expected 2 or 6 bytes after the stamps, got " + std::to_string(left));
+    if (left != 2 && left != 6)
+      r.fail("expected 2 or 6 bytes after the stamps, got " + std::to_string(left));
     precision = false;
   }
   f.has_precision_timestamp = precision;
@@ -462,9 +465,18 @@ void read_model_defs(Reader& r, const Version& v, ModelDefinitions& out) {
     switch (type) {
       case 0: out.marker_sets.push_back(read_marker_set_desc(r)); break;
       case 1: out.rigid_bodies.push_back(read_rigid_body_desc(r, v)); break;
-      case 3: skip_force_plate_desc(r); out.skipped_types.push_back(type); break;
-      case 4: skip_device_desc(r); out.skipped_types.push_back(type); break;
-      case 5: skip_camera_desc(r); out.skipped_types.push_back(type); break;
+      case 3:
+        skip_force_plate_desc(r);
+        out.skipped_types.push_back(type);
+        break;
+      case 4:
+        skip_device_desc(r);
+        out.skipped_types.push_back(type);
+        break;
+      case 5:
+        skip_camera_desc(r);
+        out.skipped_types.push_back(type);
+        break;
       default:
         // Skeletons (bone layout disputed before 4.1), assets, unknown: cannot be skipped.
         out.skipped_types.push_back(type);
@@ -614,8 +626,7 @@ ParseResult parse_message(const uint8_t* data, size_t size, const Version& versi
     case kKeepAlive:
     case kDisconnectByTimeout:
     case kEchoRequest:
-    case kDiscovery:
-      return ParseResult{};  // payload not needed by a client
+    case kDiscovery: return ParseResult{};  // payload not needed by a client
     default: {
       ParseResult r;
       r.ok = false;

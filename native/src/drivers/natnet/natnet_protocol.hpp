@@ -73,11 +73,11 @@ struct Quatf {
 
 /// NAT_SERVERINFO.
 struct ServerInfo {
-  std::string app_name;      ///< read up to the first NUL (bytes after it are junk in Motive)
+  std::string app_name;  ///< read up to the first NUL (bytes after it are junk in Motive)
   Version app_version;
-  Version natnet_version;    ///< drives the frame / description parser
+  Version natnet_version;            ///< drives the frame / description parser
   bool has_connection_info = false;  ///< payload was 279 bytes (3.0+), not 264
-  uint64_t clock_hz = 0;     ///< high-resolution tick frequency
+  uint64_t clock_hz = 0;             ///< high-resolution tick frequency
   uint16_t data_port = 0;
   bool multicast = false;
   std::array<uint8_t, 4> multicast_group{};  ///< address order
@@ -85,11 +85,11 @@ struct ServerInfo {
 
 /// NAT_CONNECT (decoded by the emulator with its own code; the client only encodes it).
 struct ConnectRequest {
-  std::string client_name;   ///< at most 255 bytes
+  std::string client_name;  ///< at most 255 bytes
   Version client_app_version;
   Version client_natnet_version;
   bool subscribed_data_only = false;
-  Version requested_bitstream;  ///< 0.0.0.0 = server default
+  Version requested_bitstream;     ///< 0.0.0.0 = server default
   size_t trailing_zero_bytes = 0;  ///< the Python SDK sends 2, the C++ sample 4
 };
 
@@ -163,17 +163,17 @@ struct Frame {
   std::vector<Vec3f> other_markers;
   std::vector<RigidBody> rigid_bodies;
   std::vector<SkeletonData> skeletons;
-  int32_t asset_count = 0;        ///< 4.1+; entries skipped by size
+  int32_t asset_count = 0;  ///< 4.1+; entries skipped by size
   std::vector<LabeledMarker> labeled_markers;
   int32_t force_plate_count = 0;  ///< entries skipped
   int32_t device_count = 0;       ///< entries skipped
   uint32_t timecode = 0, timecode_subframe = 0;
-  double timestamp_s = 0;         ///< seconds since the server started
+  double timestamp_s = 0;  ///< seconds since the server started
   uint64_t mid_exposure_ticks = 0, data_received_ticks = 0, transmit_ticks = 0;
   bool has_precision_timestamp = false;
   uint32_t precision_s = 0, precision_fraction = 0;
   int16_t params = 0;
-  bool has_eod = false;           ///< the end-of-data tag was present
+  bool has_eod = false;  ///< the end-of-data tag was present
   bool recording() const { return (params & 0x01) != 0; }
   bool models_changed() const { return (params & 0x02) != 0; }
 };

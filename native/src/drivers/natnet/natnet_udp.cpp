@@ -1,14 +1,14 @@
 #include "drivers/natnet/natnet_udp.hpp"
 
 #include <arpa/inet.h>
-#include <cerrno>
-#include <cstring>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <poll.h>
-#include <stdexcept>
 #include <sys/socket.h>
 #include <unistd.h>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
 
 namespace steadyhand::natnet {
 namespace {
@@ -35,7 +35,9 @@ std::string ipv4_to_string(uint32_t addr_be) {
   return buf;
 }
 
-std::string Endpoint::to_string() const { return ipv4_to_string(addr_be) + ":" + std::to_string(port); }
+std::string Endpoint::to_string() const {
+  return ipv4_to_string(addr_be) + ":" + std::to_string(port);
+}
 
 uint32_t ipv4_be(uint8_t a, uint8_t b, uint8_t c, uint8_t d) {
   uint8_t bytes[4] = {a, b, c, d};
@@ -128,8 +130,7 @@ void UdpSocket::join_multicast(uint32_t group_be, uint32_t iface_be) {
   m.imr_multiaddr.s_addr = group_be;
   m.imr_interface.s_addr = iface_be;
   if (setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0) {
-    os_fail("join multicast group " + ipv4_to_string(group_be) + " on " +
-            ipv4_to_string(iface_be));
+    os_fail("join multicast group " + ipv4_to_string(group_be) + " on " + ipv4_to_string(iface_be));
   }
 }
 
@@ -140,13 +141,14 @@ void UdpSocket::set_multicast_sender(uint32_t iface_be, int ttl, bool loop) {
   unsigned char t = static_cast<unsigned char>(ttl);
   if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &t, sizeof t) != 0) os_fail("IP_MULTICAST_TTL");
   unsigned char l = loop ? 1 : 0;
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &l, sizeof l) != 0) os_fail("IP_MULTICAST_LOOP");
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &l, sizeof l) != 0)
+    os_fail("IP_MULTICAST_LOOP");
 }
 
 bool UdpSocket::send_to(const Endpoint& to, const uint8_t* data, size_t size, int* errno_out) {
   sockaddr_in sa = to_sockaddr(to.addr_be, to.port);
-  ssize_t n = ::sendto(fd_, data, size, MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&sa),
-                       sizeof sa);
+  ssize_t n =
+      ::sendto(fd_, data, size, MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
   if (n < 0 || static_cast<size_t>(n) != size) {
     if (errno_out) *errno_out = errno;
     return false;

@@ -23,10 +23,10 @@ using nlohmann::json;
 
 struct Options {
   std::string path;
-  double speed = 1.0;  ///< 0 = as fast as possible
+  double speed = 1.0;    ///< 0 = as fast as possible
   bool stepped = false;  ///< speed=step: the consumer steps it (Driver::step)
   bool tracker_filter = false;
-  int mode = -1;       ///< override of the recorded mode, -1 none
+  int mode = -1;  ///< override of the recorded mode, -1 none
   bool calibration = true;
 };
 
@@ -36,16 +36,20 @@ ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
   if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned()) bad("missing \"id\"");
   id = j["id"].get<uint32_t>();
   ChannelDesc d;
-  int kind = j.contains("kind") && j["kind"].is_string() ? record::channel_kind_from_name(j["kind"]) : -1;
+  int kind =
+      j.contains("kind") && j["kind"].is_string() ? record::channel_kind_from_name(j["kind"]) : -1;
   if (kind < 0) bad("missing or unknown \"kind\"");
   d.kind = static_cast<sh_channel_kind>(kind);
   if (j.contains("name") && j["name"].is_string()) d.name = j["name"].get<std::string>();
   if (j.contains("serial") && j["serial"].is_string()) d.serial = j["serial"].get<std::string>();
   if (j.contains("hand") && j["hand"].is_string()) {
     std::string h = j["hand"];
-    if (h == "left") d.hand = SH_HAND_LEFT;
-    else if (h == "right") d.hand = SH_HAND_RIGHT;
-    else bad("unknown \"hand\" '" + h + "'");
+    if (h == "left")
+      d.hand = SH_HAND_LEFT;
+    else if (h == "right")
+      d.hand = SH_HAND_RIGHT;
+    else
+      bad("unknown \"hand\" '" + h + "'");
   }
   if (j.contains("segment") && j["segment"].is_string()) {
     int s = segment_from_name(j["segment"].get<std::string>().c_str());
@@ -78,7 +82,8 @@ ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
     d.has_mounting = true;
   }
   if (d.kind == SH_CHANNEL_IMU && !o.tracker_filter) {
-    d.filter_params = record::filter_params_from_json(j.contains("filter") ? j["filter"] : json::object());
+    d.filter_params =
+        record::filter_params_from_json(j.contains("filter") ? j["filter"] : json::object());
     if (o.mode >= 0) d.filter_params.mode = static_cast<sh_filter_mode>(o.mode);
     d.has_filter_params = true;
   }
@@ -88,8 +93,9 @@ ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
 json parse_json(const record::Record& r, const std::string& path) {
   json j = json::parse(r.payload.begin(), r.payload.end(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
-    throw Error(SH_ERROR_FORMAT, "recording '" + path + "': the " + record::record_type_name(r.type) +
-                                     " record at byte " + std::to_string(r.offset) + " is not a JSON object");
+    throw Error(SH_ERROR_FORMAT, "recording '" + path + "': the " +
+                                     record::record_type_name(r.type) + " record at byte " +
+                                     std::to_string(r.offset) + " is not a JSON object");
   }
   return j;
 }
@@ -113,8 +119,8 @@ class ReplayDriver final : public Driver {
         try {
           d = channel_from_json(j, opt_, id);
         } catch (const Error& e) {
-          throw Error(SH_ERROR_FORMAT, "recording '" + opt_.path + "', byte " + std::to_string(rec.offset) +
-                                           ": " + e.what());
+          throw Error(SH_ERROR_FORMAT, "recording '" + opt_.path + "', byte " +
+                                           std::to_string(rec.offset) + ": " + e.what());
         }
         if (!head_index_.count(id)) {
           head_index_[id] = head_channels_.size();
@@ -131,7 +137,8 @@ class ReplayDriver final : public Driver {
       }
     }
     if (session_.is_null()) {
-      throw Error(SH_ERROR_FORMAT, "recording '" + opt_.path + "' has no intact session record at its start");
+      throw Error(SH_ERROR_FORMAT,
+                  "recording '" + opt_.path + "' has no intact session record at its start");
     }
   }
 
@@ -181,9 +188,10 @@ class ReplayDriver final : public Driver {
   enum class Next { Sample, Other, End };
 
   void open(SourceContext& ctx) {
-    std::string lib = session_.contains("library_version") && session_["library_version"].is_string()
-                          ? session_["library_version"].get<std::string>()
-                          : "?";
+    std::string lib =
+        session_.contains("library_version") && session_["library_version"].is_string()
+            ? session_["library_version"].get<std::string>()
+            : "?";
     ctx.set_identity("replay of " + opt_.path, "recording format 1, recorded by steadyhand " + lib);
     reader_ = std::make_unique<record::Reader>(opt_.path);
     opened_ = true;
@@ -262,10 +270,12 @@ class ReplayDriver final : public Driver {
     auto it = channel_.find(id);
     if (decoded && it != channel_.end()) return it->second;
     ctx.counters().malformed_packets.fetch_add(1, std::memory_order_relaxed);
-    ctx.set_error(std::string(decoded ? "sample of an undeclared channel " + std::to_string(id)
-                                      : "malformed " + std::string(record::record_type_name(rec.type)) + " record") +
-                      " at byte " + std::to_string(rec.offset) + "; skipped",
-                  true);
+    ctx.set_error(
+        std::string(decoded ? "sample of an undeclared channel " + std::to_string(id)
+                            : "malformed " + std::string(record::record_type_name(rec.type)) +
+                                  " record") +
+            " at byte " + std::to_string(rec.offset) + "; skipped",
+        true);
     return -1;
   }
 
@@ -366,9 +376,9 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
   } else {
     char* end = nullptr;
     o.speed = std::strtod(speed.c_str(), &end);
-    if (end == speed.c_str() || *end != '\0' || !std::isfinite(o.speed) || o.speed < 0.01 || o.speed > 1000) {
-      throw_bad_uri(uri.text,
-                    "speed must be 'max', 'step' or a number in [0.01, 1000]");
+    if (end == speed.c_str() || *end != '\0' || !std::isfinite(o.speed) || o.speed < 0.01 ||
+        o.speed > 1000) {
+      throw_bad_uri(uri.text, "speed must be 'max', 'step' or a number in [0.01, 1000]");
     }
   }
   o.tracker_filter = q.get_choice("filter", 0, {"recorded", "tracker"}) == 1;
@@ -378,7 +388,7 @@ std::unique_ptr<Driver> make_replay_driver(const Uri& uri) {
   if (o.tracker_filter && o.mode >= 0) {
     throw_bad_uri(uri.text,
                   "mode= changes the recorded parameters; with filter=tracker set the "
-                                  "tracker's (sh_tracker_set_filter_params)");
+                  "tracker's (sh_tracker_set_filter_params)");
   }
   return std::make_unique<ReplayDriver>(o);
 }

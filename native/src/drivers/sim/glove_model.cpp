@@ -47,7 +47,9 @@ Quaterniond rest_palm_to_enu() {
 }
 
 /// Flexion rotates a finger segment about its -x axis (the tip curls toward the palm).
-Quaterniond flex(double angle_rad) { return Quaterniond(AngleAxisd(-angle_rad, Vector3d::UnitX())); }
+Quaterniond flex(double angle_rad) {
+  return Quaterniond(AngleAxisd(-angle_rad, Vector3d::UnitX()));
+}
 
 /// Min-jerk blend 0 -> 1 over [0, 1].
 double minjerk(double x) {
@@ -75,9 +77,10 @@ double GloveModel::stress_end_s() const { return stress_ ? stress_->end_s() : 0.
 
 GloveModel::GloveModel(const GloveConfig& config) : config_(config), rng_(config.seed) {
   if (static_cast<int>(config_.motion) >= static_cast<int>(Motion::Shake)) {
-    stress_ = std::make_unique<StressScript>(
-        static_cast<StressMotion>(static_cast<int>(config_.motion) - static_cast<int>(Motion::Shake)),
-        config_.seed);
+    stress_ =
+        std::make_unique<StressScript>(static_cast<StressMotion>(static_cast<int>(config_.motion) -
+                                                                 static_cast<int>(Motion::Shake)),
+                                       config_.seed);
   }
   if (config_.motion != Motion::CubeTask) return;
   // The simulated participant of docs/cube-task.md: at home (the task's origin) until 3 s,
@@ -144,16 +147,15 @@ Vector3d GloveModel::earth_field_enu() const {
 
 GloveModel::Kinematics GloveModel::kinematics_at(double t) const {
   Kinematics k;
-  Quaterniond base = Quaterniond(AngleAxisd(config_.heading_deg * kDeg, Vector3d::UnitZ())) *
-                     rest_palm_to_enu();
+  Quaterniond base =
+      Quaterniond(AngleAxisd(config_.heading_deg * kDeg, Vector3d::UnitZ())) * rest_palm_to_enu();
   Vector3d rest = enu_from_tracking(config_.wrist_rest_m);
   Quaterniond motion = Quaterniond::Identity();
   Vector3d disp = Vector3d::Zero();
   double tm = std::max(0.0, t - kLeadIn_s);
   const double w = 2.0 * M_PI;
   switch (config_.motion) {
-    case Motion::Static:
-      break;
+    case Motion::Static: break;
     case Motion::SlowRotation: {
       double e = envelope(t, 20.0, 3.0);
       motion = euler_xyz(e * 40 * kDeg * std::sin(w * 0.08 * tm),
@@ -196,17 +198,29 @@ GloveModel::Kinematics GloveModel::kinematics_at(double t) const {
       Vector3d target = cubes_enu[i];
       double reach = 0.0;
       if (t >= kLeadIn_s) {
-        if (u < 1.2) reach = minjerk(u / 1.2);
-        else if (u < 2.1) reach = 1.0;
-        else if (u < 3.3) reach = 1.0 - minjerk((u - 2.1) / 1.2);
+        if (u < 1.2)
+          reach = minjerk(u / 1.2);
+        else if (u < 2.1)
+          reach = 1.0;
+        else if (u < 3.3)
+          reach = 1.0 - minjerk((u - 2.1) / 1.2);
       }
       disp = reach * target;
       double f = t >= kLeadIn_s ? flex_pulse(u, 1.2, 0.9) : 0.0;
       k.mcp_rad = 1.1 * f;
       k.pip_rad = 1.4 * f;
       // Point the hand a little toward the target.
-      motion = euler_xyz(reach * (target.z() > 0 ? 20 : target.z() < 0 ? -20 : 0) * kDeg, 0.0,
-                         reach * (target.x() < 0 ? 25 : target.x() > 0 ? -25 : 0) * kDeg);
+      motion = euler_xyz(reach *
+                             (target.z() > 0   ? 20
+                              : target.z() < 0 ? -20
+                                               : 0) *
+                             kDeg,
+                         0.0,
+                         reach *
+                             (target.x() < 0   ? 25
+                              : target.x() > 0 ? -25
+                                               : 0) *
+                             kDeg);
       break;
     }
     case Motion::Demo: {
@@ -234,9 +248,7 @@ GloveModel::Kinematics GloveModel::kinematics_at(double t) const {
     case Motion::Shake:
     case Motion::Impacts:
     case Motion::Spin:
-    case Motion::FastTranslation:
-      stress_->at(t, &motion, &disp);
-      break;
+    case Motion::FastTranslation: stress_->at(t, &motion, &disp); break;
   }
   if (!config_.index_flexes) {
     k.mcp_rad = 0.0;
@@ -270,7 +282,7 @@ Vector3d GloveModel::field_enu_at(double t, const Vector3d& where_enu) const {
       double env = std::sin(M_PI * x);
       env *= env;
       Vector3d dir = Vector3d(0.6, -0.3, 0.74).normalized();
-        b += env * config_.disturbance_uT * dir;
+      b += env * config_.disturbance_uT * dir;
     }
   }
   if (config_.desk_offset_uT.squaredNorm() > 0) {
@@ -357,8 +369,8 @@ std::array<GloveReading, kImuCount> GloveModel::measure_all(const GloveTruth& tr
                         gyro_bias_at(i, truth.t_s) + noise(config_.gyro_noise_rad_s);
     out[i].accel_m_s2 = truth.specific_force_body_m_s2[i] + noise(config_.accel_noise_m_s2);
     if (config_.accel_clip_m_s2 > 0) {
-      out[i].accel_m_s2 = out[i].accel_m_s2.cwiseMax(-config_.accel_clip_m_s2)
-                              .cwiseMin(config_.accel_clip_m_s2);
+      out[i].accel_m_s2 =
+          out[i].accel_m_s2.cwiseMax(-config_.accel_clip_m_s2).cwiseMin(config_.accel_clip_m_s2);
     }
     out[i].mag_uT = truth.field_body_uT[i] + noise(config_.mag_noise_uT);
   }

@@ -26,14 +26,14 @@ namespace steadyhand::sim {
 
 /// Scripted motions (URI option motion=...).
 enum class Motion {
-  Static = 0,         ///< the paper's static test: the glove lies still on a table
-  SlowRotation = 1,   ///< whole hand turns slowly (about 20 deg/s) about changing axes
-  FastRotation = 2,   ///< whole hand turns fast (about 200 deg/s peaks)
-  FastMotion = 3,     ///< fast translation with strong linear acceleration plus rotation
-  Flex = 4,           ///< the hand still, the index finger flexing and extending
-  Reach = 5,          ///< reaching to the paper's five cube positions, flexing at each
-  Demo = 6,           ///< a calm mix for the demo: gentle waving and flexing
-  CubeTask = 7,       ///< a simulated participant doing the cube task of docs/cube-task.md
+  Static = 0,        ///< the paper's static test: the glove lies still on a table
+  SlowRotation = 1,  ///< whole hand turns slowly (about 20 deg/s) about changing axes
+  FastRotation = 2,  ///< whole hand turns fast (about 200 deg/s peaks)
+  FastMotion = 3,    ///< fast translation with strong linear acceleration plus rotation
+  Flex = 4,          ///< the hand still, the index finger flexing and extending
+  Reach = 5,         ///< reaching to the paper's five cube positions, flexing at each
+  Demo = 6,          ///< a calm mix for the demo: gentle waving and flexing
+  CubeTask = 7,      ///< a simulated participant doing the cube task of docs/cube-task.md
   // The stress motions (stress_motions.hpp): the filter's worst cases.
   Shake = 8,             ///< violent shaking, 5-10 g at 2-8 Hz
   Impacts = 9,           ///< slapping a table, 20-40 g spikes
@@ -41,7 +41,7 @@ enum class Motion {
   FastTranslation = 11,  ///< jerky fast translations with breaks
 };
 inline constexpr const char* kMotionNames[] = {
-    "static", "slow_rotation", "fast_rotation", "fast_motion", "flex",            "reach",
+    "static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach",
     "demo",   "cube_task",     "shake",         "impacts",     "spin", "fast_translation"};
 inline constexpr int kMotionCount = 12;
 
@@ -55,8 +55,8 @@ struct ParticipantPhase {
 };
 
 constexpr int kImuCount = 3;  ///< 0 = palm, 1 = index proximal, 2 = index intermediate
-inline constexpr sh_segment kImuSegments[kImuCount] = {
-    SH_SEGMENT_PALM, SH_SEGMENT_INDEX_PROXIMAL, SH_SEGMENT_INDEX_INTERMEDIATE};
+inline constexpr sh_segment kImuSegments[kImuCount] = {SH_SEGMENT_PALM, SH_SEGMENT_INDEX_PROXIMAL,
+                                                       SH_SEGMENT_INDEX_INTERMEDIATE};
 
 struct GloveConfig {
   sh_hand hand = SH_HAND_RIGHT;
@@ -112,7 +112,7 @@ struct GloveTruth {
   double t_s = 0;
   std::array<Eigen::Quaterniond, kImuCount> sensor_to_enu;   ///< sensor orientations
   std::array<Eigen::Quaterniond, kImuCount> segment_to_enu;  ///< their segments' orientations
-  std::array<Eigen::Vector3d, kImuCount> rate_body_rad_s;   ///< true angular velocity
+  std::array<Eigen::Vector3d, kImuCount> rate_body_rad_s;    ///< true angular velocity
   std::array<Eigen::Vector3d, kImuCount> specific_force_body_m_s2;
   std::array<Eigen::Vector3d, kImuCount> field_body_uT;
   Eigen::Vector3d wrist_tracking_m;  ///< wrist marker position, tracking frame

@@ -46,15 +46,15 @@ class SimDriver final : public Driver {
     const double period_s = 1.0 / opt_.rate_hz;
     const int64_t period_ns = seconds_to_ns(period_s);
     const int64_t start_ns = opt_.realtime ? monotonic_ns() : 1'000'000'000;  // sim time from 1 s
-    const int64_t wall_start_ns = monotonic_ns();  // pacing of speed=K
+    const int64_t wall_start_ns = monotonic_ns();                             // pacing of speed=K
     SampleClock clock(opt_.timing);
     const bool regular = opt_.timing.jitter == 0.0 && !opt_.timing.gaps;
     for (uint64_t k = 0;; ++k) {
       if (ctx.stop_requested()) return;
       double t = regular ? static_cast<double>(k) * period_s : clock.next();
       if (opt_.duration_s > 0 && t > opt_.duration_s) break;
-      int64_t stamp = regular ? start_ns + static_cast<int64_t>(k) * period_ns
-                              : start_ns + seconds_to_ns(t);
+      int64_t stamp =
+          regular ? start_ns + static_cast<int64_t>(k) * period_ns : start_ns + seconds_to_ns(t);
       if (opt_.realtime) {
         int64_t wait = stamp - monotonic_ns();
         if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
@@ -108,10 +108,10 @@ SimOptions parse_sim_options(const Uri& uri) {
   UriOptions o(uri);
   SimOptions s;
   s.glove.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
-  s.glove.motion = static_cast<Motion>(o.get_choice(
-      "motion", static_cast<int>(Motion::Demo),
-      {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach", "demo",
-       "cube_task", "shake", "impacts", "spin", "fast_translation"}));
+  s.glove.motion = static_cast<Motion>(
+      o.get_choice("motion", static_cast<int>(Motion::Demo),
+                   {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach",
+                    "demo", "cube_task", "shake", "impacts", "spin", "fast_translation"}));
   s.rate_hz = o.get_double("rate_hz", 100.0, 1.0, 2000.0);
   s.glove.seed = static_cast<uint64_t>(o.get_int("seed", 1, 0, INT64_MAX));
   s.timing.rate_hz = s.rate_hz;
@@ -152,12 +152,10 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.speed = o.get_double("speed", 0.0, 0.0, 1e6);
   o.finish();
   if (has_speed && s.realtime) {
-    throw_bad_uri(uri.text,
-                  "speed applies to realtime=0 (simulated time) only");
+    throw_bad_uri(uri.text, "speed applies to realtime=0 (simulated time) only");
   }
   if (!s.realtime && s.duration_s <= 0.0) {
-    throw_bad_uri(uri.text,
-                  "realtime=0 needs duration_s (it would never end)");
+    throw_bad_uri(uri.text, "realtime=0 needs duration_s (it would never end)");
   }
   return s;
 }

@@ -151,7 +151,7 @@ void StressScript::impacts_at(double t, Quaterniond* q, Vector3d* d) const {
   } else {
     double v = u - lift_s - hold_s;
     double free = s.height_m - 0.5 * s.fall_m_s2 * v * v;  // falling through the table ...
-    z = s.delta_m * softplus(free / s.delta_m);             // ... stopped by it within ms
+    z = s.delta_m * softplus(free / s.delta_m);            // ... stopped by it within ms
   }
   *d = Vector3d(0, 0, z);
   // The wrist extends a little while lifting.

@@ -39,8 +39,8 @@ int64_t ClockMapper::map(uint32_t sensor_us, int64_t arrival_ns) noexcept {
   unwrapped_us_ += elapsed_us;
   const int64_t sensor_ns = unwrapped_us_ * 1000;
   const int64_t candidate = arrival_ns - sensor_ns;
-  const int64_t relaxed =
-      offset_ns_ + static_cast<int64_t>(static_cast<double>(elapsed_us) * 1000.0 * drift_ppm_ * 1e-6);
+  const int64_t relaxed = offset_ns_ + static_cast<int64_t>(static_cast<double>(elapsed_us) *
+                                                            1000.0 * drift_ppm_ * 1e-6);
   offset_ns_ = candidate < relaxed ? candidate : relaxed;
   // While the latency floor is still being found (packets that arrived in one read share an
   // arrival time), the offset can drop by more than a sample period: never go backwards.

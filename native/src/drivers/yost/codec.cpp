@@ -78,8 +78,7 @@ std::optional<size_t> reply_length(uint8_t command) noexcept {
     case cmd::kStopStreaming:
     case cmd::kSetTimestamp:
     case cmd::kSetFilterMode:
-    case cmd::kSetHeader:
-      return 0;
+    case cmd::kSetHeader: return 0;
     case cmd::kGetSlots: return 8;
     case cmd::kGetTiming: return 12;
     case cmd::kGetFilterMode: return 1;
@@ -126,11 +125,17 @@ Header parse_header(uint32_t bits, const uint8_t* p) noexcept {
   h.bits = bits;
   size_t i = 0;
   if (bits & hdr::kStatus) h.status = p[i++];
-  if (bits & hdr::kTimestamp) { h.timestamp_us = read_u32_be(p + i); i += 4; }
+  if (bits & hdr::kTimestamp) {
+    h.timestamp_us = read_u32_be(p + i);
+    i += 4;
+  }
   if (bits & hdr::kEcho) h.echo = p[i++];
   if (bits & hdr::kChecksum) h.checksum = p[i++];
   if (bits & hdr::kLogicalId) h.logical_id = p[i++];
-  if (bits & hdr::kSerial) { h.serial = read_u32_be(p + i); i += 4; }
+  if (bits & hdr::kSerial) {
+    h.serial = read_u32_be(p + i);
+    i += 4;
+  }
   if (bits & hdr::kLength) h.length = p[i++];
   return h;
 }
@@ -201,7 +206,10 @@ FrameDecoder::FrameDecoder(uint32_t header_bits)
     : bits_(header_bits), header_size_(header_size(header_bits)) {
   size_t i = 0;
   if (bits_ & hdr::kStatus) off_status_ = i++;
-  if (bits_ & hdr::kTimestamp) { off_ts_ = i; i += 4; }
+  if (bits_ & hdr::kTimestamp) {
+    off_ts_ = i;
+    i += 4;
+  }
   if (bits_ & hdr::kEcho) off_echo_ = i++;
   if (bits_ & hdr::kChecksum) off_cks_ = i++;
   if (bits_ & hdr::kLogicalId) i += 1;

@@ -25,8 +25,8 @@ inline constexpr uint8_t kEmptySlot = 0xFF;
 namespace cmd {
 inline constexpr uint8_t kTaredQuaternion = 0x00;
 inline constexpr uint8_t kUntaredQuaternion = 0x06;
-inline constexpr uint8_t kAllCorrected = 0x25;    ///< gyro rad/s, accel g, compass gauss (36 B)
-inline constexpr uint8_t kAllRaw = 0x40;          ///< the same as float counts (36 B)
+inline constexpr uint8_t kAllCorrected = 0x25;  ///< gyro rad/s, accel g, compass gauss (36 B)
+inline constexpr uint8_t kAllRaw = 0x40;        ///< the same as float counts (36 B)
 inline constexpr uint8_t kSetSlots = 0x50;
 inline constexpr uint8_t kGetSlots = 0x51;
 inline constexpr uint8_t kSetTiming = 0x52;
@@ -138,14 +138,14 @@ std::string printable(const uint8_t* p, size_t n);
 /// One accepted frame: a header and its data (copied; valid until the next call).
 struct Frame {
   Header header;
-  size_t size = 0;                 ///< data bytes
+  size_t size = 0;  ///< data bytes
   std::array<uint8_t, 256> data{};
   bool streamed() const noexcept { return header.echo == kStreamEcho; }
 };
 
 /// Decoder statistics (cumulative).
 struct DecoderStats {
-  uint64_t frames = 0;           ///< accepted frames (stream packets + replies)
+  uint64_t frames = 0;  ///< accepted frames (stream packets + replies)
   uint64_t stream_frames = 0;
   uint64_t checksum_errors = 0;  ///< well-formed headers whose data checksum failed
   uint64_t resyncs = 0;          ///< losses of framing that ended on a good frame

@@ -41,7 +41,9 @@ std::unique_ptr<Transport> open_transport(const std::string& port, TransportKind
 
 Device::Device(Transport& transport, FrameDecoder& decoder, int reply_timeout_ms,
                std::function<bool()> should_stop)
-    : t_(transport), dec_(decoder), timeout_ms_(reply_timeout_ms),
+    : t_(transport),
+      dec_(decoder),
+      timeout_ms_(reply_timeout_ms),
       should_stop_(std::move(should_stop)) {}
 
 void Device::check_stop() {
@@ -84,8 +86,9 @@ void Device::stop_and_flush() {
       break;
     }
     if (now - start > std::chrono::milliseconds(1500)) {
-      throw ProtocolError(ProtocolError::Kind::Timeout,
-                          "the device keeps sending after stop-streaming (is it a 3-Space sensor?)");
+      throw ProtocolError(
+          ProtocolError::Kind::Timeout,
+          "the device keeps sending after stop-streaming (is it a 3-Space sensor?)");
     }
   }
   t_.flush();
@@ -174,7 +177,8 @@ Identity Device::identify() {
         }
         return id;
       }
-      problem = "unexpected identity (firmware '" + id.firmware + "', hardware '" + id.hardware + "')";
+      problem =
+          "unexpected identity (firmware '" + id.firmware + "', hardware '" + id.hardware + "')";
     } catch (const ProtocolError& e) {
       if (e.kind() != ProtocolError::Kind::Timeout) throw;
       problem = e.what();
@@ -216,7 +220,8 @@ std::vector<uint8_t> Device::command(uint8_t command, const std::vector<uint8_t>
         std::snprintf(m, sizeof m, "the sensor refused command 0x%02X", command);
         throw ProtocolError(ProtocolError::Kind::Refused, m);
       }
-      return std::vector<uint8_t>(f->data.begin(), f->data.begin() + static_cast<std::ptrdiff_t>(f->size));
+      return std::vector<uint8_t>(f->data.begin(),
+                                  f->data.begin() + static_cast<std::ptrdiff_t>(f->size));
     }
     check_stop();
     if (Clock::now() >= deadline) {
@@ -254,7 +259,8 @@ void Device::configure_and_start(const StreamSetup& setup) {
   command(cmd::kSetSlots, std::vector<uint8_t>(setup.slots.begin(), setup.slots.end()), 0);
   auto slots = command(cmd::kGetSlots, {}, 8);
   if (!std::equal(slots.begin(), slots.end(), setup.slots.begin())) {
-    throw ProtocolError(ProtocolError::Kind::Refused, "the sensor did not keep the streaming slots");
+    throw ProtocolError(ProtocolError::Kind::Refused,
+                        "the sensor did not keep the streaming slots");
   }
   std::vector<uint8_t> timing;
   append_u32_be(timing, setup.interval_us);
@@ -263,7 +269,8 @@ void Device::configure_and_start(const StreamSetup& setup) {
   command(cmd::kSetTiming, timing, 0);
   auto back = command(cmd::kGetTiming, {}, 12);
   if (back != timing) {
-    throw ProtocolError(ProtocolError::Kind::Refused, "the sensor did not keep the streaming timing");
+    throw ProtocolError(ProtocolError::Kind::Refused,
+                        "the sensor did not keep the streaming timing");
   }
   dec_.set_stream_length(stream_len);
   command(cmd::kStartStreaming, {}, 0);

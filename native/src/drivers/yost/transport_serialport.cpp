@@ -42,7 +42,8 @@ class SerialPortTransport final : public Transport {
     sp_port* port = nullptr;
     sp_return r = sp_get_port_by_name(resolved.c_str(), &port);
     if (r != SP_OK && resolved != path) r = sp_get_port_by_name(path.c_str(), &port);
-    if (r != SP_OK) throw TransportError(sp_message(("cannot find port " + path).c_str(), r), false);
+    if (r != SP_OK)
+      throw TransportError(sp_message(("cannot find port " + path).c_str(), r), false);
     r = sp_open(port, SP_MODE_READ_WRITE);
     if (r != SP_OK) {
       std::string m = sp_message(("cannot open " + path).c_str(), r);
@@ -116,7 +117,8 @@ class SerialPortTransport final : public Transport {
 
   void write_all(const uint8_t* data, size_t n, int timeout_ms) override {
     if (!port_) throw TransportError("port closed", false);
-    int w = sp_blocking_write(port_, data, n, static_cast<unsigned>(timeout_ms > 0 ? timeout_ms : 1));
+    int w =
+        sp_blocking_write(port_, data, n, static_cast<unsigned>(timeout_ms > 0 ? timeout_ms : 1));
     if (w < 0) throw TransportError(sp_message("write failed", static_cast<sp_return>(w)), true);
     if (static_cast<size_t>(w) != n) throw TransportError("write timed out", false);
   }

@@ -29,7 +29,8 @@ class YostDriver final : public Driver {
     setup_.interval_us = static_cast<uint32_t>(std::lround(1e6 / cfg_.rate_hz));
     setup_.filter_mode = 0;
     if (cfg_.data == DataKind::Raw) {
-      for (int i = 0; i < 3; ++i) scale_[i] = static_cast<float>(cfg_.raw_scale[static_cast<size_t>(i)]);
+      for (int i = 0; i < 3; ++i)
+        scale_[i] = static_cast<float>(cfg_.raw_scale[static_cast<size_t>(i)]);
     }
     // scale_[0]: the gyro is in rad/s already.
     scale_[1] *= static_cast<float>(kStandardGravity * cfg_.accel_sign);
@@ -47,8 +48,8 @@ class YostDriver final : public Driver {
 
   void run(SourceContext& ctx) override {
     ctx.set_state(SH_SOURCE_CONNECTING);
-    bool lost = false;         // a connection was lost: next success is a reconnect
-    std::string last_reason;   // avoid repeating the same error while retrying
+    bool lost = false;        // a connection was lost: next success is a reconnect
+    std::string last_reason;  // avoid repeating the same error while retrying
     ReconnectBackoff backoff(0.1, cfg_.reconnect_max_s);
     while (!ctx.stop_requested()) {
       std::unique_ptr<Transport> t;
@@ -201,13 +202,11 @@ class YostDriver final : public Driver {
 YostConfig parse_yost_uri(const Uri& uri) {
   YostConfig c;
   if (uri.has_authority) {
-    throw_bad_uri(uri.text,
-                  "yost: takes a port path (yost:/dev/ttyACM0), not //host");
+    throw_bad_uri(uri.text, "yost: takes a port path (yost:/dev/ttyACM0), not //host");
   }
   c.port = uri.path;
   if (c.port.empty()) {
-    throw_bad_uri(uri.text,
-                  "missing port (e.g. yost:/dev/ttyACM0)");
+    throw_bad_uri(uri.text, "missing port (e.g. yost:/dev/ttyACM0)");
   }
   UriOptions o(uri);
   c.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
@@ -215,21 +214,21 @@ YostConfig parse_yost_uri(const Uri& uri) {
   if (!seg.empty() && seg != "none") {
     int found = segment_from_name(seg.c_str());
     if (found < 0) {
-      throw_bad_uri(uri.text, "key 'segment': unknown segment '" +
-                                    seg + "' (expected an OpenXR joint name such as palm, "
-                                          "index_proximal, index_intermediate)");
+      throw_bad_uri(uri.text, "key 'segment': unknown segment '" + seg +
+                                  "' (expected an OpenXR joint name such as palm, "
+                                  "index_proximal, index_intermediate)");
     }
     c.segment = static_cast<sh_segment>(found);
   }
   c.name = o.get_string("name", base_name(c.port));
-  static const int kBauds[] = {1200, 2400, 4800, 9600, 19200, 28800, 38400,
-                               57600, 115200, 230400, 460800, 921600};
+  static const int kBauds[] = {1200,  2400,  4800,   9600,   19200,  28800,
+                               38400, 57600, 115200, 230400, 460800, 921600};
   c.baud = static_cast<int>(o.get_int("baud", 115200, 1200, 921600));
   bool ok = false;
   for (int b : kBauds) ok = ok || b == c.baud;
   if (!ok) {
-    throw_bad_uri(uri.text, "key 'baud': " +
-                                  std::to_string(c.baud) + " is not a 3-Space baud rate");
+    throw_bad_uri(uri.text,
+                  "key 'baud': " + std::to_string(c.baud) + " is not a 3-Space baud rate");
   }
   c.rate_hz = o.get_double("rate_hz", 200.0, 1.0, 1000.0);
   c.data = o.get_choice("data", 0, {"corrected", "raw"}) == 0 ? DataKind::Corrected : DataKind::Raw;
@@ -237,7 +236,7 @@ YostConfig parse_yost_uri(const Uri& uri) {
     if (!o.has("raw_scale")) {
       throw_bad_uri(uri.text,
                     "data=raw needs key 'raw_scale=GYRO,ACCEL,MAG' (rad/s, g "
-                                    "and gauss per count; they depend on the sensor's ranges)");
+                    "and gauss per count; they depend on the sensor's ranges)");
     }
     auto v = o.get_doubles("raw_scale", {}, 3);
     for (size_t i = 0; i < 3; ++i) {
@@ -250,7 +249,8 @@ YostConfig parse_yost_uri(const Uri& uri) {
     (void)o.get_doubles("raw_scale", {1, 1, 1}, 3);
     throw_bad_uri(uri.text, "key 'raw_scale' needs data=raw");
   }
-  c.transport = static_cast<TransportKind>(o.get_choice("transport", 0, {"auto", "serialport", "pty"}));
+  c.transport =
+      static_cast<TransportKind>(o.get_choice("transport", 0, {"auto", "serialport", "pty"}));
   c.accel_sign = o.get_choice("accel_up", 0, {"positive", "negative"}) == 0 ? 1.0 : -1.0;
   c.reply_timeout_ms = static_cast<int>(o.get_int("timeout_ms", 1000, 50, 10000));
   c.stall_timeout_s = o.get_double("stall_s", 0.5, 0.05, 60.0);
