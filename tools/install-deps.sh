@@ -13,7 +13,7 @@ apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   libgtest-dev googletest libbenchmark-dev \
   libeigen3-dev nlohmann-json3-dev libserialport-dev zlib1g-dev \
   socat iproute2 util-linux procps binutils abigail-tools \
-  clang-14 libclang-rt-14-dev \
+  clang-14 libclang-rt-14-dev clang-format-14 \
   mono-mcs mono-runtime python3 python3-venv \
   libglfw3-dev libgl-dev libegl-dev libopengl-dev mesa-utils xvfb xauth libimgui-dev libstb-dev
 # The official Godot GDExtension header comes from crates.io (crate gdextension-api) through

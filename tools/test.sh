@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite from a fresh Debian 12 machine (as root): installs the dependencies,
-# builds, and runs the native tests three times — warnings as errors, ASan+UBSan, TSan —
-# then the libFuzzer targets for a bounded time (clang, ASan+UBSan).
+# checks the C/C++ formatting (tools/format.sh --check, counted as one test), builds, and runs
+# the native tests three times — warnings as errors, ASan+UBSan, TSan — then the libFuzzer
+# targets for a bounded time (clang, ASan+UBSan).
 # Ends with one line "total: N passed, N failed"; exits non-zero if anything failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -13,6 +14,14 @@ presets=${STEADYHAND_PRESETS:-"dev asan tsan fuzz"}
 passed=0
 failed=0
 broken=0
+echo "=== steadyhand: format ==="
+if bash tools/format.sh --check; then
+  echo "format: every C/C++ file as clang-format 14 lays it out"
+  passed=$((passed + 1))
+else
+  echo "format: the files above differ from clang-format 14's layout (run bash tools/format.sh)"
+  failed=$((failed + 1))
+fi
 for preset in $presets; do
   echo "=== steadyhand: $preset ==="
   if ! cmake --preset "$preset" >"build-$preset.configure.log" 2>&1; then
