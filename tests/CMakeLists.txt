@@ -43,17 +43,12 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(common/faulty_filter.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 endif()
 
-add_subdirectory(unit)
-add_subdirectory(api)
-add_subdirectory(abi)
-add_subdirectory(integration)
-add_subdirectory(filter)
-add_subdirectory(package)
-add_subdirectory(layers)
-add_subdirectory(drivers/yost)
+# One folder per module, as in native/src (and the bindings, the demo, the experiments), and the
+# checks that span them (abi, layers, package, robustness). Test files are test_<what>.cpp.
+foreach(part base filter skeleton record drivers/sim drivers/yost core api abi layers package
+             bindings fuzz demo experiments robustness)
+  add_subdirectory(${part})
+endforeach()
 if(STEADYHAND_WITH_NATNET)
   add_subdirectory(drivers/natnet)
 endif()
-foreach(part record bindings fuzz accuracy demo experiments stress robustness)
-  add_subdirectory(${part})
-endforeach()

@@ -15,7 +15,7 @@
 
 #include "common/robustness_log.hpp"
 #include "record/reader.hpp"
-#include "record/record_test_util.hpp"
+#include "record/record_helpers.hpp"
 
 extern char** environ;
 

@@ -28,7 +28,7 @@
 #include "base/error.hpp"
 #include "common/robustness_log.hpp"
 #include "drivers/natnet/natnet_driver.hpp"
-#include "drivers/natnet/natnet_test_util.hpp"
+#include "drivers/natnet/natnet_helpers.hpp"
 #include "drivers/natnet/natnet_udp.hpp"
 #include "natnet/natnet_emulator.hpp"
 

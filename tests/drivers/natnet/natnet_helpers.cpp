@@ -1,4 +1,4 @@
-#include "drivers/natnet/natnet_test_util.hpp"
+#include "drivers/natnet/natnet_helpers.hpp"
 
 #include <time.h>
 #include <cstdio>

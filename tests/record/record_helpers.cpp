@@ -1,4 +1,4 @@
-#include "record/record_test_util.hpp"
+#include "record/record_helpers.hpp"
 
 #include <chrono>
 #include <cstdio>

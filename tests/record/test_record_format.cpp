@@ -9,7 +9,7 @@
 #include "record/crc32c.hpp"
 #include "record/format.hpp"
 #include "record/reader.hpp"
-#include "record/record_test_util.hpp"
+#include "record/record_helpers.hpp"
 
 using namespace steadyhand;
 using namespace steadyhand::record;

@@ -29,7 +29,7 @@
 #include "common/robustness_log.hpp"
 #include "record/format.hpp"
 #include "record/reader.hpp"
-#include "record/record_test_util.hpp"
+#include "record/record_helpers.hpp"
 
 using namespace steadyhand;
 using steadyhand::testing::log_fault;
