@@ -1,10 +1,12 @@
 // Cost per call with Google Benchmark: sh_filter_update per sample (PAPER, IMPROVED) on a BROAD
-// trial (or the simulator when the data are absent), and the tracker's pose reads:
+// trial (or the simulator when the data are absent), the same through sh_filter_update_batch
+// (per sample), and the tracker's pose reads:
 // sh_tracker_get_segment_pose and the whole-hand read, uncontended and while 3 writer threads
 // (simulated gloves, 1 kHz each) publish. Prints figures; asserts nothing.
 //   steadyhand_bench_cost [--data DIR] [Google Benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <string>
@@ -78,6 +80,37 @@ void BM_filter_update(benchmark::State& state, sh_filter_mode mode) {
 }
 BENCHMARK_CAPTURE(BM_filter_update, steadyhand_paper, SH_FILTER_MODE_PAPER);
 BENCHMARK_CAPTURE(BM_filter_update, steadyhand_improved, SH_FILTER_MODE_IMPROVED);
+
+// The same samples through sh_filter_update_batch, 1024 at a time (orientations out): the
+// cost per sample, beside the single update's above.
+void BM_filter_update_batch(benchmark::State& state, sh_filter_mode mode) {
+  constexpr size_t kBatch = 1024;
+  sh_filter_params p = bench::bench_params(mode);
+  sh_filter* f = nullptr;
+  sh_filter_create(&p, &f);
+  std::vector<float> g, a, m;
+  for (const Sample& s : g_data) {
+    g.insert(g.end(), s.g, s.g + 3);
+    a.insert(a.end(), s.a, s.a + 3);
+    m.insert(m.end(), s.m, s.m + 3);
+  }
+  std::vector<sh_quat> q(kBatch);
+  size_t k = 0;
+  int64_t items = 0;
+  for (auto _ : state) {
+    const size_t n = std::min(kBatch, g_data.size() - k);
+    benchmark::DoNotOptimize(sh_filter_update_batch(f, static_cast<uint32_t>(n), &g[3 * k],
+                                                    &a[3 * k], &m[3 * k], nullptr, g_dt, q.data(),
+                                                    nullptr));
+    benchmark::DoNotOptimize(q.data());
+    k = k + n == g_data.size() ? 0 : k + n;
+    items += static_cast<int64_t>(n);
+  }
+  sh_filter_destroy(f);
+  state.SetItemsProcessed(items);
+}
+BENCHMARK_CAPTURE(BM_filter_update_batch, steadyhand_paper, SH_FILTER_MODE_PAPER);
+BENCHMARK_CAPTURE(BM_filter_update_batch, steadyhand_improved, SH_FILTER_MODE_IMPROVED);
 
 sh_tracker* make_tracker(int writers) {
   sh_tracker_desc d;

@@ -11,6 +11,7 @@ steadyhand_gtest(api_tests
     test_threads.cpp
     test_calibration.cpp
     test_standalone_filter.cpp
+    test_filter_batch.cpp
   LIBS steadyhand::steadyhand
   LABELS robustness)
 

@@ -931,6 +931,30 @@ SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro_ra
                                           double dt_s);
 
 /**
+ * Feeds `count` samples in order and reports the orientation after each: exactly what `count`
+ * calls of sh_filter_update, each followed by sh_filter_get_orientation, give (bit for bit), in
+ * one call — for offline analysis, benchmarks and bindings that hold samples in arrays.
+ * @param gyro_rad_s, accel_m_s2  3 * count floats each, sample k at [3k], [3k+1], [3k+2]; the
+ *        units and frame of sh_filter_update. May be NULL only when count is 0.
+ * @param mag_uT  3 * count floats, or NULL: no magnetometer (no magnetic correction).
+ * @param dt_s    count time steps (dt_s[k]: the time from sample k-1 to sample k, s, in (0, 1]),
+ *                or NULL: every step is fixed_dt_s (then in (0, 1]).
+ * @param out_orientation  count quaternions (sensor -> params.earth_frame), or NULL; the
+ *        orientation after sample k at [k], all four components 0 while the filter has not
+ *        initialised (where sh_filter_get_orientation says SH_ERROR_NOT_READY).
+ * @param out_processed  receives how many samples were applied (count on success), may be NULL.
+ * @errors SH_ERROR_INVALID_HANDLE; SH_ERROR_INVALID_ARGUMENT (NULL gyro or accel with count > 0;
+ *         a time step out of range or a non-finite value at sample k: samples before k stay
+ *         applied, sample k and the rest are not, *out_processed = k and the message names k).
+ * @thread_safety not concurrently on one filter. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_filter_update_batch(sh_filter* filter, uint32_t count,
+                                                const float* gyro_rad_s, const float* accel_m_s2,
+                                                const float* mag_uT, const double* dt_s,
+                                                double fixed_dt_s, sh_quat* out_orientation,
+                                                uint32_t* out_processed);
+
+/**
  * The current orientation (sensor -> params.earth_frame).
  * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_NOT_READY (not yet
  *         initialised; out is identity). @thread_safety not concurrently with update. @since 0.1

@@ -79,6 +79,47 @@ SH_API sh_result SH_CALL sh_filter_update(sh_filter* filter, const float gyro[3]
   });
 }
 
+SH_API sh_result SH_CALL sh_filter_update_batch(sh_filter* filter, uint32_t count,
+                                                const float* gyro, const float* accel,
+                                                const float* mag, const double* dt_s,
+                                                double fixed_dt_s, sh_quat* out_orientation,
+                                                uint32_t* out_processed) {
+  if (out_processed) *out_processed = 0;
+  return guard([&] {
+    auto& f = filter_of(filter);
+    if (count == 0) return SH_OK;
+    require(gyro, "gyro_rad_s");
+    require(accel, "accel_m_s2");
+    if (!dt_s && !(std::isfinite(fixed_dt_s) && fixed_dt_s > 0.0 && fixed_dt_s <= 1.0)) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "fixed_dt_s must be in (0, 1] s when dt_s is NULL");
+    }
+    Eigen::Vector3d m;
+    for (uint32_t k = 0; k < count; ++k) {
+      const float* g = gyro + 3 * size_t{k};
+      const float* a = accel + 3 * size_t{k};
+      const float* b = mag ? mag + 3 * size_t{k} : nullptr;
+      const double dt = dt_s ? dt_s[k] : fixed_dt_s;
+      // The checks and the update of sh_filter_update, sample by sample.
+      if (!std::isfinite(dt) || dt <= 0.0 || dt > 1.0) {
+        throw Error(SH_ERROR_INVALID_ARGUMENT,
+                    "sample " + std::to_string(k) + ": dt_s must be in (0, 1] s");
+      }
+      if (!finite3(g) || !finite3(a) || (b && !finite3(b))) {
+        throw Error(SH_ERROR_INVALID_ARGUMENT,
+                    "sample " + std::to_string(k) + " has a non-finite value");
+      }
+      if (b) m = vec(b);
+      f.update(vec(g), vec(a), b ? &m : nullptr, dt);
+      if (out_processed) *out_processed = k + 1;
+      if (out_orientation) {
+        out_orientation[k] =
+            f.initialised() ? steadyhand::to_sh(f.orientation()) : sh_quat{0, 0, 0, 0};
+      }
+    }
+    return SH_OK;
+  });
+}
+
 SH_API sh_result SH_CALL sh_filter_get_orientation(const sh_filter* filter, sh_quat* out) {
   return guard([&] {
     const auto& f = filter_of(filter);

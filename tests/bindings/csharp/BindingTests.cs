@@ -781,6 +781,56 @@ public static class BindingTests
         Check.Equal(CubeTaskPhase.WaitingForStart, lazy.Phase, "still at the blue cube");
     }
 
+    public static void TestFilterBatchEqualsSingleUpdates()
+    {
+        // sh_filter_update_batch through the binding: arrays in, one orientation per sample out,
+        // the same bits as one sh_filter_update + sh_filter_get_orientation per sample.
+        const int n = 400;
+        var gyro = new float[3 * n];
+        var accel = new float[3 * n];
+        var mag = new float[3 * n];
+        for (int k = 0; k < n; ++k)
+        {
+            float turn = k > 150 ? 0.4f * (float)Math.Sin(0.03 * k) : 0.0f;
+            gyro[3 * k] = 0.01f; gyro[3 * k + 1] = -0.02f + turn; gyro[3 * k + 2] = 0.005f;
+            accel[3 * k + 2] = 9.81f;
+            mag[3 * k + 1] = 24.0f; mag[3 * k + 2] = -41.6f;
+        }
+        FilterParams fp = Tracker.DefaultFilterParams();
+        IntPtr single, batch;
+        Check.Equal(Result.Ok, NativeMethods.sh_filter_create(ref fp, out single), "create");
+        Check.Equal(Result.Ok, NativeMethods.sh_filter_create(ref fp, out batch), "create");
+        var want = new Quat[n];
+        for (int k = 0; k < n; ++k)
+        {
+            var g = new[] { gyro[3 * k], gyro[3 * k + 1], gyro[3 * k + 2] };
+            var a = new[] { accel[3 * k], accel[3 * k + 1], accel[3 * k + 2] };
+            var m = new[] { mag[3 * k], mag[3 * k + 1], mag[3 * k + 2] };
+            Check.Equal(Result.Ok, NativeMethods.sh_filter_update(single, g, a, m, 0.01), "update");
+            Quat q;
+            if (NativeMethods.sh_filter_get_orientation(single, out q) != Result.Ok)
+                q = new Quat(0, 0, 0, 0);
+            want[k] = q;
+        }
+        var got = new Quat[n];
+        uint processed;
+        Check.Equal(Result.Ok, NativeMethods.sh_filter_update_batch(batch, n, gyro, accel, mag, null,
+                                                                    0.01, got, out processed),
+                    "sh_filter_update_batch");
+        Check.Equal((uint)n, processed, "samples processed");
+        int initialised = 0;
+        for (int k = 0; k < n; ++k)
+        {
+            Check.True(want[k].X == got[k].X && want[k].Y == got[k].Y && want[k].Z == got[k].Z &&
+                           want[k].W == got[k].W,
+                       "sample " + k + ": batch orientation equals the single update's");
+            if (got[k].W != 0) ++initialised;
+        }
+        Check.True(initialised > n / 2, "the filter initialised (" + initialised + " samples)");
+        NativeMethods.sh_filter_destroy(single);
+        NativeMethods.sh_filter_destroy(batch);
+    }
+
     public static void TestCubeTaskOnTheSimulatedParticipant()
     {
         // The sample's rules on sim:?motion=cube_task (live): one trial, driven like the sample's

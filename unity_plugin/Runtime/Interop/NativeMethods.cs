@@ -232,6 +232,14 @@ namespace Steadyhand.Interop
                                                        float[] accel_m_s2, float[] mag_uT,
                                                        double dt_s);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_update_batch")]
+        internal static extern Result sh_filter_update_batch(IntPtr filter, uint count,
+                                                             float[] gyro_rad_s,
+                                                             float[] accel_m_s2, float[] mag_uT,
+                                                             double[] dt_s, double fixed_dt_s,
+                                                             [Out] Quat[] out_orientation,
+                                                             out uint out_processed);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_get_orientation")]
         internal static extern Result sh_filter_get_orientation(IntPtr filter, out Quat q);
 
