@@ -1,6 +1,7 @@
 // Cost per call with Google Benchmark: sh_filter_update per sample (PAPER, IMPROVED) on a BROAD
 // trial (or the simulator when the data are absent), the same through sh_filter_update_batch
-// (per sample), and the tracker's pose reads:
+// (per sample), and the tracker's pose reads beside their anchors (a memcpy and a bare seqlock
+// read of a hand pose):
 // sh_tracker_get_segment_pose and the whole-hand read, uncontended and while 3 writer threads
 // (simulated gloves, 1 kHz each) publish. Prints figures; asserts nothing.
 //   steadyhand_bench_cost [--data DIR] [Google Benchmark flags]
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "accuracy_eval.hpp"
+#include "base/seqlock.hpp"
 #include "broad_trial.hpp"
 #include "drivers/sim/glove_model.hpp"
 
@@ -147,6 +149,29 @@ void BM_hand_pose(benchmark::State& state) {
   sh_tracker_destroy(t);
 }
 BENCHMARK(BM_hand_pose)->ArgName("writers")->Arg(0)->Arg(3)->UseRealTime();
+
+// The anchors of the reads, in the same run: a plain copy of a hand pose, and a bare seqlock
+// read of one (the floor under a wait-free copy of a published value).
+void BM_anchor_memcpy_hand_pose(benchmark::State& state) {
+  static sh_hand_pose src{};
+  sh_hand_pose dst;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(&src);
+    std::memcpy(&dst, &src, sizeof(sh_hand_pose));
+    benchmark::DoNotOptimize(&dst);
+  }
+}
+BENCHMARK(BM_anchor_memcpy_hand_pose);
+
+void BM_anchor_seqlock_hand_pose(benchmark::State& state) {
+  static LatestValue<sh_hand_pose> value;
+  sh_hand_pose dst;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(value.load(dst));
+    benchmark::DoNotOptimize(&dst);
+  }
+}
+BENCHMARK(BM_anchor_seqlock_hand_pose);
 
 }  // namespace
 

@@ -63,6 +63,36 @@ class LatestValue {
     return false;
   }
 
+  /// Any thread: parts of one stored value. `fn(part)` may call part(offset, size, out) any
+  /// number of times; each copies `size` bytes (at most kMaxPart) at byte `offset` of the value.
+  /// What fn copied is from one stored value when this returns true; fn runs again after a
+  /// collision with the writer, so it must only copy (what it copied on a failed attempt may be
+  /// torn). False after `max_retries` collisions.
+  static constexpr size_t kMaxPart = 64;
+  template <typename Fn>
+  bool load_parts(Fn&& fn, int max_retries = 64) const noexcept {
+    for (int attempt = 0; attempt < max_retries; ++attempt) {
+      const uint32_t index = published_.load(std::memory_order_acquire);
+      const Slot& s = slots_[index];
+      uint64_t before = s.seq.load(std::memory_order_acquire);
+      if (before & 1u) continue;
+      auto part = [&s](size_t offset, size_t size, void* out) {
+        uint64_t words[kMaxPart / sizeof(uint64_t) + 1] = {};
+        const size_t first = offset / sizeof(uint64_t);
+        const size_t last = (offset + size - 1) / sizeof(uint64_t);
+        for (size_t i = first; i <= last && i < kWords; ++i) {
+          words[i - first] = s.data[i].load(std::memory_order_acquire);
+        }
+        std::memcpy(out, reinterpret_cast<const char*>(words) + offset % sizeof(uint64_t), size);
+      };
+      fn(part);
+      if (s.seq.load(std::memory_order_relaxed) != before) continue;
+      if (published_.load(std::memory_order_acquire) != index) continue;
+      return true;
+    }
+    return false;
+  }
+
  private:
   struct Slot {
     std::atomic<uint64_t> seq{0};

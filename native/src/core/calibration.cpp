@@ -25,16 +25,16 @@ double yup_heading(const Quaterniond& q) {
 
 }  // namespace
 
-void Calibration::describe_locked() const {
+void Calibration::changed_locked() {
+  poses_.refresh_all();
   if (!taps_.active()) return;
   TapCalibration c = registry_.tap_calibration_locked(heading());
   taps_.each_active([&](SampleTap& t) { t.calibration_changed(c); });
 }
 
-void Calibration::describe() const {
-  if (!taps_.active()) return;
+void Calibration::changed() {
   auto lock = registry_.lock();
-  describe_locked();
+  changed_locked();
 }
 
 void Calibration::emit_done(sh_hand hand) {
@@ -72,7 +72,7 @@ void Calibration::calibrate_flat_hand(sh_hand hand, bool set_heading) {
     registry_.set_mount_locked(slot, ((align * q).conjugate() * rest).normalized());
   }
   emit_done(hand);
-  describe_locked();
+  changed_locked();
 }
 
 void Calibration::align_heading_to_rigid_body(sh_hand hand) {
@@ -104,7 +104,7 @@ void Calibration::reset(sh_hand hand) {
     if (slot >= 0) registry_.set_mount_locked(slot, Quaterniond::Identity());
   }
   config_.update_global([](GlobalConfig& g) { g.heading_rad = 0; });
-  describe_locked();
+  changed_locked();
 }
 
 void Calibration::set_mounting(sh_channel_id channel, const Quaterniond& q) {
@@ -113,7 +113,7 @@ void Calibration::set_mounting(sh_channel_id channel, const Quaterniond& q) {
   }
   auto lock = registry_.lock();
   registry_.set_mount_locked(registry_.slot_of_locked(channel), q.normalized());
-  describe_locked();
+  changed_locked();
 }
 
 Quaterniond Calibration::mounting(sh_channel_id channel) const {
@@ -125,7 +125,7 @@ void Calibration::set_heading(double yaw_rad) {
   if (!std::isfinite(yaw_rad)) throw Error(SH_ERROR_INVALID_ARGUMENT, "heading must be finite");
   config_.update_global(
       [&](GlobalConfig& g) { g.heading_rad = std::remainder(yaw_rad, 2.0 * M_PI); });
-  describe();
+  changed();
 }
 
 void Calibration::apply_pending_locked(int slot) {
@@ -141,7 +141,7 @@ void Calibration::apply_recorded_mounting(int slot, const double q[4]) {
   ChannelConfig cfg = registry_.config(slot);
   std::copy(q, q + 4, cfg.mount);
   registry_.slot(slot).config.store(cfg);
-  describe_locked();
+  changed_locked();
 }
 
 void Calibration::apply_recorded_heading(double yaw_rad) {

@@ -1,7 +1,7 @@
 // Calibration: the mounting of each sensor on its segment and the heading alignment of the IMU
 // earth frame to the tracking frame — set from a flat hand, from a rigid body, by hand, from a
 // calibration file (docs/calibration.md) or from a recording being replayed. Every change is
-// described to the taps.
+// described to the taps, and the hands are solved again with it.
 #pragma once
 
 #include <map>
@@ -11,6 +11,7 @@
 
 #include "core/channel_registry.hpp"
 #include "core/events.hpp"
+#include "core/pose_reader.hpp"
 #include "core/tap_set.hpp"
 #include "core/tracker_config.hpp"
 
@@ -18,9 +19,9 @@ namespace steadyhand {
 
 class Calibration {
  public:
-  Calibration(ChannelRegistry& registry, TrackerConfig& config, EventQueue& events,
-              const TapSet& taps)
-      : registry_(registry), config_(config), events_(events), taps_(taps) {}
+  Calibration(ChannelRegistry& registry, TrackerConfig& config, PoseReader& poses,
+              EventQueue& events, const TapSet& taps)
+      : registry_(registry), config_(config), poses_(poses), events_(events), taps_(taps) {}
 
   // Configuration calls (one configuring thread at a time); the tracker checks it runs where
   // a call needs live samples. Errors: docs of the matching sh_tracker_* function.
@@ -44,15 +45,17 @@ class Calibration {
   void apply_recorded_mounting(int slot, const double q_xyzw[4]);
   void apply_recorded_heading(double yaw_rad);
 
-  /// Describes the calibration to the taps that want it (registry lock held).
-  void describe_locked() const;
+  /// Solves both hands again and describes the calibration to the taps that want it
+  /// (registry lock held).
+  void changed_locked();
 
  private:
-  void describe() const;
+  void changed();
   void emit_done(sh_hand hand);
 
   ChannelRegistry& registry_;
   TrackerConfig& config_;
+  PoseReader& poses_;
   EventQueue& events_;
   const TapSet& taps_;
   std::map<std::string, Eigen::Quaterniond> pending_mounts_;  // serial -> mount; registry lock

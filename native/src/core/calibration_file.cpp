@@ -109,7 +109,7 @@ void Calibration::load(const std::string& path) {
   for (int i = 0; i < SH_MAX_CHANNELS; ++i) {
     if (registry_.slot(i).in_use.load()) apply_pending_locked(i);
   }
-  describe_locked();
+  changed_locked();
 }
 
 }  // namespace steadyhand

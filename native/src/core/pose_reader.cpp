@@ -1,5 +1,7 @@
 #include "core/pose_reader.hpp"
 
+#include <cstddef>
+
 #include "base/error.hpp"
 #include "core/optical_match.hpp"
 #include "core/plain_arrays.hpp"
@@ -29,7 +31,23 @@ bool has(const ChannelSnapshot& snap, bool truth) {
 
 }  // namespace
 
-void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) const {
+PoseReader::PoseReader(const ChannelRegistry& registry, const TrackerConfig& config,
+                       const FlexState& flex, sh_convention convention)
+    : registry_(registry), config_(config), flex_(flex), convention_(convention) {
+  for (int h = 0; h < SH_HAND_COUNT; ++h) {
+    skeleton::HandInput in;
+    in.hand = static_cast<sh_hand>(h);
+    skeleton::HandOutput solved;
+    skeleton::solve_hand(in, solved);
+    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+      no_data_[h].segments[s] = to_pose(solved.joints[s], convention_);
+    }
+    refresh(static_cast<sh_hand>(h));
+  }
+}
+
+void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const {
+  const bool truth = times == nullptr;
   in.hand = hand;
   const GlobalConfig g = config_.global();
   const HandConfig hc = config_.hand(hand);
@@ -47,7 +65,8 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) 
     const ChannelSlot& cs = registry_.slot(slot);
     ChannelSnapshot snap;
     ChannelConfig cfg;
-    if (!cs.value.load(snap) || !cs.config.load(cfg) || !has(snap, truth)) continue;
+    if (!cs.value.load(snap) || !cs.config.load(cfg)) continue;
+    if (!has(snap, truth)) continue;
     // The truth of a segment is known directly; measured ones go through the mounting.
     Quaterniond q = truth ? yup_from_enu() * q_from(snap.q_truth_seg)
                           : align * q_from(snap.q) * q_from(cfg.mount);
@@ -55,8 +74,11 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) 
     si.orientation = q.normalized();
     si.timestamp_ns = snap.timestamp_ns;
     si.sequence = snap.samples;
-    int64_t now = registry_.source_now_ns(cs.source_index.load(std::memory_order_relaxed));
-    si.stale = !truth && now - snap.timestamp_ns > g.stale_ns;
+    if (times) {  // staleness is the reader's to judge
+      times->inputs |= 1u << seg;
+      times->source_index[seg] = cs.source_index.load(std::memory_order_relaxed);
+      times->last_ns[seg] = snap.timestamp_ns;
+    }
     if (seg == SH_SEGMENT_PALM) {
       palm_yup = si.orientation;
       palm_valid = true;
@@ -68,7 +90,8 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) 
   const ChannelSlot& cs = registry_.slot(pslot);
   ChannelSnapshot snap;
   ChannelConfig cfg;
-  if (!cs.value.load(snap) || !cs.config.load(cfg) || !has(snap, truth)) return;
+  if (!cs.value.load(snap) || !cs.config.load(cfg)) return;
+  if (!has(snap, truth)) return;
   Vector3d marker = v_from(truth ? snap.position_truth : snap.position);
   bool matched = false;
   const int64_t t_palm = in.segments[SH_SEGMENT_PALM].timestamp_ns;
@@ -86,33 +109,116 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, bool truth) 
   Vector3d offset = v_from(cfg.marker_to_wrist);
   in.position.valid = true;
   in.position.wrist_m = marker + (palm_valid ? palm_yup : Quaterniond::Identity()) * offset;
-  int64_t now = registry_.source_now_ns(cs.source_index.load(std::memory_order_relaxed));
-  int64_t age = now - snap.last_tracked_ns;
-  in.position.tracked = truth || age <= g.lost_ns;
-  in.position.stale = !truth && age > g.stale_ns;
+  in.position.tracked = true;  // truth: always; measured: judged by the reader
+  in.position.stale = false;
+  if (times) {
+    constexpr int p = skeleton::kPositionInput;
+    times->inputs |= 1u << p;
+    times->source_index[p] = cs.source_index.load(std::memory_order_relaxed);
+    times->last_ns[p] = snap.last_tracked_ns;
+  }
   // A position matched to the palm sample describes the palm sample's instant.
   in.position.timestamp_ns = matched ? t_palm : snap.timestamp_ns;
   in.position.sequence = snap.samples;
 }
 
-void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
+double PoseReader::refresh(sh_hand hand) {
+  std::lock_guard<std::mutex> lock(solve_mu_[hand]);
+  HandSnapshot snap;
   skeleton::HandInput in;
-  build_input(hand, in, truth);
+  build_input(hand, in, &snap);
   skeleton::HandOutput solved;
   skeleton::solve_hand(in, solved);
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-    out.segments[s] = to_pose(solved.joints[s], convention_);
+    snap.pose.segments[s] = to_pose(solved.joints[s], convention_);
+    snap.stale_inputs[s] = solved.joints[s].stale_inputs;
   }
-  out.timestamp_ns = solved.timestamp_ns;
-  out.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
-  out.flags = (solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u) |
-              (flex_.flexed(hand) ? uint32_t{SH_HAND_INDEX_FLEXED} : 0u);
+  snap.pose.timestamp_ns = solved.timestamp_ns;
+  snap.pose.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
+  snap.pose.flags = solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
+  hands_[hand].store(snap);
+  return solved.index_flexion_rad;
+}
+
+uint32_t PoseReader::stale_now(const HandSnapshot& s, uint32_t wanted, bool* position_lost) const {
+  const GlobalConfig g = config_.global();
+  uint32_t stale = 0;
+  for (uint32_t m = s.inputs & wanted; m != 0; m &= m - 1) {
+    const int i = __builtin_ctz(m);
+    const int64_t age = registry_.source_now_ns(s.source_index[i]) - s.last_ns[i];
+    if (age > g.stale_ns) stale |= 1u << i;
+    if (i == skeleton::kPositionInput && age > g.lost_ns) *position_lost = true;
+  }
+  return stale;
+}
+
+namespace {
+void judge(sh_pose& p, uint32_t inputs, uint32_t stale, bool position_lost) {
+  if (inputs & stale) p.flags |= SH_POSE_STALE;
+  if (position_lost) p.flags &= ~uint32_t{SH_POSE_POSITION_TRACKED};
+}
+}  // namespace
+
+void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
+  const uint32_t flexed = flex_.flexed(hand) ? uint32_t{SH_HAND_INDEX_FLEXED} : 0u;
+  if (truth) {  // diagnostics (the simulator's truth): solved here, from the channels' truths
+    skeleton::HandInput in;
+    build_input(hand, in, nullptr);
+    skeleton::HandOutput t;
+    skeleton::solve_hand(in, t);
+    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) out.segments[s] = to_pose(t.joints[s], convention_);
+    out.timestamp_ns = t.timestamp_ns;
+    out.index_flexion_rad = static_cast<float>(t.index_flexion_rad);
+    out.flags = (t.active ? uint32_t{SH_HAND_ACTIVE} : 0u) | flexed;
+    return;
+  }
+  HandSnapshot s;
+  if (!hands_[hand].load(s)) {
+    out = no_data_[hand];
+    out.flags |= flexed;
+    return;
+  }
+  bool lost = false;
+  const uint32_t stale = stale_now(s, ~0u, &lost);
+  out = s.pose;
+  for (int j = 0; j < SH_SEGMENT_COUNT; ++j) judge(out.segments[j], s.stale_inputs[j], stale, lost);
+  out.flags |= flexed;
 }
 
 void PoseReader::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth) const {
-  sh_hand_pose hp;
-  hand_pose(hand, hp, truth);
-  out = hp.segments[segment];
+  if (truth) {
+    sh_hand_pose hp;
+    hand_pose(hand, hp, true);
+    out = hp.segments[segment];
+    return;
+  }
+  // Only what this segment needs from the snapshot: its pose, the inputs it depends on, and
+  // those inputs' sources and times — all from one solve.
+  HandSnapshot s;  // the parts below are filled in; the rest stays default
+  constexpr uint32_t kAll = (1u << HandSnapshot::kInputs) - 1u;
+  uint32_t wanted = 0;
+  const bool ok = hands_[hand].load_parts([&](auto part) {
+    part(offsetof(HandSnapshot, pose) + offsetof(sh_hand_pose, segments) +
+             sizeof(sh_pose) * static_cast<size_t>(segment),
+         sizeof(sh_pose), &out);
+    part(offsetof(HandSnapshot, stale_inputs) + sizeof(uint32_t) * static_cast<size_t>(segment),
+         sizeof(uint32_t), &s.stale_inputs[segment]);
+    part(offsetof(HandSnapshot, inputs), sizeof(uint32_t), &s.inputs);
+    wanted = s.stale_inputs[segment] & s.inputs & kAll;
+    for (uint32_t m = wanted; m != 0; m &= m - 1) {
+      const size_t i = static_cast<size_t>(__builtin_ctz(m));
+      part(offsetof(HandSnapshot, source_index) + sizeof(int32_t) * i, sizeof(int32_t),
+           &s.source_index[i]);
+      part(offsetof(HandSnapshot, last_ns) + sizeof(int64_t) * i, sizeof(int64_t), &s.last_ns[i]);
+    }
+  });
+  if (!ok) {
+    out = no_data_[hand].segments[segment];
+    return;
+  }
+  bool lost = false;
+  const uint32_t stale = stale_now(s, wanted, &lost);
+  judge(out, s.stale_inputs[segment], stale, lost);
 }
 
 void PoseReader::channel_state(int slot, sh_channel_id channel, sh_channel_kind kind,

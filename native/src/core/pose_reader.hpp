@@ -1,11 +1,18 @@
-// The pose reads: a hand's skeleton input gathered from its bound channels (orientations
+// The pose store. The writer side (refresh, after every new input and every change of what a
+// pose depends on) gathers a hand's skeleton input from its bound channels (orientations
 // through their mountings and the heading alignment, the optical wrist position matched to the
-// palm sample's time), the solved hand, and a channel's state, in the tracker's convention.
+// palm sample's time), solves it once and publishes the hand. The reads copy that snapshot and
+// judge its staleness on their own clock; a channel's state is read from its own snapshot.
 // Every read is wait-free and may run on any thread, as often as a frame loop likes.
 #pragma once
 
+#include <array>
+#include <mutex>
+
+#include "base/seqlock.hpp"
 #include "core/channel_registry.hpp"
 #include "core/flex_state.hpp"
+#include "core/hand_snapshot.hpp"
 #include "core/tracker_config.hpp"
 #include "skeleton/hand_model.hpp"
 #include "steadyhand/steadyhand.h"
@@ -14,12 +21,23 @@ namespace steadyhand {
 
 class PoseReader {
  public:
+  /// Publishes both hands as they are now (no channel bound: no data).
   PoseReader(const ChannelRegistry& registry, const TrackerConfig& config, const FlexState& flex,
-             sh_convention convention)
-      : registry_(registry), config_(config), flex_(flex), convention_(convention) {}
+             sh_convention convention);
 
-  /// Cannot fail: a channel whose snapshot is still being rewritten after the seqlock's bounded
-  /// retries counts as no data for this read. `truth`: the simulator's ground truth instead.
+  /// The writer side: solves the hand from its channels' latest snapshots and publishes it.
+  /// Any thread; writers of one hand are serialised, and each solves from inputs at least as
+  /// new as the one before it. Returns the index flexion of the solve (rad).
+  double refresh(sh_hand hand);
+  void refresh_all() {
+    refresh(SH_HAND_LEFT);
+    refresh(SH_HAND_RIGHT);
+  }
+
+  /// Cannot fail: a copy of the last solve (all segments from one solve), STALE and
+  /// POSITION_TRACKED judged now on each input's source clock. A snapshot still being rewritten
+  /// after the seqlock's bounded retries reads as no data. `truth`: the simulator's ground
+  /// truth instead, solved by the read from the channels' truths (diagnostics, not a copy).
   void hand_pose(sh_hand hand, sh_hand_pose& out, bool truth = false) const;
   void segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const;
   /// `slot` holds channel `channel` of kind `kind` (read under the registry's lock by the
@@ -29,12 +47,19 @@ class PoseReader {
   sh_convention convention() const { return convention_; }
 
  private:
-  void build_input(sh_hand hand, skeleton::HandInput& in, bool truth) const;
+  /// `times`: a measured solve (no input stale, the position tracked), the inputs' sources and
+  /// times recorded there; null: the truth solve.
+  void build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const;
+  /// The inputs among `wanted` that are stale now, and whether the position is lost.
+  uint32_t stale_now(const HandSnapshot& s, uint32_t wanted, bool* position_lost) const;
 
   const ChannelRegistry& registry_;
   const TrackerConfig& config_;
   const FlexState& flex_;
   const sh_convention convention_;
+  std::array<std::mutex, SH_HAND_COUNT> solve_mu_;
+  std::array<LatestValue<HandSnapshot>, SH_HAND_COUNT> hands_;
+  sh_hand_pose no_data_[SH_HAND_COUNT] = {};  ///< the solve of no input, per hand
 };
 
 }  // namespace steadyhand

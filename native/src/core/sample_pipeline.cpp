@@ -17,8 +17,8 @@ void SamplePipeline::push_imu(int source_index, int slot, const ImuSample& sampl
     taps_.each_active([&](SampleTap& t) { t.imu(source_index, s.id, arrival_ns, sample); });
   }
   if (!publish_imu(s, sample, counters)) return;
+  refresh_hands(slot, sample.time_ns);
   taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
-  update_flexion(slot, sample.time_ns);
 }
 
 void SamplePipeline::push_position(int source_index, int slot, const PositionSample& sample) {
@@ -28,6 +28,7 @@ void SamplePipeline::push_position(int source_index, int slot, const PositionSam
     taps_.each_active([&](SampleTap& t) { t.position(source_index, s.id, arrival_ns, sample); });
   }
   publish_position(s, sample);
+  refresh_hands(slot, sample.time_ns);
   taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
 }
 
@@ -106,24 +107,25 @@ void SamplePipeline::publish_position(ChannelSlot& s, const PositionSample& x) {
   s.value.store(snap);
 }
 
-void SamplePipeline::update_flexion(int slot, int64_t t_ns) {
-  // The hand whose index finger this channel drives, if any.
-  sh_hand hand = SH_HAND_COUNT;
-  for (int h = 0; h < SH_HAND_COUNT && hand == SH_HAND_COUNT; ++h) {
-    for (sh_segment seg : {SH_SEGMENT_INDEX_PROXIMAL, SH_SEGMENT_INDEX_INTERMEDIATE}) {
-      if (registry_.imu_slot(static_cast<sh_hand>(h), seg) == slot) hand = static_cast<sh_hand>(h);
+void SamplePipeline::refresh_hands(int slot, int64_t t_ns) {
+  for (int h = 0; h < SH_HAND_COUNT; ++h) {
+    const sh_hand hand = static_cast<sh_hand>(h);
+    int bound = registry_.position_slot(hand) == slot ? SH_SEGMENT_WRIST : -1;
+    for (int seg = 0; seg < SH_SEGMENT_COUNT && bound < 0; ++seg) {
+      if (registry_.imu_slot(hand, seg) == slot) bound = seg;
     }
+    if (bound < 0) continue;
+    const float flexion = static_cast<float>(poses_.refresh(hand));
+    // Flexion events: a new sample of the index finger's proximal or intermediate phalanx.
+    if (bound != SH_SEGMENT_INDEX_PROXIMAL && bound != SH_SEGMENT_INDEX_INTERMEDIATE) continue;
+    auto change = flex_.update(hand, flexion);
+    if (change == skeleton::FlexDetector::Change::None) continue;
+    sh_event e = make_event(
+        change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN : SH_EVENT_FLEX_END,
+        t_ns, hand);
+    e.value = flexion;
+    events_.push(e);
   }
-  if (hand == SH_HAND_COUNT) return;
-  sh_hand_pose pose;
-  poses_.hand_pose(hand, pose);
-  auto change = flex_.update(hand, pose.index_flexion_rad);
-  if (change == skeleton::FlexDetector::Change::None) return;
-  sh_event e = make_event(
-      change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN : SH_EVENT_FLEX_END,
-      t_ns, hand);
-  e.value = pose.index_flexion_rad;
-  events_.push(e);
 }
 
 }  // namespace steadyhand

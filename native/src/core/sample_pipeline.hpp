@@ -1,7 +1,8 @@
 // The sample pipeline: what happens on a source's driver thread to each sample it pushes.
 // The taps see it raw; an IMU sample runs both filters (the tracker's mode and mode OFF), a
-// position sample keeps the last two tracked frames; the channel's snapshot is published for
-// the pose reads, the taps see it, and a new pose of the index finger may raise a flex event.
+// position sample keeps the last two tracked frames; the channel's snapshot is published, the
+// hand it drives is solved and published (core/pose_reader.hpp), the taps see the sample's
+// result, and a new pose of the index finger may raise a flex event.
 #pragma once
 
 #include "base/driver.hpp"
@@ -15,8 +16,8 @@ namespace steadyhand {
 
 class SamplePipeline {
  public:
-  SamplePipeline(ChannelRegistry& registry, const PoseReader& poses, FlexState& flex,
-                 EventQueue& events, const TapSet& taps)
+  SamplePipeline(ChannelRegistry& registry, PoseReader& poses, FlexState& flex, EventQueue& events,
+                 const TapSet& taps)
       : registry_(registry), poses_(poses), flex_(flex), events_(events), taps_(taps) {}
 
   /// The driver thread of source `source_index`, for a channel of its own in `slot`. A sample
@@ -28,10 +29,11 @@ class SamplePipeline {
  private:
   bool publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters);
   void publish_position(ChannelSlot& s, const PositionSample& x);
-  void update_flexion(int slot, int64_t t_ns);
+  /// Solves the hands the channel in `slot` drives again; flexion events for the index finger.
+  void refresh_hands(int slot, int64_t t_ns);
 
   ChannelRegistry& registry_;
-  const PoseReader& poses_;
+  PoseReader& poses_;
   FlexState& flex_;
   EventQueue& events_;
   const TapSet& taps_;

@@ -19,7 +19,7 @@ Tracker::Tracker(const sh_tracker_desc& desc)
       logger_(desc.log_callback, desc.log_user, desc.log_level),
       poses_(registry_, config_, flex_, desc.convention),
       pipeline_(registry_, poses_, flex_, events_, taps_),
-      calibration_(registry_, config_, events_, taps_),
+      calibration_(registry_, config_, poses_, events_, taps_),
       filter_params_(default_abi_filter_params()) {
   filter_params_.mode = desc.filter_mode;
 }
@@ -96,6 +96,7 @@ void Tracker::remove_source(sh_source_id id) {
   host->stop();
   auto lock = registry_.lock();
   registry_.remove_source_locked(host->index(), host->slots());
+  poses_.refresh_all();  // its channels no longer drive a hand
 }
 
 void Tracker::start() {
@@ -187,6 +188,7 @@ int Tracker::add_channel(int source_index, const ChannelDesc& desc) {
     calibration_.apply_pending_locked(slot);
     describe_channel_locked(slot);
     e.source = registry_.source_id_locked(source_index);
+    poses_.refresh_all();
   }
   events_.push(e);
   return slot;
@@ -197,6 +199,7 @@ void Tracker::set_channel_serial(int slot, const std::string& serial) {
   registry_.slot(slot).desc.serial = serial;
   calibration_.apply_pending_locked(slot);
   describe_channel_locked(slot);
+  poses_.refresh_all();
 }
 
 void Tracker::bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segment) {
@@ -205,6 +208,7 @@ void Tracker::bind_channel(sh_channel_id channel, sh_hand hand, sh_segment segme
   const int displaced = registry_.bind_locked(slot, hand, segment);
   if (displaced >= 0) describe_channel_locked(displaced);
   describe_channel_locked(slot);
+  poses_.refresh_all();  // the hand it left and the hand it joined
 }
 
 std::vector<sh_channel_info> Tracker::channels() const {
@@ -262,6 +266,7 @@ void Tracker::set_bone_length(sh_hand hand, sh_segment segment, double length_m)
   HandConfig c = config_.hand(hand);
   c.bone_length_m[segment] = length_m;
   config_.set_hand(hand, c);
+  poses_.refresh(hand);
 }
 
 double Tracker::bone_length(sh_hand hand, sh_segment segment) const {
@@ -276,6 +281,7 @@ void Tracker::set_anchor(sh_hand hand, const Eigen::Vector3d& p) {
   HandConfig c = config_.hand(hand);
   v_to(position_to_yup(p, convention_), c.anchor_yup);
   config_.set_hand(hand, c);
+  poses_.refresh(hand);
 }
 
 void Tracker::set_timeouts(double stale_s, double lost_s) {

@@ -128,20 +128,24 @@ void solve_hand(const HandInput& in, HandOutput& out) {
 
   int64_t t_common = std::max(palm_in.timestamp_ns, pos.timestamp_ns);
   uint64_t seq_common = palm_in.sequence + pos.sequence;
+  // Which inputs' staleness reaches each joint: the palm's and the position's reach all.
+  const uint32_t pos_inputs = pos.valid ? 1u << kPositionInput : 0u;
+  const uint32_t palm_inputs = palm_in.valid ? 1u << SH_SEGMENT_PALM : 0u;
 
   auto set = [&](int j, const Vector3d& p, const Quaterniond& q, uint32_t oflags, int64_t t,
-                 uint64_t sq) {
+                 uint64_t sq, uint32_t inputs) {
     JointPose& jp = out.joints[j];
     jp.position_m = p;
     jp.orientation = q.normalized();
     jp.flags = oflags | pos_flags;
+    jp.stale_inputs = inputs | pos_inputs;
     jp.timestamp_ns = t;
     jp.sequence = sq;
   };
 
-  set(SH_SEGMENT_WRIST, wrist, palm, palm_flags, t_common, seq_common);
+  set(SH_SEGMENT_WRIST, wrist, palm, palm_flags, t_common, seq_common, palm_inputs);
   set(SH_SEGMENT_PALM, wrist + palm * joint_offset_in_wrist(in.hand, SH_SEGMENT_PALM), palm,
-      palm_flags, t_common, seq_common);
+      palm_flags, t_common, seq_common, palm_inputs);
 
   constexpr uint32_t kTracked = SH_POSE_ORIENTATION_VALID | SH_POSE_ORIENTATION_TRACKED;
   constexpr uint32_t kInferred = SH_POSE_ORIENTATION_VALID | SH_POSE_INFERRED;
@@ -151,6 +155,7 @@ void solve_hand(const HandInput& in, HandOutput& out) {
     Quaterniond parent = palm * rest_relative_to_palm(in.hand, mc);
     Quaterniond grandparent = palm;
     uint32_t parent_stale = palm_flags & SH_POSE_STALE;
+    uint32_t parent_inputs = palm_inputs;
     int64_t t = t_common;
     uint64_t sq = seq_common;
     for (int k = 0; k < c.count; ++k) {
@@ -166,6 +171,7 @@ void solve_hand(const HandInput& in, HandOutput& out) {
         t = std::max(t, si.timestamp_ns);
         sq += si.sequence;
         if (si.stale) parent_stale = SH_POSE_STALE;
+        parent_inputs |= 1u << j;
       } else if (k == 0 && mc != SH_SEGMENT_THUMB_METACARPAL) {
         q = parent;  // the four finger metacarpals are rigid with the back of the hand
         f = palm_flags & kTracked;
@@ -179,7 +185,7 @@ void solve_hand(const HandInput& in, HandOutput& out) {
         f = kInferred;
       }
       if (!any_imu) f = 0;
-      set(j, p, q, f | parent_stale, t, sq);
+      set(j, p, q, f | parent_stale, t, sq, parent_inputs);
       p = p + q * Vector3d(0, 0, -in.geometry.bone_length_m[j]);
       grandparent = parent;
       parent = q;

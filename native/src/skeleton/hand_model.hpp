@@ -20,6 +20,9 @@
 namespace steadyhand::skeleton {
 
 constexpr int kSegments = SH_SEGMENT_COUNT;
+/// The bit of the position input in JointPose::stale_inputs (bits 0..25: the segments).
+constexpr int kPositionInput = kSegments;
+static_assert(kPositionInput < 32, "the inputs of a joint fit a 32-bit mask");
 
 struct SegmentInput {
   bool valid = false;  ///< a bound channel with a valid orientation
@@ -54,6 +57,10 @@ struct JointPose {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
   uint32_t flags = 0;
+  /// The inputs whose staleness makes this joint STALE: bit s for segment s's measurement,
+  /// bit kPositionInput for the position (set whether or not they are stale now, so that a
+  /// reader can judge staleness later on its own clock).
+  uint32_t stale_inputs = 0;
   int64_t timestamp_ns = 0;
   uint64_t sequence = 0;
 };

@@ -1,0 +1,157 @@
+// The pose store (core/pose_reader.hpp): the hand is solved on the writer side after every
+// sample and reads copy it. A read right after a sample's publication reflects that sample; a
+// hand no new sample replaces still turns STALE, and its position untracked, on the reader's
+// clock; a hand read is one solve.
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "api/api_common.hpp"
+#include "common/watch_tap.hpp"
+#include "core/tracker.hpp"
+#include "steadyhand/steadyhand.h"
+
+using namespace steadyhand;
+using namespace steadyhand::testing;
+
+namespace {
+
+sh_tracker* make_tracker() {
+  sh_tracker_desc d;
+  sh_tracker_desc_init(&d);
+  sh_tracker* t = nullptr;
+  EXPECT_EQ(sh_tracker_create(&d, &t), SH_OK);
+  return t;
+}
+
+sh_source_state state_of(sh_tracker* t, sh_source_id id) {
+  sh_source_status st;
+  st.struct_size = sizeof(st);
+  EXPECT_EQ(sh_tracker_get_source_status(t, id, &st), SH_OK);
+  return st.state;
+}
+
+template <typename F>
+bool wait_until(F done, std::chrono::milliseconds limit) {
+  auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return done();
+}
+
+}  // namespace
+
+// Inside the tap's `published` (the driver thread, right after the sample): the hand read then
+// carries that very sample — its time stamp and its sample count — for every palm sample.
+TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
+  sh_tracker* t = make_tracker();
+  sh_source_id src;
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=demo&realtime=0&marker=0&duration_s=3", &src),
+            SH_OK);
+  sh_channel_id palm = SH_INVALID_ID;
+  uint32_t n = 0;
+  sh_channel_info ch[8];
+  for (auto& c : ch) c.struct_size = sizeof(c);
+  ASSERT_EQ(sh_tracker_enumerate_channels(t, 8, &n, ch), SH_OK);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (ch[i].segment == SH_SEGMENT_PALM) palm = ch[i].id;
+  }
+  ASSERT_NE(palm, SH_INVALID_ID);
+  std::mutex mu;
+  int checked = 0, behind = 0;
+  WatchTap watch([&](sh_channel_id id, const ChannelSnapshot& snap) {
+    if (id != palm || !(snap.flags & SH_CHANNEL_VALID)) return;
+    sh_pose p;
+    EXPECT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_PALM, &p), SH_OK);
+    std::lock_guard<std::mutex> lock(mu);
+    ++checked;
+    if (p.timestamp_ns != snap.timestamp_ns || p.sequence != snap.samples) ++behind;
+  });
+  t->impl.attach_tap(watch);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  ASSERT_TRUE(
+      wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(60)));
+  ASSERT_EQ(sh_tracker_stop(t), SH_OK);
+  t->impl.detach_tap(watch);
+  EXPECT_GT(checked, 200);
+  EXPECT_EQ(behind, 0) << "reads that did not show the sample just published, of " << checked;
+  sh_tracker_destroy(t);
+}
+
+// A source that stops sending (a finished real-time sim: the host's clock goes on): without a
+// new sample, and so without a new solve, the hand turns STALE after the stale time-out and
+// its position untracked after the lost time-out — judged by the reads.
+TEST(PoseStore, AHandNoSampleReplacesTurnsStaleOnTheReadersClock) {
+  sh_tracker* t = make_tracker();
+  ASSERT_EQ(sh_tracker_set_timeouts(t, 0.2, 0.6), SH_OK);
+  sh_source_id src;
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=static&duration_s=0.5", &src), SH_OK);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  auto wrist = [&] {
+    sh_pose p;
+    EXPECT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_WRIST, &p), SH_OK);
+    return p;
+  };
+  ASSERT_TRUE(
+      wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(10)));
+  const auto finished = std::chrono::steady_clock::now();
+  const sh_pose last = wrist();
+  ASSERT_TRUE(last.flags & SH_POSE_ORIENTATION_VALID);
+  ASSERT_TRUE(
+      wait_until([&] { return (wrist().flags & SH_POSE_STALE) != 0; }, std::chrono::seconds(2)));
+  const double stale_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - finished).count();
+  sh_hand_pose hp;
+  ASSERT_EQ(sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp), SH_OK);
+  for (const sh_pose& p : hp.segments) EXPECT_TRUE(p.flags & SH_POSE_STALE);
+  ASSERT_TRUE(wait_until([&] { return (wrist().flags & SH_POSE_POSITION_TRACKED) == 0; },
+                         std::chrono::seconds(3)));
+  const sh_pose lost = wrist();
+  EXPECT_TRUE(lost.flags & SH_POSE_POSITION_VALID);  // held where last seen
+  EXPECT_EQ(lost.sequence, last.sequence);           // no new solve: the same snapshot
+  EXPECT_EQ(lost.position_m.x, last.position_m.x);
+  std::printf("stale %.2f s after the last sample (time-out 0.2 s)\n", stale_s);
+  EXPECT_LT(stale_s, 1.0);
+  sh_tracker_destroy(t);
+}
+
+// Two readers against four writers: every hand read is one solve — all its measured segments
+// carry the sample counts of one moment (the palm and the finger channels advance together in
+// the simulator, so a torn read would mix counts from different solves).
+TEST(PoseStore, AHandReadIsOneSolve) {
+  sh_tracker* t = make_tracker();
+  sh_source_id src;
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=flex&rate_hz=1000&marker=0&duration_s=2", &src),
+            SH_OK);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  std::atomic<bool> done{false};
+  std::atomic<long> reads{0}, torn{0};
+  auto reader = [&] {
+    while (!done.load()) {
+      sh_hand_pose hp;
+      sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp);
+      const sh_pose& palm = hp.segments[SH_SEGMENT_PALM];
+      const sh_pose& prox = hp.segments[SH_SEGMENT_INDEX_PROXIMAL];
+      const sh_pose& tip = hp.segments[SH_SEGMENT_INDEX_TIP];
+      if (!(palm.flags & SH_POSE_ORIENTATION_VALID)) continue;
+      ++reads;
+      // The tip's sequence sums the palm's and the chain's measured samples of its solve.
+      if (tip.sequence < prox.sequence || prox.sequence < palm.sequence) ++torn;
+      if (tip.timestamp_ns < palm.timestamp_ns) ++torn;
+    }
+  };
+  std::thread r1(reader), r2(reader);
+  wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(20));
+  done = true;
+  r1.join();
+  r2.join();
+  EXPECT_GT(reads.load(), 1000);
+  EXPECT_EQ(torn.load(), 0);
+  sh_tracker_destroy(t);
+}
