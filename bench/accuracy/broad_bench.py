@@ -313,10 +313,12 @@ def main():
     stress_text = stress_section(a) if a.stress else []
     groups = {"undisturbed": [n for n in names if "undisturbed" in trials[n]["groups"]],
               "disturbed": [n for n in names if "disturbed" in trials[n]["groups"]], "all": names}
-    cost = {}
+    cost, cost_items = {}, {}
     for path in a.cost.split(","):
         for b in json.load(open(path))["benchmarks"]:
             cost[b["name"]] = b["cpu_time"]  # ns (Google Benchmark default unit); CPU time: the machine may be shared
+            if "items_per_second" in b:
+                cost_items[b["name"]] = b["items_per_second"]
     per_sample = {filters[0]: cost.get("BM_filter_update/steadyhand_paper"),
                   filters[1]: cost.get("BM_filter_update/steadyhand_improved"),
                   filters[2]: cost.get("BM_vqf_9d"), filters[3]: cost.get("BM_fusion_9d")}
@@ -340,11 +342,21 @@ def main():
                      + summary + "\n\n" + "\n".join("- " + l for l in SUMMARY_LINES)
                      + ("\n" if SUMMARY_LINES else "") + "<!-- bench:summary:end -->")
     trial_rows = [[n, trials[n]["groups"][1]] + ["%.2f / %.2f / %.2f" % tuple(res[n][f]) for f in filters] for n in names]
-    reads = [[k, fmt(cost.get(v))] for k, v in (
-        ("sh_tracker_get_segment_pose, uncontended", "BM_segment_pose/writers:0/real_time"),
-        ("sh_tracker_get_segment_pose, 3 writer threads at 1 kHz", "BM_segment_pose/writers:3/real_time"),
-        ("sh_tracker_get_hand_pose (whole hand), uncontended", "BM_hand_pose/writers:0/real_time"),
-        ("sh_tracker_get_hand_pose (whole hand), 3 writer threads at 1 kHz", "BM_hand_pose/writers:3/real_time"))]
+    # The reads beside their goals (issue 16) and the two anchors of the same run.
+    reads = [[k, fmt(cost.get(v)), goal] for k, v, goal in (
+        ("sh_tracker_get_segment_pose, uncontended", "BM_segment_pose/writers:0/real_time", "≤ 50"),
+        ("sh_tracker_get_segment_pose, 3 writer threads at 1 kHz", "BM_segment_pose/writers:3/real_time", "≤ 50"),
+        ("sh_tracker_get_hand_pose (whole hand), uncontended", "BM_hand_pose/writers:0/real_time", "≤ 300"),
+        ("sh_tracker_get_hand_pose (whole hand), 3 writer threads at 1 kHz", "BM_hand_pose/writers:3/real_time",
+         "≤ 300"),
+        ("anchor: memcpy of an sh_hand_pose", "BM_anchor_memcpy_hand_pose", ""),
+        ("anchor: bare seqlock read of an sh_hand_pose", "BM_anchor_seqlock_hand_pose", ""))]
+    # Per sample, one call each against N samples per call (ns from items per second).
+    def per_item(name):
+        b = cost_items.get(name)
+        return "%.0f" % (1e9 / b) if b else "—"
+    updates = [[m, per_item(f"BM_filter_update/steadyhand_{m.lower()}"),
+                per_item(f"BM_filter_update_batch/steadyhand_{m.lower()}")] for m in ("PAPER", "IMPROVED")]
     sim = native.get("sim", {})
     sim_rows = []
     for case, segs in sim.items():
@@ -360,7 +372,10 @@ def main():
             "## Summary", "", summary_block, "",
             "## Per trial (RMSE in degrees: total / heading / inclination)", "",
             md_table(["trial", "group"] + filters, trial_rows), "",
-            "## Pose reads (ns per call, Google Benchmark, CPU time)", "", md_table(["read", "ns"], reads), "",
+            "## Pose reads (ns per call, Google Benchmark, CPU time)", "",
+            md_table(["read", "ns", "goal"], reads), "",
+            "## Filter updates, one sample per call and 1024 per call (ns per sample)", "",
+            md_table(["mode", "sh_filter_update", "sh_filter_update_batch (orientations out)"], updates), "",
             "## Simulator (exact truth, 100 Hz, RMSE after 3 s, total / heading / inclination)", "",
             md_table(["scenario", "segment", "steadyhand PAPER", "steadyhand IMPROVED"], sim_rows), ""]
     text += heldout_text + stress_text
