@@ -75,9 +75,9 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
     si.timestamp_ns = snap.timestamp_ns;
     si.sequence = snap.samples;
     if (times) {  // staleness is the reader's to judge
-      times->inputs |= 1u << seg;
-      times->source_index[seg] = cs.source_index.load(std::memory_order_relaxed);
-      times->last_ns[seg] = snap.timestamp_ns;
+      times->present |= 1u << seg;
+      times->inputs[seg].source_index = cs.source_index.load(std::memory_order_relaxed);
+      times->inputs[seg].last_ns = snap.timestamp_ns;
     }
     if (seg == SH_SEGMENT_PALM) {
       palm_yup = si.orientation;
@@ -113,9 +113,9 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
   in.position.stale = false;
   if (times) {
     constexpr int p = skeleton::kPositionInput;
-    times->inputs |= 1u << p;
-    times->source_index[p] = cs.source_index.load(std::memory_order_relaxed);
-    times->last_ns[p] = snap.last_tracked_ns;
+    times->present |= 1u << p;
+    times->inputs[p].source_index = cs.source_index.load(std::memory_order_relaxed);
+    times->inputs[p].last_ns = snap.last_tracked_ns;
   }
   // A position matched to the palm sample describes the palm sample's instant.
   in.position.timestamp_ns = matched ? t_palm : snap.timestamp_ns;
@@ -124,30 +124,33 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
 
 double PoseReader::refresh(sh_hand hand) {
   std::lock_guard<std::mutex> lock(solve_mu_[hand]);
-  HandSnapshot snap;
+  HandSnapshot snap{};
   skeleton::HandInput in;
   build_input(hand, in, &snap);
   skeleton::HandOutput solved;
   skeleton::solve_hand(in, solved);
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-    snap.pose.segments[s] = to_pose(solved.joints[s], convention_);
-    snap.stale_inputs[s] = solved.joints[s].stale_inputs;
+    snap.segments[s].pose = to_pose(solved.joints[s], convention_);
+    snap.segments[s].stale_inputs = solved.joints[s].stale_inputs;
   }
-  snap.pose.timestamp_ns = solved.timestamp_ns;
-  snap.pose.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
-  snap.pose.flags = solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
+  const GlobalConfig g = config_.global();
+  snap.timeouts = {g.stale_ns, g.lost_ns};
+  snap.timestamp_ns = solved.timestamp_ns;
+  snap.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
+  snap.flags = solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
   hands_[hand].store(snap);
   return solved.index_flexion_rad;
 }
 
-uint32_t PoseReader::stale_now(const HandSnapshot& s, uint32_t wanted, bool* position_lost) const {
-  const GlobalConfig g = config_.global();
+uint32_t PoseReader::stale_now(const HandSnapshot::Input* inputs,
+                               const HandSnapshot::Timeouts& timeouts, uint32_t wanted,
+                               bool* position_lost) const {
   uint32_t stale = 0;
-  for (uint32_t m = s.inputs & wanted; m != 0; m &= m - 1) {
+  for (uint32_t m = wanted; m != 0; m &= m - 1) {
     const int i = __builtin_ctz(m);
-    const int64_t age = registry_.source_now_ns(s.source_index[i]) - s.last_ns[i];
-    if (age > g.stale_ns) stale |= 1u << i;
-    if (i == skeleton::kPositionInput && age > g.lost_ns) *position_lost = true;
+    const int64_t age = registry_.source_now_ns(inputs[i].source_index) - inputs[i].last_ns;
+    if (age > timeouts.stale_ns) stale |= 1u << i;
+    if (i == skeleton::kPositionInput && age > timeouts.lost_ns) *position_lost = true;
   }
   return stale;
 }
@@ -179,10 +182,14 @@ void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
     return;
   }
   bool lost = false;
-  const uint32_t stale = stale_now(s, ~0u, &lost);
-  out = s.pose;
-  for (int j = 0; j < SH_SEGMENT_COUNT; ++j) judge(out.segments[j], s.stale_inputs[j], stale, lost);
-  out.flags |= flexed;
+  const uint32_t stale = stale_now(s.inputs, s.timeouts, s.present, &lost);
+  for (int j = 0; j < SH_SEGMENT_COUNT; ++j) {
+    out.segments[j] = s.segments[j].pose;
+    judge(out.segments[j], s.segments[j].stale_inputs, stale, lost);
+  }
+  out.timestamp_ns = s.timestamp_ns;
+  out.index_flexion_rad = s.index_flexion_rad;
+  out.flags = s.flags | flexed;
 }
 
 void PoseReader::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth) const {
@@ -192,24 +199,22 @@ void PoseReader::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bo
     out = hp.segments[segment];
     return;
   }
-  // Only what this segment needs from the snapshot: its pose, the inputs it depends on, and
-  // those inputs' sources and times — all from one solve.
-  HandSnapshot s;  // the parts below are filled in; the rest stays default
+  // Only what this segment needs from the snapshot: its pose and the inputs it depends on,
+  // those inputs' sources and times, and the time-outs — all from one solve.
+  // (Locals, not a whole HandSnapshot: zeroing one would cost more than the copy.)
+  HandSnapshot::Segment seg;
+  HandSnapshot::Timeouts timeouts;
+  HandSnapshot::Input inputs[HandSnapshot::kInputs];
   constexpr uint32_t kAll = (1u << HandSnapshot::kInputs) - 1u;
-  uint32_t wanted = 0;
   const bool ok = hands_[hand].load_parts([&](auto part) {
-    part(offsetof(HandSnapshot, pose) + offsetof(sh_hand_pose, segments) +
-             sizeof(sh_pose) * static_cast<size_t>(segment),
-         sizeof(sh_pose), &out);
-    part(offsetof(HandSnapshot, stale_inputs) + sizeof(uint32_t) * static_cast<size_t>(segment),
-         sizeof(uint32_t), &s.stale_inputs[segment]);
-    part(offsetof(HandSnapshot, inputs), sizeof(uint32_t), &s.inputs);
-    wanted = s.stale_inputs[segment] & s.inputs & kAll;
-    for (uint32_t m = wanted; m != 0; m &= m - 1) {
+    part(offsetof(HandSnapshot, segments) +
+             sizeof(HandSnapshot::Segment) * static_cast<size_t>(segment),
+         sizeof(HandSnapshot::Segment), &seg);
+    part(offsetof(HandSnapshot, timeouts), sizeof(HandSnapshot::Timeouts), &timeouts);
+    for (uint32_t m = seg.stale_inputs & kAll; m != 0; m &= m - 1) {
       const size_t i = static_cast<size_t>(__builtin_ctz(m));
-      part(offsetof(HandSnapshot, source_index) + sizeof(int32_t) * i, sizeof(int32_t),
-           &s.source_index[i]);
-      part(offsetof(HandSnapshot, last_ns) + sizeof(int64_t) * i, sizeof(int64_t), &s.last_ns[i]);
+      part(offsetof(HandSnapshot, inputs) + sizeof(HandSnapshot::Input) * i,
+           sizeof(HandSnapshot::Input), &inputs[i]);
     }
   });
   if (!ok) {
@@ -217,8 +222,9 @@ void PoseReader::segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bo
     return;
   }
   bool lost = false;
-  const uint32_t stale = stale_now(s, wanted, &lost);
-  judge(out, s.stale_inputs[segment], stale, lost);
+  const uint32_t stale = stale_now(inputs, timeouts, seg.stale_inputs & kAll, &lost);
+  out = seg.pose;
+  judge(out, seg.stale_inputs, stale, lost);
 }
 
 void PoseReader::channel_state(int slot, sh_channel_id channel, sh_channel_kind kind,

@@ -51,7 +51,8 @@ class PoseReader {
   /// times recorded there; null: the truth solve.
   void build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const;
   /// The inputs among `wanted` that are stale now, and whether the position is lost.
-  uint32_t stale_now(const HandSnapshot& s, uint32_t wanted, bool* position_lost) const;
+  uint32_t stale_now(const HandSnapshot::Input* inputs, const HandSnapshot::Timeouts& timeouts,
+                     uint32_t wanted, bool* position_lost) const;
 
   const ChannelRegistry& registry_;
   const TrackerConfig& config_;

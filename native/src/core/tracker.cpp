@@ -293,6 +293,7 @@ void Tracker::set_timeouts(double stale_s, double lost_s) {
     g.stale_ns = seconds_to_ns(stale_s);
     g.lost_ns = seconds_to_ns(lost_s);
   });
+  poses_.refresh_all();  // the snapshots carry the time-outs their reads judge by
 }
 
 void Tracker::set_filter_params(const sh_filter_params& params) {

@@ -2,7 +2,7 @@
 // the sources and their hosts, and hands every call to the part whose job it is:
 //   ChannelRegistry  the channel slots, ids, bindings and source clocks, under one lock
 //   SamplePipeline   each sample on its driver thread: taps, filters, publishing, flex events
-//   PoseReader       the wait-free pose and channel-state reads
+//   PoseReader       the pose store: hands solved on the writer side, wait-free reads
 //   Calibration      mountings and the heading alignment, and their file
 //   TapSet           the sample taps (the recording is one, attached by the C API)
 // The C shims in src/api call it; it never sees C callers directly.
