@@ -4,6 +4,7 @@
 // clock; a hand read is one solve.
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <mutex>
 #include <thread>
 #include <vector>
@@ -11,41 +12,13 @@
 #include <gtest/gtest.h>
 
 #include "api/api_common.hpp"
+#include "common/api_helpers.hpp"
 #include "common/watch_tap.hpp"
 #include "core/tracker.hpp"
 #include "steadyhand/steadyhand.h"
 
 using namespace steadyhand;
 using namespace steadyhand::testing;
-
-namespace {
-
-sh_tracker* make_tracker() {
-  sh_tracker_desc d;
-  sh_tracker_desc_init(&d);
-  sh_tracker* t = nullptr;
-  EXPECT_EQ(sh_tracker_create(&d, &t), SH_OK);
-  return t;
-}
-
-sh_source_state state_of(sh_tracker* t, sh_source_id id) {
-  sh_source_status st;
-  st.struct_size = sizeof(st);
-  EXPECT_EQ(sh_tracker_get_source_status(t, id, &st), SH_OK);
-  return st.state;
-}
-
-template <typename F>
-bool wait_until(F done, std::chrono::milliseconds limit) {
-  auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return done();
-}
-
-}  // namespace
 
 // Inside the tap's `published` (the driver thread, right after the sample): the hand read then
 // carries that very sample — its time stamp and its sample count — for every palm sample.
@@ -75,8 +48,7 @@ TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
   });
   t->impl.attach_tap(watch);
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
-  ASSERT_TRUE(
-      wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(60)));
+  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(60)));
   ASSERT_EQ(sh_tracker_stop(t), SH_OK);
   t->impl.detach_tap(watch);
   EXPECT_GT(checked, 200);
@@ -98,8 +70,7 @@ TEST(PoseStore, AHandNoSampleReplacesTurnsStaleOnTheReadersClock) {
     EXPECT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_WRIST, &p), SH_OK);
     return p;
   };
-  ASSERT_TRUE(
-      wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(10)));
+  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(10)));
   const auto finished = std::chrono::steady_clock::now();
   const sh_pose last = wrist();
   ASSERT_TRUE(last.flags & SH_POSE_ORIENTATION_VALID);
@@ -146,7 +117,7 @@ TEST(PoseStore, AHandReadIsOneSolve) {
     }
   };
   std::thread r1(reader), r2(reader);
-  wait_until([&] { return state_of(t, src) == SH_SOURCE_FINISHED; }, std::chrono::seconds(20));
+  wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(20));
   done = true;
   r1.join();
   r2.join();

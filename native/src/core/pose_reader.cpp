@@ -25,6 +25,14 @@ sh_pose to_pose(const skeleton::JointPose& j, sh_convention convention) {
   return p;
 }
 
+/// A solved hand in the output convention (hand flags: SH_HAND_ACTIVE only).
+void to_hand_pose(const skeleton::HandOutput& h, sh_convention convention, sh_hand_pose& out) {
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) out.segments[s] = to_pose(h.joints[s], convention);
+  out.timestamp_ns = h.timestamp_ns;
+  out.index_flexion_rad = static_cast<float>(h.index_flexion_rad);
+  out.flags = h.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
+}
+
 bool has(const ChannelSnapshot& snap, bool truth) {
   return (snap.flags & (truth ? SH_CHANNEL_HAS_TRUTH : SH_CHANNEL_VALID)) != 0;
 }
@@ -39,9 +47,7 @@ PoseReader::PoseReader(const ChannelRegistry& registry, const TrackerConfig& con
     in.hand = static_cast<sh_hand>(h);
     skeleton::HandOutput solved;
     skeleton::solve_hand(in, solved);
-    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-      no_data_[h].segments[s] = to_pose(solved.joints[s], convention_);
-    }
+    to_hand_pose(solved, convention_, no_data_[h]);
     refresh(static_cast<sh_hand>(h));
   }
 }
@@ -169,10 +175,8 @@ void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
     build_input(hand, in, nullptr);
     skeleton::HandOutput t;
     skeleton::solve_hand(in, t);
-    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) out.segments[s] = to_pose(t.joints[s], convention_);
-    out.timestamp_ns = t.timestamp_ns;
-    out.index_flexion_rad = static_cast<float>(t.index_flexion_rad);
-    out.flags = (t.active ? uint32_t{SH_HAND_ACTIVE} : 0u) | flexed;
+    to_hand_pose(t, convention_, out);
+    out.flags |= flexed;
     return;
   }
   HandSnapshot s;
