@@ -51,7 +51,7 @@ endfunction()
 # types and the sample-tap interface. Its public include paths are the public header's folder
 # and the generated version header.
 steadyhand_layer(steadyhand_base
-  SOURCES src/base/clock.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
+  SOURCES src/base/clock.cpp src/base/latency_histogram.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
   USES Eigen3::Eigen Threads::Threads)
 target_include_directories(steadyhand_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -374,6 +374,47 @@ void status_dictionary(const sh_source_status& s, Dictionary& d) {
   d.set("last_error", string_value(s.last_error));
 }
 
+void latency_entries(const char* stage, const sh_latency_stats& l, Dictionary& d) {
+  const std::string s(stage);
+  d.set((s + "_count").c_str(), int_value(static_cast<int64_t>(l.count)));
+  d.set((s + "_last_ns").c_str(), int_value(l.last_ns));
+  d.set((s + "_p50_ns").c_str(), int_value(l.p50_ns));
+  d.set((s + "_p99_ns").c_str(), int_value(l.p99_ns));
+  d.set((s + "_max_ns").c_str(), int_value(l.max_ns));
+}
+
+void statistics_dictionary(const sh_channel_info& c, const sh_channel_statistics& s,
+                           Dictionary& d) {
+  d.set("id", int_value(c.id));
+  d.set("name", string_value(c.name));
+  d.set("hand", int_value(c.hand));
+  d.set("segment", int_value(c.segment));
+  d.set("samples", int_value(static_cast<int64_t>(s.samples)));
+  d.set("sequence_gaps", int_value(static_cast<int64_t>(s.sequence_gaps)));
+  d.set("last_sample_ns", int_value(s.last_sample_ns));
+  d.set("last_published_ns", int_value(s.last_published_ns));
+  latency_entries("transport_wait", s.transport_wait, d);
+  latency_entries("decode", s.decode, d);
+  latency_entries("filter", s.filter, d);
+  latency_entries("solve", s.solve, d);
+  latency_entries("publish", s.publish, d);
+  latency_entries("total", s.total, d);
+}
+
+/// The tracker's channels now (SH_MAX_CHANNELS at most).
+std::vector<sh_channel_info> channel_list(const Tracker& t) {
+  std::vector<sh_channel_info> list(SH_MAX_CHANNELS);
+  for (auto& c : list) c.struct_size = sizeof c;
+  uint32_t n = 0;
+  sh_result r = sh_tracker_enumerate_channels(t.tracker, SH_MAX_CHANNELS, &n, list.data());
+  if (SH_FAILED(r)) {
+    fail("sh_tracker_enumerate_channels", r);
+    n = 0;
+  }
+  list.resize(n);
+  return list;
+}
+
 const std::vector<MethodDef>& methods() {
   static const std::vector<MethodDef> table = {
       {"set_sources",
@@ -552,6 +593,34 @@ const std::vector<MethodDef>& methods() {
              sh_tracker_get_source_status(t.tracker, static_cast<sh_source_id>(a.i[0]), &s);
          if (SH_FAILED(res)) return fail("sh_tracker_get_source_status", res);
          status_dictionary(s, *d);
+       }},
+      {"get_channel_count",
+       RetType::INT,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+         r = int_value(ensure(t) ? static_cast<int64_t>(channel_list(t).size()) : 0);
+       }},
+      {"get_channel_statistics",
+       RetType::DICTIONARY,
+       {{"index", ArgType::INT}},
+       true,
+       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+         if (!ensure(t)) return;
+         const std::vector<sh_channel_info> list = channel_list(t);
+         if (a.i[0] < 0 || static_cast<uint64_t>(a.i[0]) >= list.size()) {
+           report_error("get_channel_statistics",
+                        ("index " + std::to_string(a.i[0]) + " out of range, " +
+                         std::to_string(list.size()) + " channels")
+                            .c_str());
+           return;
+         }
+         const sh_channel_info& c = list[static_cast<size_t>(a.i[0])];
+         sh_channel_statistics s{};
+         s.struct_size = sizeof s;
+         sh_result res = sh_tracker_get_channel_statistics(t.tracker, c.id, &s);
+         if (SH_FAILED(res)) return fail("sh_tracker_get_channel_statistics", res);
+         statistics_dictionary(c, s, *d);
        }},
       {"poll_events",
        RetType::INT,

@@ -43,6 +43,7 @@ static struct {
   sh_result (*channel_state)(const sh_tracker*, sh_channel_id, sh_channel_state*);
   sh_result (*source_status)(const sh_tracker*, sh_source_id, sh_source_status*);
   sh_result (*recording_status)(const sh_tracker*, sh_recording_status*);
+  sh_result (*channel_statistics)(const sh_tracker*, sh_channel_id, sh_channel_statistics*);
   sh_result (*t_set_params)(sh_tracker*, const sh_filter_params*);
   sh_result (*t_get_params)(const sh_tracker*, sh_filter_params*);
   sh_result (*params_init_sized)(sh_filter_params*, uint32_t);
@@ -82,6 +83,7 @@ static int load(const char* path) {
   SYM(channel_state, "sh_tracker_get_channel_state");
   SYM(source_status, "sh_tracker_get_source_status");
   SYM(recording_status, "sh_tracker_get_recording_status");
+  SYM(channel_statistics, "sh_tracker_get_channel_statistics");
   SYM(t_set_params, "sh_tracker_set_filter_params");
   SYM(t_get_params, "sh_tracker_get_filter_params");
   SYM(params_init_sized, "sh_filter_params_init_sized");
@@ -117,7 +119,8 @@ enum {
   MIN_SOURCE_STATUS = 736,
   MIN_FILTER_PARAMS = 96,
   MIN_FILTER_STATE = 128,
-  MIN_RECORDING_STATUS = 568
+  MIN_RECORDING_STATUS = 568,
+  MIN_CHANNEL_STATISTICS = 280
 };
 
 /* An output struct of the caller's size in a canary-filled buffer; after `call`, the library
@@ -287,6 +290,8 @@ static void test_tracker(void) {
     if (n > 0) {
       CHECK_OUTPUT(sh_channel_state, SH_STRUCT_CHANNEL_STATE,
                    api.channel_state(t, list[0].c.id, out), "get_channel_state");
+      CHECK_OUTPUT(sh_channel_statistics, SH_STRUCT_CHANNEL_STATISTICS,
+                   api.channel_statistics(t, list[0].c.id, out), "get_channel_statistics");
     }
   }
   CHECK_OUTPUT(sh_source_status, SH_STRUCT_SOURCE_STATUS, api.source_status(t, src, out),

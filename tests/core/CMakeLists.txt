@@ -2,7 +2,7 @@
 # paper's static test, moving scenarios with bounds and deliberately broken filters that must
 # fail them); the command line's stream; the stress test.
 steadyhand_gtest(core_tests
-  SOURCES test_optical_match.cpp test_pose_store.cpp
+  SOURCES test_optical_match.cpp test_pose_store.cpp test_channel_statistics.cpp
   LIBS steadyhand_static)
 steadyhand_gtest(tracker_sim_tests
   SOURCES test_tracker_sim.cpp test_moving_scenarios.cpp test_static_paper.cpp

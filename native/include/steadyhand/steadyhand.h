@@ -473,8 +473,10 @@ SH_API int64_t SH_CALL sh_get_time_ns(void);
  * ------------------------------------------------------------------------------------------- */
 
 /**
- * Reads one segment's pose: skeleton solve on one consistent snapshot of the channels it
- * depends on, in the tracker's convention. Never blocks, never allocates, never a torn value.
+ * Reads one segment's pose, in the tracker's convention: a copy of the hand's last solve (the
+ * driver thread solves the hand once for every new sample of a channel bound to it), with
+ * SH_POSE_STALE and SH_POSE_POSITION_TRACKED judged now, on each input's source clock. Never
+ * blocks, never allocates, never a torn value.
  * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (bad hand/segment, NULL out).
  *         A hand with no data is not an error: out_pose->flags is then 0.
  * @thread_safety any thread, wait-free with respect to driver threads. @since 0.1
@@ -483,7 +485,7 @@ SH_API sh_result SH_CALL sh_tracker_get_segment_pose(const sh_tracker* tracker, 
                                                      sh_segment segment, sh_pose* out_pose);
 
 /**
- * Reads all 26 segments of a hand from one snapshot (one call per frame for an engine).
+ * Reads all 26 segments of a hand from one solve (one call per frame for an engine).
  * @errors as sh_tracker_get_segment_pose. @thread_safety any thread, wait-free. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_hand hand,
@@ -596,6 +598,60 @@ typedef struct sh_channel_state {
 SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
                                                       sh_channel_id channel,
                                                       sh_channel_state* out_state);
+
+/** One latency figure of a channel's samples, in ns. All zero while count is 0. */
+typedef struct sh_latency_stats {
+  uint64_t count;  /**< samples measured */
+  int64_t last_ns; /**< the newest sample's */
+  int64_t p50_ns;  /**< median: the upper edge of its histogram bucket (within 12.5 %) */
+  int64_t p99_ns;  /**< 99th percentile, the same way */
+  int64_t max_ns;  /**< exact */
+} sh_latency_stats;
+
+/**
+ * How old a channel's data is, and why: each sample's way from the device to a readable pose,
+ * split into stages on the host monotonic clock (sh_get_time_ns), since the source started or
+ * the last sh_tracker_reset_channel_statistics. For sources with their own clock (replay,
+ * simulation with realtime=0) transport_wait and total are not measured (count 0).
+ */
+typedef struct sh_channel_statistics {
+  uint32_t struct_size;
+  sh_channel_id id;
+  uint64_t samples;            /**< samples published (as sh_channel_state.samples) */
+  uint64_t sequence_gaps;      /**< samples missing from the device's own numbering, where
+                                    it numbers them (sim, NatNet frames); 0 otherwise */
+  int64_t last_sample_ns;      /**< the newest sample's time stamp, on its source's clock */
+  int64_t last_published_ns;   /**< when its pose became readable (host clock), 0 if never */
+  sh_latency_stats transport_wait; /**< sample time -> the driver's read() returned: the
+                                        device, the cable or network and the driver's wait */
+  sh_latency_stats decode;     /**< read() returned -> the sample decoded (parse, checks) */
+  sh_latency_stats filter;     /**< both orientation filters (the mode's and OFF) */
+  sh_latency_stats solve;      /**< the hand skeleton solve (0 for an unbound channel) */
+  sh_latency_stats publish;    /**< writing the channel's and the hand's snapshots */
+  sh_latency_stats total;      /**< sample time -> its pose readable: the sum, with waits */
+} sh_channel_statistics;
+
+/**
+ * Reads a channel's latency statistics. Costs about a microsecond (it walks six histograms):
+ * call it for displays and diagnostics, not per segment per frame.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL out), SH_ERROR_STRUCT_SIZE,
+ *         SH_ERROR_NOT_FOUND (no such channel).
+ * @thread_safety any thread; briefly locks the channel registry to find the channel (never
+ *        blocks a driver thread). @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_get_channel_statistics(const sh_tracker* tracker,
+                                                           sh_channel_id channel,
+                                                           sh_channel_statistics* out_stats);
+
+/**
+ * Forgets the latency statistics and the sequence gaps of one channel, or of every channel
+ * when channel is SH_INVALID_ID (a benchmark's window, a display's "reset"). A sample being
+ * measured meanwhile may or may not count.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND.
+ * @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_reset_channel_statistics(sh_tracker* tracker,
+                                                             sh_channel_id channel);
 
 /* ---------------------------------------------------------------------------------------------
  * Source status and events
@@ -1082,7 +1138,8 @@ typedef enum sh_struct_type {
   SH_STRUCT_FILTER_PARAMS = 7,
   SH_STRUCT_FILTER_STATE = 8,
   SH_STRUCT_RECORDING_STATUS = 9,
-  SH_STRUCT_TYPE_COUNT = 10,
+  SH_STRUCT_CHANNEL_STATISTICS = 10,
+  SH_STRUCT_TYPE_COUNT = 11,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

@@ -72,6 +72,7 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_FILTER_PARAMS: return sizeof(sh_filter_params);
     case SH_STRUCT_FILTER_STATE: return sizeof(sh_filter_state);
     case SH_STRUCT_RECORDING_STATUS: return sizeof(sh_recording_status);
+    case SH_STRUCT_CHANNEL_STATISTICS: return sizeof(sh_channel_statistics);
     default: return 0;
   }
 }

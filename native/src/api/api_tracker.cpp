@@ -254,6 +254,28 @@ SH_API sh_result SH_CALL sh_tracker_get_channel_state(const sh_tracker* tracker,
   });
 }
 
+SH_API sh_result SH_CALL sh_tracker_get_channel_statistics(const sh_tracker* tracker,
+                                                           sh_channel_id channel,
+                                                           sh_channel_statistics* out) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    require(out, "out_stats");
+    check_struct_size(*out, "out_stats");
+    sh_channel_statistics st;
+    t.channel_statistics(channel, st);
+    write_versioned(out, st, "out_stats");
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_reset_channel_statistics(sh_tracker* tracker,
+                                                             sh_channel_id channel) {
+  return guard([&] {
+    tracker_of(tracker).reset_channel_statistics(channel);
+    return SH_OK;
+  });
+}
+
 SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
                                                       sh_source_id source, sh_source_status* out) {
   return guard([&] {

@@ -31,6 +31,7 @@ SH_STRUCT_VERSION(sh_source_status, 736);
 SH_STRUCT_VERSION(sh_filter_params, 96);
 SH_STRUCT_VERSION(sh_filter_state, 128);
 SH_STRUCT_VERSION(sh_recording_status, 568);
+SH_STRUCT_VERSION(sh_channel_statistics, 280);
 #undef SH_STRUCT_VERSION
 
 template <typename T>

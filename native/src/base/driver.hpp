@@ -22,6 +22,12 @@ namespace steadyhand {
 struct ImuSample {
   int64_t time_ns = 0;         ///< sample time on the source's clock
   int64_t device_time_ns = 0;  ///< the device's own time stamp, if it has one (else 0)
+  /// Host monotonic time at which the driver's read() returned the sample's bytes (0: not
+  /// known; the pipeline then measures from its own entry).
+  int64_t arrival_ns = 0;
+  /// The device's own sample number, if it numbers its samples (from 1; else 0): a skipped
+  /// number counts as a sequence gap.
+  uint64_t device_sequence = 0;
   Eigen::Vector3f gyro_rad_s = Eigen::Vector3f::Zero();
   Eigen::Vector3f accel_m_s2 = Eigen::Vector3f::Zero();  ///< specific force (+g up at rest)
   Eigen::Vector3f mag_uT = Eigen::Vector3f::Zero();
@@ -37,8 +43,10 @@ struct ImuSample {
 /// (right-handed, Y up, metres, as Motive streams).
 struct PositionSample {
   int64_t time_ns = 0;
-  int64_t device_time_ns = 0;  ///< the server's own frame time stamp, if known (else 0)
-  bool tracked = true;         ///< false: occluded in this frame (the value is not used)
+  int64_t device_time_ns = 0;    ///< the server's own frame time stamp, if known (else 0)
+  int64_t arrival_ns = 0;        ///< as ImuSample::arrival_ns
+  uint64_t device_sequence = 0;  ///< the server's frame number (from 1; else 0)
+  bool tracked = true;           ///< false: occluded in this frame (the value is not used)
   Eigen::Vector3f position_m = Eigen::Vector3f::Zero();
   bool has_orientation = false;
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();

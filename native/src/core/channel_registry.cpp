@@ -53,6 +53,11 @@ int64_t ChannelRegistry::source_now_ns(int index) const {
                                                : monotonic_ns();
 }
 
+bool ChannelRegistry::has_own_clock(int index) const {
+  if (index < 0 || index >= SH_MAX_SOURCES) return false;
+  return clocks_[static_cast<size_t>(index)].own.load(std::memory_order_acquire);
+}
+
 void ChannelRegistry::set_source_time(int index, int64_t now_ns) {
   SourceClock& c = clocks_[static_cast<size_t>(index)];
   c.now_ns.store(now_ns, std::memory_order_release);
@@ -82,6 +87,7 @@ int ChannelRegistry::add_channel_locked(int source_index, const ChannelDesc& des
   s.has_last = false;
   s.snap = ChannelSnapshot{};
   s.value.store(s.snap);
+  s.latency.clear();
   ChannelConfig cfg;
   for (int k = 0; k < 3; ++k) cfg.marker_to_wrist[k] = desc.marker_to_wrist_m[k];
   if (desc.has_mounting) std::copy(desc.mounting_xyzw, desc.mounting_xyzw + 4, cfg.mount);

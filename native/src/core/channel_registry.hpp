@@ -16,6 +16,7 @@
 #include "base/driver.hpp"
 #include "base/sample_tap.hpp"
 #include "base/seqlock.hpp"
+#include "core/channel_latency.hpp"
 #include "filter/orientation_filter.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -32,6 +33,7 @@ struct ChannelSlot {
   std::atomic<int> source_index{-1};
   LatestValue<ChannelSnapshot> value;  ///< written by the pipeline, read by anyone
   LatestValue<ChannelConfig> config;   ///< written under the lock, read by anyone
+  ChannelLatency latency;              ///< recorded by the pipeline, read by anyone
   // Registry data, under the lock.
   sh_channel_id id = SH_INVALID_ID;
   ChannelDesc desc;
@@ -66,6 +68,8 @@ class ChannelRegistry {
   sh_source_id source_id_locked(int index) const;
   /// The source's clock: its own time if it has one, else the host's (any thread).
   int64_t source_now_ns(int index) const;
+  /// True if the source stamps its samples on its own clock, not the host's (any thread).
+  bool has_own_clock(int index) const;
   /// The source's driver thread: its clock now.
   void set_source_time(int index, int64_t now_ns);
 

@@ -2,6 +2,7 @@
 
 #include <cstddef>
 
+#include "base/clock.hpp"
 #include "base/error.hpp"
 #include "core/optical_match.hpp"
 #include "core/plain_arrays.hpp"
@@ -128,8 +129,9 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
   in.position.sequence = snap.samples;
 }
 
-double PoseReader::refresh(sh_hand hand) {
+double PoseReader::refresh(sh_hand hand, SampleTimes* times) {
   std::lock_guard<std::mutex> lock(solve_mu_[hand]);
+  const int64_t start_ns = times ? monotonic_ns() : 0;
   HandSnapshot snap{};
   skeleton::HandInput in;
   build_input(hand, in, &snap);
@@ -144,7 +146,13 @@ double PoseReader::refresh(sh_hand hand) {
   snap.timestamp_ns = solved.timestamp_ns;
   snap.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
   snap.flags = solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
+  const int64_t solved_ns = times ? monotonic_ns() : 0;
   hands_[hand].store(snap);
+  if (times) {
+    times->done_ns = monotonic_ns();
+    times->solve_ns += solved_ns - start_ns;
+    times->publish_ns += times->done_ns - solved_ns;
+  }
   return solved.index_flexion_rad;
 }
 

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "base/seqlock.hpp"
+#include "core/channel_latency.hpp"
 #include "core/channel_registry.hpp"
 #include "core/flex_state.hpp"
 #include "core/hand_snapshot.hpp"
@@ -28,7 +29,8 @@ class PoseReader {
   /// The writer side: solves the hand from its channels' latest snapshots and publishes it.
   /// Any thread; writers of one hand are serialised, and each solves from inputs at least as
   /// new as the one before it. Returns the index flexion of the solve (rad).
-  double refresh(sh_hand hand);
+  /// `times` (may be null) gains the time spent solving and publishing.
+  double refresh(sh_hand hand, SampleTimes* times = nullptr);
   void refresh_all() {
     refresh(SH_HAND_LEFT);
     refresh(SH_HAND_RIGHT);

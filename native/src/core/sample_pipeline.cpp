@@ -16,8 +16,11 @@ void SamplePipeline::push_imu(int source_index, int slot, const ImuSample& sampl
     const int64_t arrival_ns = registry_.source_now_ns(source_index);
     taps_.each_active([&](SampleTap& t) { t.imu(source_index, s.id, arrival_ns, sample); });
   }
-  if (!publish_imu(s, sample, counters)) return;
-  refresh_hands(slot, sample.time_ns);
+  SampleTimes times;
+  times.entry_ns = monotonic_ns();
+  if (!publish_imu(s, sample, counters, times)) return;
+  refresh_hands(slot, sample.time_ns, times);
+  measured(source_index, s, sample.time_ns, sample.arrival_ns, sample.device_sequence, times);
   taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
 }
 
@@ -27,12 +30,28 @@ void SamplePipeline::push_position(int source_index, int slot, const PositionSam
     const int64_t arrival_ns = registry_.source_now_ns(source_index);
     taps_.each_active([&](SampleTap& t) { t.position(source_index, s.id, arrival_ns, sample); });
   }
-  publish_position(s, sample);
-  refresh_hands(slot, sample.time_ns);
+  SampleTimes times;
+  times.entry_ns = monotonic_ns();
+  times.filtered_ns = times.entry_ns;  // no filter
+  publish_position(s, sample, times);
+  refresh_hands(slot, sample.time_ns, times);
+  measured(source_index, s, sample.time_ns, sample.arrival_ns, sample.device_sequence, times);
   taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
 }
 
-bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters) {
+void SamplePipeline::measured(int source_index, ChannelSlot& s, int64_t sample_ns,
+                              int64_t arrival_ns, uint64_t device_sequence, SampleTimes& times) {
+  if (times.done_ns == 0) times.done_ns = monotonic_ns();  // drives no hand
+  // A source on its own clock (replay, simulated time): its times say nothing of the host's.
+  const bool host_clock = !registry_.has_own_clock(source_index);
+  times.sample_ns = host_clock ? sample_ns : 0;
+  times.arrival_ns = host_clock ? arrival_ns : 0;
+  s.latency.record(times);
+  s.latency.device_sequence(device_sequence);
+}
+
+bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters,
+                                 SampleTimes& times) {
   if (!s.filter) return false;
   bool finite =
       x.gyro_rad_s.allFinite() && x.accel_m_s2.allFinite() && (!x.has_mag || x.mag_uT.allFinite());
@@ -59,6 +78,7 @@ bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCount
   }
   s.has_last = true;
   s.last_time_ns = x.time_ns;
+  times.filtered_ns = monotonic_ns();
 
   const OrientationFilter& f = *s.filter;
   snap.flags = (f.initialised() ? uint32_t{SH_CHANNEL_VALID} : 0u) |
@@ -79,10 +99,11 @@ bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCount
   snap.corr_a = static_cast<float>(f.correction_gravity_rad());
   snap.corr_m = static_cast<float>(f.correction_mag_rad());
   s.value.store(snap);
+  times.publish_ns += monotonic_ns() - times.filtered_ns;
   return true;
 }
 
-void SamplePipeline::publish_position(ChannelSlot& s, const PositionSample& x) {
+void SamplePipeline::publish_position(ChannelSlot& s, const PositionSample& x, SampleTimes& times) {
   ChannelSnapshot& snap = s.snap;
   snap.timestamp_ns = x.time_ns;
   snap.samples += 1;
@@ -105,9 +126,10 @@ void SamplePipeline::publish_position(ChannelSlot& s, const PositionSample& x) {
     v_to(x.position_truth_m, snap.position_truth);
   }
   s.value.store(snap);
+  times.publish_ns += monotonic_ns() - times.filtered_ns;
 }
 
-void SamplePipeline::refresh_hands(int slot, int64_t t_ns) {
+void SamplePipeline::refresh_hands(int slot, int64_t t_ns, SampleTimes& times) {
   for (int h = 0; h < SH_HAND_COUNT; ++h) {
     const sh_hand hand = static_cast<sh_hand>(h);
     int bound = registry_.position_slot(hand) == slot ? SH_SEGMENT_WRIST : -1;
@@ -115,7 +137,7 @@ void SamplePipeline::refresh_hands(int slot, int64_t t_ns) {
       if (registry_.imu_slot(hand, seg) == slot) bound = seg;
     }
     if (bound < 0) continue;
-    const float flexion = static_cast<float>(poses_.refresh(hand));
+    const float flexion = static_cast<float>(poses_.refresh(hand, &times));
     // Flexion events: a new sample of the index finger's proximal or intermediate phalanx.
     if (bound != SH_SEGMENT_INDEX_PROXIMAL && bound != SH_SEGMENT_INDEX_INTERMEDIATE) continue;
     auto change = flex_.update(hand, flexion);

@@ -2,7 +2,8 @@
 // The taps see it raw; an IMU sample runs both filters (the tracker's mode and mode OFF), a
 // position sample keeps the last two tracked frames; the channel's snapshot is published, the
 // hand it drives is solved and published (core/pose_reader.hpp), the taps see the sample's
-// result, and a new pose of the index finger may raise a flex event.
+// result, and a new pose of the index finger may raise a flex event. Each published sample's
+// stages (core/channel_latency.hpp) go to its channel's latency statistics.
 #pragma once
 
 #include "base/driver.hpp"
@@ -27,10 +28,14 @@ class SamplePipeline {
   void push_position(int source_index, int slot, const PositionSample& sample);
 
  private:
-  bool publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters);
-  void publish_position(ChannelSlot& s, const PositionSample& x);
+  bool publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters,
+                   SampleTimes& times);
+  void publish_position(ChannelSlot& s, const PositionSample& x, SampleTimes& times);
   /// Solves the hands the channel in `slot` drives again; flexion events for the index finger.
-  void refresh_hands(int slot, int64_t t_ns);
+  void refresh_hands(int slot, int64_t t_ns, SampleTimes& times);
+  /// Records the sample's stages in the channel's latency statistics.
+  void measured(int source_index, ChannelSlot& s, int64_t sample_ns, int64_t arrival_ns,
+                uint64_t device_sequence, SampleTimes& times);
 
   ChannelRegistry& registry_;
   PoseReader& poses_;

@@ -228,6 +228,55 @@ void Tracker::channel_state(sh_channel_id channel, sh_channel_state& out) const 
   poses_.channel_state(slot, channel, kind, out);
 }
 
+namespace {
+sh_latency_stats to_abi(const LatencySummary& l) {
+  sh_latency_stats out{};
+  out.count = l.count;
+  out.last_ns = l.last_ns;
+  out.p50_ns = l.p50_ns;
+  out.p99_ns = l.p99_ns;
+  out.max_ns = l.max_ns;
+  return out;
+}
+}  // namespace
+
+void Tracker::channel_statistics(sh_channel_id channel, sh_channel_statistics& out) const {
+  int slot;
+  {
+    auto lock = registry_.lock();
+    slot = registry_.slot_of_locked(channel);
+  }
+  const ChannelSlot& s = registry_.slot(slot);
+  ChannelSnapshot snap;
+  if (!s.value.load(snap)) throw Error(SH_ERROR_INTERNAL, "channel snapshot busy");
+  const ChannelLatency& l = s.latency;
+  out = sh_channel_statistics{};
+  out.struct_size = sizeof out;
+  out.id = channel;
+  out.samples = snap.samples;
+  out.sequence_gaps = l.sequence_gaps();
+  out.last_sample_ns = snap.timestamp_ns;
+  out.last_published_ns = l.last_published_ns();
+  out.transport_wait = to_abi(l.stage(LatencyStage::TransportWait).summary());
+  out.decode = to_abi(l.stage(LatencyStage::Decode).summary());
+  out.filter = to_abi(l.stage(LatencyStage::Filter).summary());
+  out.solve = to_abi(l.stage(LatencyStage::Solve).summary());
+  out.publish = to_abi(l.stage(LatencyStage::Publish).summary());
+  out.total = to_abi(l.stage(LatencyStage::Total).summary());
+}
+
+void Tracker::reset_channel_statistics(sh_channel_id channel) {
+  auto lock = registry_.lock();
+  if (channel != SH_INVALID_ID) {
+    registry_.slot(registry_.slot_of_locked(channel)).latency.reset();
+    return;
+  }
+  for (int i = 0; i < SH_MAX_CHANNELS; ++i) {
+    ChannelSlot& s = registry_.slot(i);
+    if (s.in_use.load()) s.latency.reset();
+  }
+}
+
 // --- calibration and geometry --------------------------------------------------------------
 
 void Tracker::calibrate_flat_hand(sh_hand hand, bool set_heading) {

@@ -94,6 +94,10 @@ class Tracker final : private SourceOwner {
     poses_.segment_pose(hand, segment, out, truth);
   }
   void channel_state(sh_channel_id channel, sh_channel_state& out) const;
+  /// Throws Error(SH_ERROR_NOT_FOUND).
+  void channel_statistics(sh_channel_id channel, sh_channel_statistics& out) const;
+  /// SH_INVALID_ID: every channel. Throws Error(SH_ERROR_NOT_FOUND).
+  void reset_channel_statistics(sh_channel_id channel);
   bool poll_event(sh_event& out) { return events_.pop(out); }
   /// Any thread: queues an event for poll_event.
   void post_event(const sh_event& event) { events_.push(event); }

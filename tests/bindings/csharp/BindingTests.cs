@@ -236,6 +236,8 @@ public static class BindingTests
             { "sh_source_status", typeof(SourceStatus) }, { "sh_event", typeof(TrackerEvent) },
             { "sh_filter_params", typeof(FilterParams) }, { "sh_filter_state", typeof(FilterState) },
             { "sh_recording_status", typeof(RecordingStatus) },
+            { "sh_latency_stats", typeof(LatencyStats) },
+            { "sh_channel_statistics", typeof(ChannelStatistics) },
         };
         var runtime = new Dictionary<string, StructType>
         {
@@ -245,6 +247,7 @@ public static class BindingTests
             { "sh_event", StructType.TrackerEvent }, { "sh_filter_params", StructType.FilterParams },
             { "sh_filter_state", StructType.FilterState },
             { "sh_recording_status", StructType.RecordingStatus },
+            { "sh_channel_statistics", StructType.ChannelStatistics },
         };
         int sizes = 0, fields = 0;
         var fieldsSeen = new Dictionary<string, int>();
@@ -380,6 +383,13 @@ public static class BindingTests
             Check.Equal(Segment.Palm, channels[0].Segment, "channel 0 binds the palm");
             Check.True(channels[0].GetSerial().Length > 0, "channel 0 has a serial");
             Check.Equal(ChannelKind.Position, channels[3].Kind, "channel 3 is the wrist marker");
+            // How old the palm's data is, and why: every stage measured, in order of size.
+            var stats = t.GetChannelStatistics(channels[0].Id);
+            Check.True(stats.Samples > 0 && stats.Total.Count > 0, "palm statistics measured");
+            Check.True(stats.Total.MaxNs >= stats.Solve.MaxNs && stats.Total.P50Ns > 0,
+                       "the total latency holds the solve");
+            Check.Equal(0UL, stats.SequenceGaps, "no sequence gaps");
+            t.ResetChannelStatistics(uint.MaxValue);
             Console.WriteLine("  {0} frames, {1} segment reads, {2} distinct hand timestamps, {3:F0} Hz",
                               frames, reads, distinct.Count, status.SampleRateHz);
         }

@@ -274,6 +274,8 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
                             {"get_source_status", D, {I}, true},
                             {"get_source_count", I, {}, true},
                             {"get_source_id", I, {I}, true},
+                            {"get_channel_count", I, {}, true},
+                            {"get_channel_statistics", D, {I}, true},
                             {"poll_events", I, {}, false},
                             {"set_sources", N, {S}, false},
                             {"get_sources", S, {}, true},
@@ -377,6 +379,34 @@ TEST_F(GodotHost, PosesMatchTheCApiThroughPtrcallAndCall) {
     if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(state, SH_SOURCE_FINISHED);
+
+  // The channels' statistics, as the C API gives them for the same recording-free run.
+  uint32_t n_channels = 0;
+  ASSERT_EQ(sh_tracker_enumerate_channels(t, 0, &n_channels, nullptr), SH_ERROR_SIZE_INSUFFICIENT);
+  ASSERT_EQ(ptr_int(i, "get_channel_count"), static_cast<int64_t>(n_channels));
+  {
+    sh_channel_info first{};
+    first.struct_size = sizeof first;
+    uint32_t one = 0;
+    sh_tracker_enumerate_channels(t, 1, &one, &first);
+    sh_channel_statistics cs{};
+    cs.struct_size = sizeof cs;
+    ASSERT_EQ(sh_tracker_get_channel_statistics(t, first.id, &cs), SH_OK);
+    Var r = call(i, "get_channel_statistics", {vint(0)});
+    ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+    auto* d = static_cast<fakegd::Dict*>(r.p);
+    auto entry = [&](const char* key) {
+      const Var* v = fakegd::dict_find(d, std::string(key));
+      EXPECT_NE(v, nullptr) << key;
+      return v ? v->i : -1;
+    };
+    EXPECT_GT(cs.samples, 0u);
+    EXPECT_EQ(entry("samples"), static_cast<int64_t>(cs.samples));
+    EXPECT_EQ(entry("filter_count"), static_cast<int64_t>(cs.filter.count));
+    EXPECT_EQ(entry("total_count"), 0);  // simulated time: no host-clock latency
+    EXPECT_EQ(entry("segment"), static_cast<int64_t>(first.segment));
+    fakegd::var_free(&r);
+  }
 
   // The whole hand in one Dictionary (ptrcall: a live Dictionary slot).
   alignas(8) unsigned char dslot[8];

@@ -107,6 +107,19 @@ void accuracy_and_rate(Via via, uint32_t clock_start_us) {
     }
     EXPECT_EQ(s.checksum_errors, 0u);
     EXPECT_EQ(s.resyncs, 0u);
+    // The driver stamps when read() returned: every sample's transport wait and decode are
+    // measured, not just the core's part of the way.
+    sh_channel_statistics st{};
+    st.struct_size = sizeof st;
+    ASSERT_EQ(sh_tracker_get_channel_statistics(r.tracker, r.channel_info(i).id, &st), SH_OK);
+    std::printf("  source %d latency: transport wait p50 %lld us, total p50 %lld us, p99 %lld us\n",
+                i, static_cast<long long>(st.transport_wait.p50_ns / 1000),
+                static_cast<long long>(st.total.p50_ns / 1000),
+                static_cast<long long>(st.total.p99_ns / 1000));
+    EXPECT_GT(st.decode.count, 0u);
+    EXPECT_EQ(st.transport_wait.count, st.decode.count);
+    EXPECT_EQ(st.total.count, st.decode.count);
+    EXPECT_EQ(st.filter.count, st.decode.count);
   }
   std::printf(
       "orientation error vs emulator truth over %d reads: channel max %.3f deg, mean "

@@ -381,6 +381,25 @@ namespace Steadyhand
             return s;
         }
 
+        /// <summary>How old the channel's data is and why: per-stage latency (transport wait,
+        /// decode, filter, solve, publish, total) and sequence gaps. For displays, not per
+        /// frame per segment (about a microsecond).</summary>
+        public ChannelStatistics GetChannelStatistics(uint channel)
+        {
+            var s = new ChannelStatistics();
+            s.StructSize = (uint)Marshal.SizeOf(typeof(ChannelStatistics));
+            Library.Check(NativeMethods.sh_tracker_get_channel_statistics(H, channel, ref s),
+                          "sh_tracker_get_channel_statistics");
+            return s;
+        }
+
+        /// <summary>Forgets the statistics of one channel, or of all with uint.MaxValue.</summary>
+        public void ResetChannelStatistics(uint channel)
+        {
+            Library.Check(NativeMethods.sh_tracker_reset_channel_statistics(H, channel),
+                          "sh_tracker_reset_channel_statistics");
+        }
+
         public SourceStatus GetSourceStatus(uint source)
         {
             SourceStatus s;

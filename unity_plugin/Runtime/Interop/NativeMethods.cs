@@ -196,6 +196,15 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_stop_recording")]
         internal static extern Result sh_tracker_stop_recording(TrackerHandle tracker);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_channel_statistics")]
+        internal static extern Result sh_tracker_get_channel_statistics(TrackerHandle tracker,
+                                                                        uint channel,
+                                                                        ref ChannelStatistics stats);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_reset_channel_statistics")]
+        internal static extern Result sh_tracker_reset_channel_statistics(TrackerHandle tracker,
+                                                                          uint channel);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_recording_status")]
         internal static extern Result sh_tracker_get_recording_status(TrackerHandle tracker,
                                                                       ref RecordingStatus status);

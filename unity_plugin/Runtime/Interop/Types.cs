@@ -198,6 +198,7 @@ namespace Steadyhand
         FilterParams = 7,
         FilterState = 8,
         RecordingStatus = 9,
+        ChannelStatistics = 10,
     }
 
     public enum RecordingState : int
@@ -482,6 +483,35 @@ namespace Steadyhand
         public float CorrectionMagRad;
         public Vec3 GravityRefMS2;
         public Vec3 MagRefUT;
+    }
+
+    /// <summary>sh_latency_stats, 40 bytes: one stage of a channel's latency, in ns.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct LatencyStats
+    {
+        public ulong Count;
+        public long LastNs;
+        public long P50Ns;
+        public long P99Ns;
+        public long MaxNs;
+    }
+
+    /// <summary>sh_channel_statistics, 280 bytes: how old a channel's data is, and why.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct ChannelStatistics
+    {
+        public uint StructSize;
+        public uint Id;
+        public ulong Samples;
+        public ulong SequenceGaps;
+        public long LastSampleNs;
+        public long LastPublishedNs;
+        public LatencyStats TransportWait;
+        public LatencyStats Decode;
+        public LatencyStats Filter;
+        public LatencyStats Solve;
+        public LatencyStats Publish;
+        public LatencyStats Total;
     }
 
     /// <summary>sh_recording_status, 568 bytes.</summary>

@@ -66,6 +66,19 @@
 				The id of the [param index]-th open source, or -1.
 			</description>
 		</method>
+		<method name="get_channel_count" qualifiers="const">
+			<return type="int" />
+			<description>
+				How many channels (IMUs, markers, rigid bodies) the tracker's sources declared; 0 before any source is added.
+			</description>
+		</method>
+		<method name="get_channel_statistics" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="index" type="int" />
+			<description>
+				How old the channel's data is, and why (channel [param index], from 0 to [method get_channel_count] - 1): [code]id[/code], [code]name[/code], [code]hand[/code], [code]segment[/code] (its binding), [code]samples[/code], [code]sequence_gaps[/code], [code]last_sample_ns[/code], [code]last_published_ns[/code], and for each stage of a sample's way to a readable pose — [code]transport_wait[/code], [code]decode[/code], [code]filter[/code], [code]solve[/code], [code]publish[/code] and [code]total[/code] — the keys [code]STAGE_count[/code], [code]STAGE_last_ns[/code], [code]STAGE_p50_ns[/code], [code]STAGE_p99_ns[/code] and [code]STAGE_max_ns[/code]. For displays, not per frame. Empty after printing an error if there is no such channel.
+			</description>
+		</method>
 		<method name="get_source_status" qualifiers="const">
 			<return type="Dictionary" />
 			<param index="0" name="source_id" type="int" />

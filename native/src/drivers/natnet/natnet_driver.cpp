@@ -220,6 +220,8 @@ void NatNetDriver::handle_frame(SourceContext& ctx, const Frame& f, int64_t now)
                          : static_cast<int64_t>(f.timestamp_s * 1e9);
   if (s.time_ns < last_sample_ns_) s.time_ns = last_sample_ns_;
   last_sample_ns_ = s.time_ns;
+  s.arrival_ns = now;
+  s.device_sequence = static_cast<uint64_t>(static_cast<uint32_t>(f.frame_number)) + 1;
   s.tracked = false;
   s.position_m = last_position_;
   Eigen::Vector3f p = last_position_;

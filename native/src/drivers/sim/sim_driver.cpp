@@ -63,11 +63,14 @@ class SimDriver final : public Driver {
         int64_t wait = due - monotonic_ns();
         if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
       }
+      const int64_t arrival_ns = opt_.realtime ? monotonic_ns() : 0;  // "read" once due
       GloveTruth truth = model_.truth_at(t);
       auto readings = model_.measure_all(truth);
       for (int i = 0; i < kImuCount; ++i) {
         ImuSample s;
         s.time_ns = stamp;
+        s.arrival_ns = arrival_ns;
+        s.device_sequence = k + 1;
         s.gyro_rad_s = readings[i].gyro_rad_s.cast<float>();
         s.accel_m_s2 = readings[i].accel_m_s2.cast<float>();
         s.mag_uT = readings[i].mag_uT.cast<float>();
@@ -80,6 +83,8 @@ class SimDriver final : public Driver {
       if (opt_.marker) {
         PositionSample p;
         p.time_ns = stamp;
+        p.arrival_ns = arrival_ns;
+        p.device_sequence = k + 1;
         p.tracked = true;
         p.position_m = truth.wrist_tracking_m.cast<float>();
         p.has_truth = true;

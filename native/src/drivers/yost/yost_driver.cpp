@@ -158,6 +158,7 @@ class YostDriver final : public Driver {
     ImuSample s;
     s.time_ns = clock_.map(f.header.timestamp_us, arrival_ns);
     s.device_time_ns = clock_.unwrapped_us() * 1000;  // the sensor's µs clock, unwrapped
+    s.arrival_ns = arrival_ns;
     // Yost axes (x right, y up, z forward) are left-handed: negate Z (DESIGN.md §4).
     const Eigen::Vector3f flip(1.0f, 1.0f, -1.0f);
     s.gyro_rad_s = c.gyro.cwiseProduct(flip) * scale_[0];
