@@ -9,9 +9,9 @@ namespace steadyhand {
 namespace {
 
 TEST(LatencyHistogram, EveryValueLiesInItsBucketWithinAnEighthOfAnOctave) {
-  for (int64_t v : {int64_t{0}, int64_t{1}, int64_t{7}, int64_t{8}, int64_t{9}, int64_t{15},
-                    int64_t{16}, int64_t{1000}, int64_t{123456}, int64_t{999999937},
-                    int64_t{1} << 35}) {
+  for (int64_t v :
+       {int64_t{0}, int64_t{1}, int64_t{7}, int64_t{8}, int64_t{9}, int64_t{15}, int64_t{16},
+        int64_t{1000}, int64_t{123456}, int64_t{999999937}, int64_t{1} << 35}) {
     const int b = LatencyHistogram::bucket_of(v);
     const int64_t upper = LatencyHistogram::upper_edge(b);
     const int64_t lower = b == 0 ? 0 : LatencyHistogram::upper_edge(b - 1) + 1;

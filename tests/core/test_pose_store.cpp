@@ -1,7 +1,7 @@
 // The pose store (core/pose_reader.hpp): the hand is solved on the writer side after every
-// sample and reads copy it. A read right after a sample's publication reflects that sample; a
-// hand no new sample replaces still turns STALE, and its position untracked, on the reader's
-// clock; a hand read is one solve.
+// sample (once per frame for a source that pushes frames) and reads copy it. A read right after a
+// sample's publication reflects that sample; a hand no new sample replaces still turns STALE, and
+// its position untracked, on the reader's clock; a hand read is one solve.
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -53,6 +53,45 @@ TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
   t->impl.detach_tap(watch);
   EXPECT_GT(checked, 200);
   EXPECT_EQ(behind, 0) << "reads that did not show the sample just published, of " << checked;
+  sh_tracker_destroy(t);
+}
+
+// The simulator pushes each instant's channels as one frame: the hand is solved once, at the
+// frame's end, so a hand read when the palm's sample is published already holds the finger
+// samples of the same instant (solving after every sample, it would hold the previous ones).
+TEST(PoseStore, AFrameOfChannelsIsSolvedOnceWithAllOfThem) {
+  sh_tracker* t = make_tracker();
+  sh_source_id src;
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=flex&realtime=0&marker=0&duration_s=2", &src),
+            SH_OK);
+  sh_channel_id palm = SH_INVALID_ID;
+  uint32_t n = 0;
+  sh_channel_info ch[8];
+  for (auto& c : ch) c.struct_size = sizeof(c);
+  ASSERT_EQ(sh_tracker_enumerate_channels(t, 8, &n, ch), SH_OK);
+  for (uint32_t i = 0; i < n; ++i) {
+    if (ch[i].segment == SH_SEGMENT_PALM) palm = ch[i].id;
+  }
+  ASSERT_NE(palm, SH_INVALID_ID);
+  std::mutex mu;
+  int checked = 0, mixed = 0;
+  WatchTap watch([&](sh_channel_id id, const ChannelSnapshot& snap) {
+    if (id != palm || !(snap.flags & SH_CHANNEL_VALID)) return;
+    sh_hand_pose hp;
+    EXPECT_EQ(sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp), SH_OK);
+    // The intermediate's sequence sums the palm's, the proximal's and its own sample counts.
+    const uint64_t inter = hp.segments[SH_SEGMENT_INDEX_INTERMEDIATE].sequence;
+    std::lock_guard<std::mutex> lock(mu);
+    ++checked;
+    if (inter != 3 * snap.samples) ++mixed;
+  });
+  t->impl.attach_tap(watch);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(60)));
+  ASSERT_EQ(sh_tracker_stop(t), SH_OK);
+  t->impl.detach_tap(watch);
+  EXPECT_GT(checked, 150);
+  EXPECT_EQ(mixed, 0) << "hand reads mixing two instants, of " << checked;
   sh_tracker_destroy(t);
 }
 

@@ -95,6 +95,11 @@ class SourceContext {
   virtual void set_channel_serial(int channel, const std::string& serial) = 0;
   virtual void push_imu(int channel, const ImuSample& sample) = 0;
   virtual void push_position(int channel, const PositionSample& sample) = 0;
+  /// The samples pushed from begin_frame to end_frame are one frame of the device (its
+  /// channels at one instant): each is published as it comes, the hands they drive are solved
+  /// once, at end_frame, instead of after every sample. Without them, every sample is solved.
+  virtual void begin_frame() {}
+  virtual void end_frame() {}
   /// State changes emit the matching events (connected, disconnected, finished, error).
   virtual void set_state(sh_source_state state, std::string_view error = {}) = 0;
   virtual void set_identity(std::string_view device, std::string_view firmware) = 0;

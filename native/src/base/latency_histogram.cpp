@@ -24,8 +24,7 @@ void LatencyHistogram::record(int64_t ns) noexcept {
   count_.fetch_add(1, std::memory_order_relaxed);
   last_.store(ns, std::memory_order_relaxed);
   int64_t m = max_.load(std::memory_order_relaxed);
-  while (ns > m && !max_.compare_exchange_weak(m, ns, std::memory_order_relaxed)) {
-  }
+  while (ns > m && !max_.compare_exchange_weak(m, ns, std::memory_order_relaxed)) {}
 }
 
 LatencySummary LatencyHistogram::summary() const noexcept {

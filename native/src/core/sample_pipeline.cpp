@@ -10,44 +10,87 @@ namespace steadyhand {
 using Eigen::Vector3d;
 
 void SamplePipeline::push_imu(int source_index, int slot, const ImuSample& sample,
-                              SourceCounters& counters) {
+                              SourceCounters& counters, Frame* frame) {
   ChannelSlot& s = registry_.slot(slot);
   if (taps_.active()) {  // raw, as received
     const int64_t arrival_ns = registry_.source_now_ns(source_index);
     taps_.each_active([&](SampleTap& t) { t.imu(source_index, s.id, arrival_ns, sample); });
   }
-  SampleTimes times;
-  times.entry_ns = monotonic_ns();
-  if (!publish_imu(s, sample, counters, times)) return;
-  refresh_hands(slot, sample.time_ns, times);
-  measured(source_index, s, sample.time_ns, sample.arrival_ns, sample.device_sequence, times);
-  taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
+  if (frame && frame->holds(slot)) end_frame(source_index, *frame);  // a second sample: a new frame
+  Pending p{slot, sample.time_ns, sample.arrival_ns, sample.device_sequence, {}};
+  p.times.entry_ns = monotonic_ns();
+  if (!publish_imu(s, sample, counters, p.times)) return;
+  finish(source_index, p, frame);
 }
 
-void SamplePipeline::push_position(int source_index, int slot, const PositionSample& sample) {
+void SamplePipeline::push_position(int source_index, int slot, const PositionSample& sample,
+                                   Frame* frame) {
   ChannelSlot& s = registry_.slot(slot);
   if (taps_.active()) {
     const int64_t arrival_ns = registry_.source_now_ns(source_index);
     taps_.each_active([&](SampleTap& t) { t.position(source_index, s.id, arrival_ns, sample); });
   }
-  SampleTimes times;
-  times.entry_ns = monotonic_ns();
-  times.filtered_ns = times.entry_ns;  // no filter
-  publish_position(s, sample, times);
-  refresh_hands(slot, sample.time_ns, times);
-  measured(source_index, s, sample.time_ns, sample.arrival_ns, sample.device_sequence, times);
-  taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
+  if (frame && frame->holds(slot)) end_frame(source_index, *frame);
+  Pending p{slot, sample.time_ns, sample.arrival_ns, sample.device_sequence, {}};
+  p.times.entry_ns = monotonic_ns();
+  p.times.filtered_ns = p.times.entry_ns;  // no filter
+  publish_position(s, sample, p.times);
+  finish(source_index, p, frame);
 }
 
-void SamplePipeline::measured(int source_index, ChannelSlot& s, int64_t sample_ns,
-                              int64_t arrival_ns, uint64_t device_sequence, SampleTimes& times) {
-  if (times.done_ns == 0) times.done_ns = monotonic_ns();  // drives no hand
+void SamplePipeline::finish(int source_index, Pending& p, Frame* frame) {
+  if (frame) {  // the hands are solved once, at the frame's end
+    frame->pending[frame->count++] = p;
+    frame->slots |= uint64_t{1} << p.slot;
+    for (int h = 0; h < SH_HAND_COUNT; ++h) {
+      const int bound = bound_segment(static_cast<sh_hand>(h), p.slot);
+      if (bound < 0) continue;
+      frame->hands |= 1u << h;
+      if (is_flex_input(bound)) {
+        frame->flex_hands |= 1u << h;
+        frame->flex_time_ns[h] = p.sample_ns;
+      }
+    }
+    return;
+  }
+  for (int h = 0; h < SH_HAND_COUNT; ++h) {
+    const sh_hand hand = static_cast<sh_hand>(h);
+    const int bound = bound_segment(hand, p.slot);
+    if (bound >= 0) solve(hand, is_flex_input(bound), p.sample_ns, p.times);
+  }
+  published(source_index, p);
+}
+
+void SamplePipeline::end_frame(int source_index, Frame& frame) {
+  SampleTimes shared;
+  for (int h = 0; h < SH_HAND_COUNT; ++h) {
+    if (!(frame.hands & (1u << h))) continue;
+    solve(static_cast<sh_hand>(h), (frame.flex_hands & (1u << h)) != 0, frame.flex_time_ns[h],
+          shared);
+  }
+  for (int i = 0; i < frame.count; ++i) {
+    Pending& p = frame.pending[static_cast<size_t>(i)];
+    p.times.solve_ns += shared.solve_ns;
+    p.times.publish_ns += shared.publish_ns;
+    p.times.done_ns = shared.done_ns;
+    published(source_index, p);
+  }
+  frame.count = 0;
+  frame.slots = 0;
+  frame.hands = 0;
+  frame.flex_hands = 0;
+}
+
+void SamplePipeline::published(int source_index, Pending& p) {
+  ChannelSlot& s = registry_.slot(p.slot);
+  if (p.times.done_ns == 0) p.times.done_ns = monotonic_ns();  // drives no hand
   // A source on its own clock (replay, simulated time): its times say nothing of the host's.
   const bool host_clock = !registry_.has_own_clock(source_index);
-  times.sample_ns = host_clock ? sample_ns : 0;
-  times.arrival_ns = host_clock ? arrival_ns : 0;
-  s.latency.record(times);
-  s.latency.device_sequence(device_sequence);
+  p.times.sample_ns = host_clock ? p.sample_ns : 0;
+  p.times.arrival_ns = host_clock ? p.arrival_ns : 0;
+  s.latency.record(p.times);
+  s.latency.device_sequence(p.device_sequence);
+  taps_.each_active([&](SampleTap& t) { t.published(s.id, s.snap); });
 }
 
 bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCounters& counters,
@@ -129,25 +172,29 @@ void SamplePipeline::publish_position(ChannelSlot& s, const PositionSample& x, S
   times.publish_ns += monotonic_ns() - times.filtered_ns;
 }
 
-void SamplePipeline::refresh_hands(int slot, int64_t t_ns, SampleTimes& times) {
-  for (int h = 0; h < SH_HAND_COUNT; ++h) {
-    const sh_hand hand = static_cast<sh_hand>(h);
-    int bound = registry_.position_slot(hand) == slot ? SH_SEGMENT_WRIST : -1;
-    for (int seg = 0; seg < SH_SEGMENT_COUNT && bound < 0; ++seg) {
-      if (registry_.imu_slot(hand, seg) == slot) bound = seg;
-    }
-    if (bound < 0) continue;
-    const float flexion = static_cast<float>(poses_.refresh(hand, &times));
-    // Flexion events: a new sample of the index finger's proximal or intermediate phalanx.
-    if (bound != SH_SEGMENT_INDEX_PROXIMAL && bound != SH_SEGMENT_INDEX_INTERMEDIATE) continue;
-    auto change = flex_.update(hand, flexion);
-    if (change == skeleton::FlexDetector::Change::None) continue;
-    sh_event e = make_event(
-        change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN : SH_EVENT_FLEX_END,
-        t_ns, hand);
-    e.value = flexion;
-    events_.push(e);
+int SamplePipeline::bound_segment(sh_hand hand, int slot) const {
+  if (registry_.position_slot(hand) == slot) return SH_SEGMENT_WRIST;
+  for (int seg = 0; seg < SH_SEGMENT_COUNT; ++seg) {
+    if (registry_.imu_slot(hand, seg) == slot) return seg;
   }
+  return -1;
+}
+
+bool SamplePipeline::is_flex_input(int segment) {
+  return segment == SH_SEGMENT_INDEX_PROXIMAL || segment == SH_SEGMENT_INDEX_INTERMEDIATE;
+}
+
+void SamplePipeline::solve(sh_hand hand, bool flex_input, int64_t t_ns, SampleTimes& times) {
+  const float flexion = static_cast<float>(poses_.refresh(hand, &times));
+  // Flexion events: a new sample of the index finger's proximal or intermediate phalanx.
+  if (!flex_input) return;
+  auto change = flex_.update(hand, flexion);
+  if (change == skeleton::FlexDetector::Change::None) return;
+  sh_event e = make_event(
+      change == skeleton::FlexDetector::Change::Begin ? SH_EVENT_FLEX_BEGIN : SH_EVENT_FLEX_END,
+      t_ns, hand);
+  e.value = flexion;
+  events_.push(e);
 }
 
 }  // namespace steadyhand

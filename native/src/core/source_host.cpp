@@ -46,6 +46,7 @@ void SourceHost::stop() {
 void SourceHost::thread_main() {
   try {
     driver_->run(*this);
+    end_frame();  // a frame the driver left open
     if (!stop_requested()) {
       std::unique_lock<std::mutex> lock(status_mu_);
       bool done = state_ != SH_SOURCE_FAILED && state_ != SH_SOURCE_FINISHED;
@@ -67,7 +68,9 @@ uint32_t SourceHost::step(uint32_t max_samples) {
     if (state_ == SH_SOURCE_FINISHED || state_ == SH_SOURCE_FAILED) return 0;
   }
   try {
-    return driver_->step(*this, max_samples);
+    const uint32_t n = driver_->step(*this, max_samples);
+    end_frame();
+    return n;
   } catch (const Error& e) {
     set_state(SH_SOURCE_FAILED, e.what());
     throw;
@@ -124,13 +127,21 @@ void SourceHost::count_sample(int64_t t_ns) {
 }
 
 void SourceHost::push_imu(int channel, const ImuSample& sample) {
-  parts_.pipeline.push_imu(index_, slot_of(channel), sample, counters_);
+  parts_.pipeline.push_imu(index_, slot_of(channel), sample, counters_,
+                           in_frame_ ? frame_.get() : nullptr);
   count_sample(sample.time_ns);
 }
 
 void SourceHost::push_position(int channel, const PositionSample& sample) {
-  parts_.pipeline.push_position(index_, slot_of(channel), sample);
+  parts_.pipeline.push_position(index_, slot_of(channel), sample,
+                                in_frame_ ? frame_.get() : nullptr);
   count_sample(sample.time_ns);
+}
+
+void SourceHost::end_frame() {
+  if (!in_frame_) return;
+  in_frame_ = false;
+  parts_.pipeline.end_frame(index_, *frame_);
 }
 
 void SourceHost::set_state(sh_source_state state, std::string_view error) {

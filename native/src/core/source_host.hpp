@@ -73,6 +73,8 @@ class SourceHost final : public SourceContext {
   void set_channel_serial(int channel, const std::string& serial) override;
   void push_imu(int channel, const ImuSample& sample) override;
   void push_position(int channel, const PositionSample& sample) override;
+  void begin_frame() override { in_frame_ = true; }
+  void end_frame() override;
   void set_state(sh_source_state state, std::string_view error) override;
   void set_identity(std::string_view device, std::string_view firmware) override;
   void set_error(std::string_view message, bool count) override;
@@ -101,6 +103,9 @@ class SourceHost final : public SourceContext {
   // then the driver thread), read wait-free on every sample.
   std::array<std::atomic<int>, SH_MAX_CHANNELS> slots_{};
   std::atomic<size_t> slot_count_{0};
+  // The driver thread's open frame (begin_frame .. end_frame).
+  bool in_frame_ = false;
+  std::unique_ptr<SamplePipeline::Frame> frame_ = std::make_unique<SamplePipeline::Frame>();
 
   std::thread thread_;
   std::atomic<bool> stop_{false};

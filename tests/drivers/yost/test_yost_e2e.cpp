@@ -116,10 +116,11 @@ void accuracy_and_rate(Via via, uint32_t clock_start_us) {
                 i, static_cast<long long>(st.transport_wait.p50_ns / 1000),
                 static_cast<long long>(st.total.p50_ns / 1000),
                 static_cast<long long>(st.total.p99_ns / 1000));
-    EXPECT_GT(st.decode.count, 0u);
-    EXPECT_EQ(st.transport_wait.count, st.decode.count);
-    EXPECT_EQ(st.total.count, st.decode.count);
-    EXPECT_EQ(st.filter.count, st.decode.count);
+    // (Read while streaming: a sample being recorded may be in the first stages only.)
+    EXPECT_GT(st.total.count, 0u);
+    EXPECT_LE(st.transport_wait.count - st.total.count, 1u);
+    EXPECT_LE(st.decode.count - st.total.count, 1u);
+    EXPECT_LE(st.filter.count - st.total.count, 1u);
   }
   std::printf(
       "orientation error vs emulator truth over %d reads: channel max %.3f deg, mean "

@@ -159,9 +159,12 @@ class ReplayDriver final : public Driver {
       int64_t t = 0;
       Next n = next(ctx, t);
       if (n == Next::End) break;
-      if (n == Next::Sample && !pace(ctx, t, first, t0, wall0)) return;
-      if (n == Next::Sample) deliver(ctx);
+      if (n != Next::Sample) continue;
+      if (frame_open_ && pending_time_ns() != frame_time_ns_) close_frame(ctx);  // before waiting
+      if (!pace(ctx, t, first, t0, wall0)) return;
+      deliver(ctx);
     }
+    close_frame(ctx);
     if (ctx.stop_requested()) return;
     finish(ctx);
   }
@@ -181,6 +184,7 @@ class ReplayDriver final : public Driver {
         ++pushed;
       }
     }
+    close_frame(ctx);  // a step ends its frame: what it pushed is solved and readable
     return pushed;
   }
 
@@ -225,8 +229,12 @@ class ReplayDriver final : public Driver {
         t_max_ = std::max({t_max_, s.arrival_ns, s.sample.time_ns});
         return Next::Sample;
       }
-      case record::kChannel: channel_record(ctx, rec); break;
+      case record::kChannel:
+        close_frame(ctx);
+        channel_record(ctx, rec);
+        break;
       case record::kCalibration:
+        close_frame(ctx);
         if (rec.offset > head_end_) calibration_record(ctx, rec);
         break;
       default: break;  // session, source, end, and types of later minor versions
@@ -234,7 +242,26 @@ class ReplayDriver final : public Driver {
     return Next::Other;
   }
 
+  int64_t pending_time_ns() const {
+    return pending_.imu ? pending_.imu_sample.time_ns : pending_.position_sample.time_ns;
+  }
+
+  /// Frames as the live source had them: consecutive samples with one time stamp (the
+  /// simulator pushes each instant's channels as a frame), so a replayed hand is solved at the
+  /// same points as the live one.
+  void close_frame(SourceContext& ctx) {
+    if (!frame_open_) return;
+    frame_open_ = false;
+    ctx.end_frame();
+  }
+
   void deliver(SourceContext& ctx) {
+    if (frame_open_ && pending_time_ns() != frame_time_ns_) close_frame(ctx);
+    if (!frame_open_) {
+      ctx.begin_frame();
+      frame_open_ = true;
+      frame_time_ns_ = pending_time_ns();
+    }
     ctx.set_source_time(pending_.arrival_ns);
     if (pending_.imu) {
       ctx.push_imu(pending_.channel, pending_.imu_sample);
@@ -353,6 +380,8 @@ class ReplayDriver final : public Driver {
   };
   std::unique_ptr<record::Reader> reader_;
   bool opened_ = false, ended_ = false;
+  bool frame_open_ = false;  ///< a frame begun (begin_frame) and not yet ended
+  int64_t frame_time_ns_ = 0;
   size_t issues_seen_ = 0;
   int64_t t_max_ = 0;
   Pending pending_;

@@ -66,6 +66,7 @@ class SimDriver final : public Driver {
       const int64_t arrival_ns = opt_.realtime ? monotonic_ns() : 0;  // "read" once due
       GloveTruth truth = model_.truth_at(t);
       auto readings = model_.measure_all(truth);
+      ctx.begin_frame();  // every channel at one instant: the hand is solved once
       for (int i = 0; i < kImuCount; ++i) {
         ImuSample s;
         s.time_ns = stamp;
@@ -91,6 +92,7 @@ class SimDriver final : public Driver {
         p.position_truth_m = p.position_m;
         ctx.push_position(marker_, p);
       }
+      ctx.end_frame();
       ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
       if (!opt_.realtime) ctx.set_source_time(stamp);
     }
