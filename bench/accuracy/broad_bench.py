@@ -271,6 +271,7 @@ def main():
                                       "separated; folds and parameters in --folds)")
     ap.add_argument("--folds", help="folds.json of bench/accuracy/tune.py")
     ap.add_argument("--stress", help="steadyhand_bench_stress's JSON and its --export folder (comma separated)")
+    ap.add_argument("--scale", help="markdown of bench_scale and bench_yost (comma separated), appended")
     a = ap.parse_args()
     trials = json.load(open(os.path.join(a.data, "trials.json")))["trials"]
     names = sorted(f[:-4] for f in os.listdir(a.data) if f.endswith(".mat"))
@@ -388,6 +389,8 @@ def main():
                  f"({'met' if worst <= 0.05 else 'NOT met'}).", "",
                  md_table(["trial", "Python total RMSE", "native total RMSE", "difference"],
                           [[n, f"{v[0]:.2f}", f"{v[1]:.2f}", f"{v[2]:.3f}"] for n, v in paper_check.items()]), ""]
+    for path in (a.scale.split(",") if a.scale else []):
+        text += [open(path, encoding="utf-8").read().rstrip("\n"), ""]
     open(a.results, "w").write("\n".join(text))
     readme = open(a.readme).read()
     b, e = "<!-- bench:summary:begin -->", "<!-- bench:summary:end -->"

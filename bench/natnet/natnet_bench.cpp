@@ -1,7 +1,8 @@
 // NatNet benchmarks:
 //  1. parse cost of one frame with 1 rigid body + 20 labeled markers (NatNet 4.1 and 3.1);
-//  2. latency from the emulator sending a frame to (a) the driver pushing the sample into the
-//     core and (b) the position being readable through sh_tracker_get_channel_state.
+//  2. latency from the emulator sending a frame to the position being readable through
+//     sh_tracker_get_channel_state, and its stages from the channel statistics: one rigid body
+//     at 120 Hz, and two at 240 Hz (one source each).
 // The emulator encodes its send time into the streamed position (x = scene time, with the
 // camera-latency model off), so each sample carries the instant its frame was built and sent.
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -23,6 +26,8 @@
 using namespace steadyhand;
 
 namespace {
+
+std::string g_md;  // the markdown for bench/RESULTS.md
 
 struct Stats {
   double mean = 0, p50 = 0, p99 = 0, max = 0;
@@ -75,11 +80,15 @@ void parse_bench(natnet_emu::Ver v) {
       v[0], v[1], b.size(), best, iters);
 }
 
-void latency_bench(double seconds) {
+/// `bodies` rigid bodies at `rate_hz`, one NatNet source (client) each, bound to the right and
+/// the left wrist.
+void latency_bench(double seconds, double rate_hz, int bodies) {
   natnet_emu::EmulatorConfig c;
   c.command_port = 0;
   c.data_port = 0;
   c.markers = 20;
+  c.rate_hz = rate_hz;
+  c.rigid_bodies = bodies;
   c.exposure_to_transmit_s = 0;  // mid-exposure = transmit = send time
   c.pose = [](double t) {
     natnet_emu::ScenePose p;
@@ -93,64 +102,119 @@ void latency_bench(double seconds) {
   sh_tracker_desc_init(&d);
   sh_tracker* tr = nullptr;
   sh_tracker_create(&d, &tr);
-  std::string uri = "natnet://127.0.0.1:" + std::to_string(emu.command_port()) + "?rigid_body=1";
-  sh_source_id src = 0;
-  if (sh_tracker_add_source(tr, uri.c_str(), &src) != SH_OK) {
-    std::printf("add_source failed: %s\n", sh_get_last_error_message());
-    return;
+  std::vector<sh_source_id> src(static_cast<size_t>(bodies));
+  std::vector<sh_channel_id> ch(static_cast<size_t>(bodies));
+  for (int b = 0; b < bodies; ++b) {
+    std::string uri = "natnet://127.0.0.1:" + std::to_string(emu.command_port()) +
+                      "?rigid_body=" + std::to_string(1 + b) + "&hand=" + (b ? "left" : "right");
+    if (sh_tracker_add_source(tr, uri.c_str(), &src[static_cast<size_t>(b)]) != SH_OK) {
+      std::printf("add_source failed: %s\n", sh_get_last_error_message());
+      return;
+    }
   }
   sh_channel_info info[SH_MAX_CHANNELS];
   for (auto& i : info) i.struct_size = sizeof i;
   uint32_t n = 0;
   sh_tracker_enumerate_channels(tr, SH_MAX_CHANNELS, &n, info);
-  sh_channel_id ch = info[0].id;
+  for (uint32_t i = 0; i < n; ++i) {
+    for (int b = 0; b < bodies; ++b) {
+      if (info[i].source == src[static_cast<size_t>(b)]) ch[static_cast<size_t>(b)] = info[i].id;
+    }
+  }
   sh_tracker_start(tr);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  sh_tracker_reset_channel_statistics(tr, SH_INVALID_ID);
 
   std::vector<double> readable_us, stamp_err_us;
-  uint64_t last = 0;
+  std::vector<uint64_t> last(static_cast<size_t>(bodies), 0);
   const int64_t end = monotonic_ns() + static_cast<int64_t>(seconds * 1e9);
   while (monotonic_ns() < end) {
-    sh_channel_state s{};
-    s.struct_size = sizeof s;
-    sh_tracker_get_channel_state(tr, ch, &s);
-    const int64_t now = monotonic_ns();
-    if (s.samples != last && (s.flags & SH_CHANNEL_VALID)) {
-      if (last != 0) {
-        const double sent_ns =
-            static_cast<double>(emu.start_ns()) + static_cast<double>(s.position_m.x) * 1e9;
-        readable_us.push_back((static_cast<double>(now) - sent_ns) * 1e-3);
-        stamp_err_us.push_back((static_cast<double>(s.timestamp_ns) - sent_ns) * 1e-3);
+    for (int b = 0; b < bodies; ++b) {
+      sh_channel_state s{};
+      s.struct_size = sizeof s;
+      sh_tracker_get_channel_state(tr, ch[static_cast<size_t>(b)], &s);
+      const int64_t now = monotonic_ns();
+      uint64_t& l = last[static_cast<size_t>(b)];
+      if (s.samples != l && (s.flags & SH_CHANNEL_VALID)) {
+        if (l != 0) {
+          const double sent_ns = static_cast<double>(emu.start_ns()) +
+                                 (static_cast<double>(s.position_m.x) - 0.2 * b) * 1e9;
+          readable_us.push_back((static_cast<double>(now) - sent_ns) * 1e-3);
+          stamp_err_us.push_back((static_cast<double>(s.timestamp_ns) - sent_ns) * 1e-3);
+        }
+        l = s.samples;
       }
-      last = s.samples;
     }
     // Busy read (an engine polls once per frame; this measures the pipeline, not the poll).
   }
-  sh_source_status st{};
-  st.struct_size = sizeof st;
-  sh_tracker_get_source_status(tr, src, &st);
+  uint64_t gaps = 0, dropped = 0, malformed = 0;
+  double rate = 1e9;
+  std::vector<double> total_p99;
+  for (int b = 0; b < bodies; ++b) {
+    sh_source_status st{};
+    st.struct_size = sizeof st;
+    sh_tracker_get_source_status(tr, src[static_cast<size_t>(b)], &st);
+    rate = std::min(rate, st.sample_rate_hz);
+    dropped += st.dropped_frames;
+    malformed += st.malformed_packets;
+    sh_channel_statistics cs{};
+    cs.struct_size = sizeof cs;
+    sh_tracker_get_channel_statistics(tr, ch[static_cast<size_t>(b)], &cs);
+    gaps += cs.sequence_gaps;
+    total_p99.push_back(static_cast<double>(cs.total.p99_ns) * 1e-3);
+    auto us = [](int64_t ns) { return static_cast<double>(ns) * 1e-3; };
+    std::printf(
+        "  body %d stages (us, p50/p99): transport wait %.0f/%.0f, decode %.1f/%.1f, "
+        "filter %.1f/%.1f, solve %.1f/%.1f, publish %.1f/%.1f, total %.0f/%.0f\n",
+        b + 1, us(cs.transport_wait.p50_ns), us(cs.transport_wait.p99_ns), us(cs.decode.p50_ns),
+        us(cs.decode.p99_ns), us(cs.filter.p50_ns), us(cs.filter.p99_ns), us(cs.solve.p50_ns),
+        us(cs.solve.p99_ns), us(cs.publish.p50_ns), us(cs.publish.p99_ns), us(cs.total.p50_ns),
+        us(cs.total.p99_ns));
+  }
   sh_tracker_destroy(tr);
   emu.stop();
   Stats r = stats(readable_us), e = stats(stamp_err_us);
   std::printf(
-      "latency emulator send -> position readable via sh_tracker_get_channel_state, %zu frames: "
-      "mean %.1f us, p50 %.1f us, p99 %.1f us, max %.1f us\n",
-      r.n, r.mean, r.p50, r.p99, r.max);
+      "%d rigid bod%s at %.0f Hz: latency emulator send -> position readable via "
+      "sh_tracker_get_channel_state, %zu frames: mean %.1f us, p50 %.1f us, p99 %.1f us, max "
+      "%.1f us\n",
+      bodies, bodies == 1 ? "y" : "ies", rate_hz, r.n, r.mean, r.p50, r.p99, r.max);
   std::printf(
       "sample timestamp (aligned optical time) minus true send time: mean %.1f us, p50 %.1f us, "
       "p99 %.1f us, max %.1f us\n",
       e.mean, e.p50, e.p99, e.max);
-  std::printf("source: %.1f Hz measured, %llu packets, %llu malformed, %llu dropped\n",
-              st.sample_rate_hz, static_cast<unsigned long long>(st.packets),
-              static_cast<unsigned long long>(st.malformed_packets),
-              static_cast<unsigned long long>(st.dropped_frames));
+  std::printf(
+      "sources: slowest %.1f Hz measured, %llu malformed, %llu dropped frames, %llu sequence "
+      "gaps\n",
+      rate, static_cast<unsigned long long>(malformed), static_cast<unsigned long long>(dropped),
+      static_cast<unsigned long long>(gaps));
+  char row[256];
+  std::snprintf(row, sizeof row, "| %d at %.0f Hz | %.0f / %.0f / %.0f | %.0f Hz | %llu |\n",
+                bodies, rate_hz, r.p50, r.p99, r.max, rate, static_cast<unsigned long long>(gaps));
+  g_md += row;
 }
 
 }  // namespace
 
+// natnet_bench [SECONDS] [--markdown FILE]
 int main(int argc, char** argv) {
-  double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
+  double seconds = argc > 1 && argv[1][0] != '-' ? std::atof(argv[1]) : 5.0;
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--markdown") && i + 1 < argc) out = argv[++i];
+  }
   parse_bench(natnet_emu::Ver{4, 1, 0, 0});
   parse_bench(natnet_emu::Ver{3, 1, 0, 0});
-  latency_bench(seconds);
+  g_md =
+      "## Through the NatNet emulator (UDP, 127.0.0.1)\n\n"
+      "`bench/natnet/natnet_bench.cpp`: one NatNet client (source) per rigid body, 20 labeled "
+      "markers per frame. Latency: the emulator's send to the position readable through "
+      "`sh_tracker_get_channel_state` (busy polling), µs p50 / p99 / max; the sequence gaps are "
+      "from the frame numbers.\n\n"
+      "| rigid bodies | latency | slowest source | sequence gaps |\n| --- | --- | --- | --- |\n";
+  latency_bench(seconds, 120, 1);
+  latency_bench(seconds, 240, 2);
+  std::printf("\n%s", g_md.c_str());
+  if (!out.empty()) std::ofstream(out) << g_md;
   return 0;
 }

@@ -1,12 +1,15 @@
 // Yost 3-Space driver benchmark (printed, not asserted):
 //  1. decode cost per streamed packet (FrameDecoder + component parse, in memory);
 //  2. end-to-end latency, emulator writes a packet -> its sample is readable through the
-//     C API (p50/p99), three sensors at 200 Hz on pseudo-terminals;
-//  3. CPU use of the tracker's threads (driver threads) while streaming, per thread.
+//     C API (p50/p99/max), and its split into stages from the channel statistics: three
+//     sensors at 200 Hz on pseudo-terminals, unloaded and with a CPU hog on every core;
+//  3. CPU use of the tracker's threads (driver threads) while streaming, per thread;
+//  4. with --scale: 8, 16, 24, 32 sensors at 1 kHz, until one is not sustained.
 #include <dirent.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -113,111 +116,233 @@ std::string thread_name(int tid) {
   return s;
 }
 
-}  // namespace
+struct Hog {
+  std::atomic<bool> stop{false};
+  std::vector<std::thread> threads;
+  explicit Hog(bool on) {
+    if (!on) return;
+    for (unsigned i = 0; i < std::max(1u, std::thread::hardware_concurrency()); ++i) {
+      threads.emplace_back([this] {
+        volatile double x = 1;
+        while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+    }
+  }
+  ~Hog() {
+    stop = true;
+    for (auto& t : threads) t.join();
+  }
+};
 
-int main(int argc, char** argv) {
-  double seconds = argc > 1 ? std::atof(argv[1]) : 10.0;
-  bench_decode();
+// The paper's three segments, then the rest of a hand, then the other hand.
+const char* const kSeg[] = {"palm",          "index_proximal",   "index_intermediate",
+                            "index_distal",  "middle_proximal",  "middle_intermediate",
+                            "middle_distal", "ring_proximal",    "ring_intermediate",
+                            "ring_distal",   "little_proximal",  "little_intermediate",
+                            "little_distal", "thumb_metacarpal", "thumb_proximal",
+                            "thumb_distal"};
 
+std::ostringstream md;
+
+/// One configuration: `sensors` pty sensors at `rate_hz`, optionally with a CPU hog.
+/// Returns true if every source kept its rate without errors and the latency p99 <= 5 ms.
+bool run_config(int sensors, int rate_hz, bool hog, double seconds, bool cpu_phase) {
   char tmpl[] = "/tmp/steadyhand_yost_bench_XXXXXX";
   const char* dir = mkdtemp(tmpl);
-  if (!dir) return 1;
+  if (!dir) return false;
   yost_emu::Config cfg;
-  cfg.sensors = 3;
+  cfg.sensors = sensors;
   cfg.glove.motion = sim::Motion::SlowRotation;
   cfg.link_dir = dir;
   yost_emu::Emulator emu(cfg);
   emu.start();
   emu.record_writes(true);
+  Hog h(hog);
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
   sh_tracker* tr = nullptr;
-  if (sh_tracker_create(&desc, &tr) != SH_OK) return 1;
-  static const char* const kSeg[] = {"palm", "index_proximal", "index_intermediate"};
-  sh_source_id ids[3];
-  for (int i = 0; i < 3; ++i) {
+  if (sh_tracker_create(&desc, &tr) != SH_OK) return false;
+  std::vector<sh_source_id> ids(static_cast<size_t>(sensors));
+  for (int i = 0; i < sensors; ++i) {
     std::string uri = std::string("yost:") + dir + "/imu" + std::to_string(i) +
-                      "?segment=" + kSeg[i] + "&rate_hz=200";
-    if (sh_tracker_add_source(tr, uri.c_str(), &ids[i]) != SH_OK) {
+                      "?segment=" + kSeg[i % 16] + "&hand=" + (i < 16 ? "right" : "left") +
+                      "&rate_hz=" + std::to_string(rate_hz);
+    if (sh_tracker_add_source(tr, uri.c_str(), &ids[static_cast<size_t>(i)]) != SH_OK) {
       std::fprintf(stderr, "%s\n", sh_get_last_error_message());
-      return 1;
+      return false;
     }
   }
-  sh_channel_info info[8];
+  std::vector<sh_channel_info> info(SH_MAX_CHANNELS);
   for (auto& c : info) c.struct_size = sizeof c;
   uint32_t nch = 0;
-  sh_tracker_enumerate_channels(tr, 8, &nch, info);
+  sh_tracker_enumerate_channels(tr, SH_MAX_CHANNELS, &nch, info.data());
   sh_tracker_start(tr);
   std::this_thread::sleep_for(std::chrono::seconds(1));
+  const std::string label =
+      std::to_string(sensors) + " x " + std::to_string(rate_hz) + " Hz" + (hog ? ", CPU hog" : "");
 
-  // Phase 1: CPU of the tracker's threads, nobody polling.
-  const int self_tid = static_cast<int>(getpid());
-  auto c0 = thread_cpu_s();
-  int64_t w0 = now_ns();
-  std::this_thread::sleep_for(std::chrono::duration<double>(seconds / 2));
-  auto c1 = thread_cpu_s();
-  double wall = static_cast<double>(now_ns() - w0) * 1e-9;
-  double drivers = 0;
-  std::printf("threads over %.1f s (3 sensors x 200 Hz):\n", wall);
-  for (auto& [tid, t] : c1) {
-    double d = t - (c0.count(tid) ? c0[tid] : 0.0);
-    std::string name = thread_name(tid);
-    bool others = tid == self_tid || name == "sh-yost-emu";
-    if (!others) drivers += d;
-    std::printf("  tid %d %-16s %.2f %% of one core%s\n", tid, name.c_str(), 100.0 * d / wall,
-                tid == self_tid         ? " (bench main)"
-                : name == "sh-yost-emu" ? " (emulator)"
-                                        : "");
+  if (cpu_phase) {  // CPU of the tracker's threads, nobody polling.
+    const int self_tid = static_cast<int>(getpid());
+    auto c0 = thread_cpu_s();
+    int64_t w0 = now_ns();
+    std::this_thread::sleep_for(std::chrono::duration<double>(seconds / 2));
+    auto c1 = thread_cpu_s();
+    double wall = static_cast<double>(now_ns() - w0) * 1e-9;
+    double drivers = 0;
+    std::printf("threads over %.1f s (%s):\n", wall, label.c_str());
+    for (auto& [tid, t] : c1) {
+      double d = t - (c0.count(tid) ? c0[tid] : 0.0);
+      std::string name = thread_name(tid);
+      bool others = tid == self_tid || name == "sh-yost-emu";
+      if (!others && name.rfind("sh-", 0) == 0) drivers += d;
+      std::printf("  tid %d %-16s %.2f %% of one core%s\n", tid, name.c_str(), 100.0 * d / wall,
+                  tid == self_tid         ? " (bench main)"
+                  : name == "sh-yost-emu" ? " (emulator)"
+                                          : "");
+    }
+    std::printf(
+        "tracker/driver threads together: %.2f %% of one core (clock tick resolution %ld Hz)\n",
+        100.0 * drivers / wall, sysconf(_SC_CLK_TCK));
   }
-  std::printf(
-      "tracker/driver threads together: %.2f %% of one core (clock tick resolution %ld Hz)\n",
-      100.0 * drivers / wall, sysconf(_SC_CLK_TCK));
 
-  // Phase 2: latency. Poll every channel's state; when a new sample shows up, compare with the
-  // time the emulator wrote that packet.
+  // Latency. Poll every channel's state; when a new sample shows up, compare with the time
+  // the emulator wrote that packet. The per-stage split comes from the channel statistics.
+  sh_tracker_reset_channel_statistics(tr, SH_INVALID_ID);
+  std::vector<uint64_t> p0;
+  for (int i = 0; i < sensors; ++i) {
+    sh_source_status st{};
+    st.struct_size = sizeof st;
+    sh_tracker_get_source_status(tr, ids[static_cast<size_t>(i)], &st);
+    p0.push_back(st.packets);
+  }
+  const int64_t poll_us = sensors <= 3 ? 20 : 100;
   std::vector<double> lat_us;
-  uint64_t last[8] = {0};
-  const int64_t end = now_ns() + static_cast<int64_t>(seconds / 2 * 1e9);
+  std::vector<uint64_t> last(nch, 0);
+  const int64_t w0 = now_ns();
+  const int64_t end = w0 + static_cast<int64_t>(seconds / 2 * 1e9);
   while (now_ns() < end) {
-    for (uint32_t c = 0; c < nch && c < 8; ++c) {
+    for (uint32_t c = 0; c < nch; ++c) {
       sh_channel_state st{};
       st.struct_size = sizeof st;
       if (sh_tracker_get_channel_state(tr, info[c].id, &st) != SH_OK) continue;
       if (st.samples != last[c]) {
         int64_t seen = now_ns();
         int sensor = -1;
-        for (int i = 0; i < 3; ++i) {
-          if (info[c].source == ids[i]) sensor = i;
+        for (int i = 0; i < sensors; ++i) {
+          if (info[c].source == ids[static_cast<size_t>(i)]) sensor = i;
         }
         int64_t w = sensor >= 0 ? emu.write_time_ns(sensor, st.samples) : 0;
-        if (last[c] != 0 && w > 0 && st.samples == last[c] + 1) {
+        // The newest sample's way (earlier ones of a burst were readable sooner).
+        if (last[c] != 0 && w > 0) {
           lat_us.push_back(static_cast<double>(seen - w) * 1e-3);
         }
         last[c] = st.samples;
       }
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(20));
+    std::this_thread::sleep_for(std::chrono::microseconds(poll_us));
   }
+  const double wall = static_cast<double>(now_ns() - w0) * 1e-9;
   std::sort(lat_us.begin(), lat_us.end());
-  if (!lat_us.empty()) {
-    auto pct = [&](double p) {
-      return lat_us[static_cast<size_t>(p * static_cast<double>(lat_us.size() - 1))];
-    };
-    std::printf(
-        "latency emulator write -> sample readable (C API channel state), %zu samples: "
-        "p50 %.0f us, p99 %.0f us, max %.0f us (poll period ~20 us + call)\n",
-        lat_us.size(), pct(0.5), pct(0.99), lat_us.back());
+  auto pct = [&](double p) {
+    return lat_us.empty() ? 0.0
+                          : lat_us[static_cast<size_t>(p * static_cast<double>(lat_us.size() - 1))];
+  };
+  std::printf(
+      "latency %s, emulator write -> sample readable (C API channel state), %zu samples: "
+      "p50 %.0f us, p99 %.0f us, max %.0f us (poll period ~%lld us + call)\n",
+      label.c_str(), lat_us.size(), pct(0.5), pct(0.99), lat_us.empty() ? 0.0 : lat_us.back(),
+      static_cast<long long>(poll_us));
+  // Stages: the median channel's p50, the worst channel's p99.
+  const char* names[] = {"transport wait", "decode", "filter", "solve", "publish", "total"};
+  std::vector<std::vector<double>> p50(6);
+  std::vector<double> p99(6, 0);
+  for (uint32_t c = 0; c < nch; ++c) {
+    sh_channel_statistics st{};
+    st.struct_size = sizeof st;
+    sh_tracker_get_channel_statistics(tr, info[c].id, &st);
+    const sh_latency_stats* l[] = {&st.transport_wait, &st.decode,  &st.filter,
+                                   &st.solve,          &st.publish, &st.total};
+    for (int k = 0; k < 6; ++k) {
+      p50[k].push_back(static_cast<double>(l[k]->p50_ns) * 1e-3);
+      p99[k] = std::max(p99[k], static_cast<double>(l[k]->p99_ns) * 1e-3);
+    }
   }
-  for (int i = 0; i < 3; ++i) {
+  std::string stages;
+  for (int k = 0; k < 6; ++k) {
+    std::sort(p50[k].begin(), p50[k].end());
+    double m = p50[k].empty() ? 0 : p50[k][p50[k].size() / 2];
+    std::printf("  stage %-15s p50 %7.1f us, p99 %7.1f us\n", names[k], m, p99[k]);
+    if (k < 5) stages += (stages.empty() ? "" : " / ") + std::to_string(static_cast<int>(m));
+  }
+  bool sustained = pct(0.99) <= 5000;
+  uint64_t errors = 0;
+  double worst_rate = 1e9;
+  for (int i = 0; i < sensors; ++i) {
     sh_source_status s{};
     s.struct_size = sizeof s;
-    sh_tracker_get_source_status(tr, ids[i], &s);
-    std::printf("source %d: %llu packets, %.1f Hz, errors %llu\n", i,
-                static_cast<unsigned long long>(s.packets), s.sample_rate_hz,
-                static_cast<unsigned long long>(s.errors));
+    sh_tracker_get_source_status(tr, ids[static_cast<size_t>(i)], &s);
+    double rate = static_cast<double>(s.packets - p0[static_cast<size_t>(i)]) / wall;
+    worst_rate = std::min(worst_rate, rate);
+    errors += s.errors;
+    if (sensors <= 3) {
+      std::printf("source %d: %llu packets, %.1f Hz, errors %llu\n", i,
+                  static_cast<unsigned long long>(s.packets), s.sample_rate_hz,
+                  static_cast<unsigned long long>(s.errors));
+    }
   }
+  sustained = sustained && errors == 0 && worst_rate >= 0.98 * rate_hz;
+  std::printf("%s: slowest source %.1f Hz, errors %llu: %s\n", label.c_str(), worst_rate,
+              static_cast<unsigned long long>(errors), sustained ? "sustained" : "NOT sustained");
+  char row[512];
+  std::snprintf(row, sizeof row, "| %s | %.0f / %.0f / %.0f | %s | %.0f Hz | %llu | %s |\n",
+                label.c_str(), pct(0.5), pct(0.99), lat_us.empty() ? 0.0 : lat_us.back(),
+                stages.c_str(), worst_rate, static_cast<unsigned long long>(errors),
+                sustained ? "yes" : "no");
+  md << row;
   sh_tracker_destroy(tr);
   emu.stop();
+  for (int i = 0; i < sensors; ++i) unlink((std::string(dir) + "/imu" + std::to_string(i)).c_str());
   rmdir(dir);
+  return sustained;
+}
+
+}  // namespace
+
+// bench_yost [SECONDS] [--scale] [--markdown FILE]: decode cost, then 3 sensors at 200 Hz
+// unloaded and with a CPU hog; --scale: then 8, 16, 24, 32 sensors at 1 kHz until one is not
+// sustained.
+int main(int argc, char** argv) {
+  double seconds = argc > 1 && argv[1][0] != '-' ? std::atof(argv[1]) : 10.0;
+  bool scale = false;
+  std::string out;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--scale")) scale = true;
+    if (!std::strcmp(argv[i], "--markdown") && i + 1 < argc) out = argv[++i];
+  }
+  bench_decode();
+  md << "## Through the Yost emulator's pseudo-terminals\n\n"
+     << "`bench/yost/bench_yost.cpp`: one emulated 3-Space sensor per pseudo-terminal, one "
+        "source thread each, in this process. Latency: from the emulator's `write()` of a packet "
+        "to its sample readable through `sh_tracker_get_channel_state` (polled every 20 µs, 100 "
+        "µs beyond 3 sensors), µs p50 / p99 / max. Stages (median channel's p50, µs): transport "
+        "wait (the sensor's mapped time stamp to `read()` returning) / decode / filter / solve / "
+        "publish. Sustained: every source at ≥ 98 % of its rate, no errors, p99 ≤ 5 ms. Sensors "
+        "beyond the third carry the paper's three IMUs' motion again.\n\n"
+     << "| setup | latency | stages | slowest source | errors | sustained |\n"
+     << "| --- | --- | --- | --- | --- | --- |\n";
+  run_config(3, 200, false, seconds, true);
+  run_config(3, 200, true, seconds, false);
+  if (scale) {
+    int most = 0;
+    for (int n : {8, 16, 24, 32}) {
+      if (!run_config(n, 1000, false, seconds, n == 32)) break;
+      most = n;
+    }
+    md << "\nAt 1 kHz this machine (" << std::thread::hardware_concurrency()
+       << " hardware threads) sustained " << most << " pty sensors"
+       << (most == 32 ? " (the most tried)" : "") << ".\n";
+  }
+  std::printf("\n%s", md.str().c_str());
+  if (!out.empty()) std::ofstream(out) << md.str();
   return 0;
 }

@@ -205,6 +205,12 @@ SceneDefs Emulator::scene_defs_locked() const {
   }
   d.rigid_bodies.push_back(rb);
   d.marker_sets.push_back(ms);
+  for (int k = 1; k < config_.rigid_bodies; ++k) {
+    RigidBodyDef extra;
+    extra.name = rigid_body_name_ + " " + std::to_string(k + 1);
+    extra.id = config_.rigid_body_id + k;
+    d.rigid_bodies.push_back(extra);
+  }
   return d;
 }
 
@@ -234,6 +240,12 @@ FrameOut Emulator::make_frame_locked(int32_t number, int64_t transmit_ns) const 
   rb.mean_error = static_cast<float>(config_.mean_error_m);
   rb.params = occluded_ ? 0 : 1;
   f.rigid_bodies.push_back(rb);
+  for (int k = 1; k < config_.rigid_bodies; ++k) {
+    RigidBodyOut extra = rb;
+    extra.id = config_.rigid_body_id + k;
+    extra.position[0] += 0.2f * static_cast<float>(k);
+    f.rigid_bodies.push_back(extra);
+  }
   for (int k = 0; k < config_.markers; ++k) {
     LabeledMarkerOut m;
     m.id = static_cast<int32_t>((static_cast<uint32_t>(config_.rigid_body_id) << 16) |

@@ -48,6 +48,9 @@ struct EmulatorConfig {
   double client_timeout_s = 10;  ///< unicast: drop a client silent for this long
   std::string rigid_body_name = "Hand";
   int32_t rigid_body_id = 1;
+  /// Rigid bodies streamed: the first as above; body k (k >= 1) has ID rigid_body_id + k, the
+  /// name with " k+1" appended, no markers, and the scene pose moved 0.2 m along x per k.
+  int rigid_bodies = 1;
   /// Markers of the rigid body (streamed as labeled markers, ID (rb << 16) | (k + 1)).
   /// Marker 1 sits at the golden offset (0.0625, 0, 0); more go round a 5 cm circle.
   int markers = 1;
