@@ -23,8 +23,10 @@ sim::GloveConfig static_glove() {
   sim::GloveConfig g;  // default noise (docs/simulator.md)
   g.motion = sim::Motion::Static;
   g.seed = 7;
-  g.gyro_bias_rad_s = {Eigen::Vector3d(0.5, 0.0, 0.0) * kDeg, Eigen::Vector3d(0.0, 0.6, 0.8) * kDeg,
-                       Eigen::Vector3d(-1.2, 1.2, 1.0) * kDeg};  // 0.5, 1.0, 1.97 deg/s
+  // The paper's three IMUs (the model holds biases for up to 16): 0.5, 1.0, 1.97 deg/s.
+  g.gyro_bias_rad_s[0] = Eigen::Vector3d(0.5, 0.0, 0.0) * kDeg;
+  g.gyro_bias_rad_s[1] = Eigen::Vector3d(0.0, 0.6, 0.8) * kDeg;
+  g.gyro_bias_rad_s[2] = Eigen::Vector3d(-1.2, 1.2, 1.0) * kDeg;
   return g;
 }
 

@@ -1,5 +1,6 @@
-// The simulated glove's motion and sensor model: the paper's three IMUs (back of the hand,
-// index proximal, index intermediate) and a wrist marker, physically consistent:
+// The simulated glove's motion and sensor model: up to 16 IMUs on one hand (by default the
+// paper's three: back of the hand, index proximal, index intermediate) and a wrist marker,
+// physically consistent:
 //   gyro  = true body rate + per-sensor bias + white noise
 //   accel = R_earth->body (linear acceleration + (0, 0, g)) + white noise   (specific force)
 //   mag   = R_earth->body (earth field with dip [+ disturbance]) + white noise
@@ -54,9 +55,25 @@ struct ParticipantPhase {
   bool flex = false;
 };
 
-constexpr int kImuCount = 3;  ///< 0 = palm, 1 = index proximal, 2 = index intermediate
-inline constexpr sh_segment kImuSegments[kImuCount] = {SH_SEGMENT_PALM, SH_SEGMENT_INDEX_PROXIMAL,
-                                                       SH_SEGMENT_INDEX_INTERMEDIATE};
+/// The paper's IMU set, the default: 0 = palm, 1 = index proximal, 2 = index intermediate.
+constexpr int kImuCount = 3;
+/// The most IMUs one simulated hand carries (GloveConfig::imu_count selects the first N).
+constexpr int kMaxImus = 16;
+/// The segment of each IMU, in the fixed order imu_count takes them from: the paper's three,
+/// then the index distal, the middle, ring and little phalanges (proximal, intermediate,
+/// distal) and the thumb (metacarpal, proximal, distal).
+inline constexpr sh_segment kImuSegments[kMaxImus] = {
+    SH_SEGMENT_PALM,          SH_SEGMENT_INDEX_PROXIMAL,   SH_SEGMENT_INDEX_INTERMEDIATE,
+    SH_SEGMENT_INDEX_DISTAL,  SH_SEGMENT_MIDDLE_PROXIMAL,  SH_SEGMENT_MIDDLE_INTERMEDIATE,
+    SH_SEGMENT_MIDDLE_DISTAL, SH_SEGMENT_RING_PROXIMAL,    SH_SEGMENT_RING_INTERMEDIATE,
+    SH_SEGMENT_RING_DISTAL,   SH_SEGMENT_LITTLE_PROXIMAL,  SH_SEGMENT_LITTLE_INTERMEDIATE,
+    SH_SEGMENT_LITTLE_DISTAL, SH_SEGMENT_THUMB_METACARPAL, SH_SEGMENT_THUMB_PROXIMAL,
+    SH_SEGMENT_THUMB_DISTAL};
+
+/// The simulated hand's anatomy: the thumb's rest orientation relative to the palm (the same
+/// as the skeleton's rest pose, docs/skeleton.md: turned 45 degrees outward, rolled 60 degrees
+/// toward the palm; kept here because a driver does not use the skeleton layer).
+Eigen::Quaterniond thumb_rest_relative_to_palm(sh_hand hand);
 
 struct GloveConfig {
   sh_hand hand = SH_HAND_RIGHT;
@@ -65,10 +82,22 @@ struct GloveConfig {
   double gyro_noise_rad_s = 0.0012;
   double accel_noise_m_s2 = 0.01;
   double mag_noise_uT = 0.3;
-  /// Per-IMU constant gyro bias, sensor frame (defaults 0.5, 1.0, 2.0 deg/s on mixed axes).
-  std::array<Eigen::Vector3d, kImuCount> gyro_bias_rad_s = {
-      Eigen::Vector3d(0.0087, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0, 0.0175),
-      Eigen::Vector3d(0.0200, -0.0200, 0.0200)};
+  /// How many IMUs (1..kMaxImus): the first imu_count of kImuSegments.
+  int imu_count = kImuCount;
+  /// 0: the noise generator is seeded from `seed` alone (as it always was); another value
+  /// draws an independent stream from the same seed (the second hand of sim:?hands=both).
+  uint64_t noise_stream = 0;
+  /// Per-IMU constant gyro bias, sensor frame (defaults 0.5, 1.0, 2.0 deg/s on mixed axes for
+  /// the first three, 0.7 to 1.8 deg/s for the others).
+  std::array<Eigen::Vector3d, kMaxImus> gyro_bias_rad_s = {
+      Eigen::Vector3d(0.0087, 0.0, 0.0),         Eigen::Vector3d(0.0, 0.0, 0.0175),
+      Eigen::Vector3d(0.0200, -0.0200, 0.0200),  Eigen::Vector3d(0.0, -0.0122, 0.0087),
+      Eigen::Vector3d(0.0157, 0.0087, 0.0),      Eigen::Vector3d(-0.0105, 0.0, -0.0209),
+      Eigen::Vector3d(0.0070, 0.0175, -0.0122),  Eigen::Vector3d(0.0, 0.0262, 0.0),
+      Eigen::Vector3d(-0.0192, -0.0105, 0.0140), Eigen::Vector3d(0.0122, 0.0, 0.0),
+      Eigen::Vector3d(0.0, 0.0087, -0.0279),     Eigen::Vector3d(0.0227, -0.0140, 0.0070),
+      Eigen::Vector3d(-0.0087, 0.0157, 0.0),     Eigen::Vector3d(0.0, 0.0, -0.0314),
+      Eigen::Vector3d(0.0140, 0.0227, 0.0105),   Eigen::Vector3d(-0.0262, 0.0, 0.0175)};
   double gravity_m_s2 = 9.81;
   double field_uT = 48.0;  ///< earth field magnitude
   double dip_deg = 60.0;   ///< inclination, field points down in the northern hemisphere
@@ -84,7 +113,7 @@ struct GloveConfig {
   double mount_error_deg = 0.0;
   /// Wrist position at rest in the tracking frame (right-handed, Y up, metres).
   Eigen::Vector3d wrist_rest_m = Eigen::Vector3d(0.0, 1.0, -0.3);
-  /// false: the index finger never flexes, whatever the motion (URI key flex=0).
+  /// false: no finger flexes (the hand stays open), whatever the motion (URI key flex=0).
   bool index_flexes = true;
 
   // Sensor and field disturbances (any motion; docs/simulator.md "Disturbances").
@@ -107,25 +136,43 @@ struct GloveConfig {
   double desk_duration_s = 30.0;
 };
 
-/// The true state of the glove at one instant.
+using ImuQuaternions = std::array<Eigen::Quaterniond, kMaxImus>;
+using ImuVectors = std::array<Eigen::Vector3d, kMaxImus>;
+
+/// The true state of the glove at one instant. Entries from imu_count on are identity / zero.
 struct GloveTruth {
   double t_s = 0;
-  std::array<Eigen::Quaterniond, kImuCount> sensor_to_enu;   ///< sensor orientations
-  std::array<Eigen::Quaterniond, kImuCount> segment_to_enu;  ///< their segments' orientations
-  std::array<Eigen::Vector3d, kImuCount> rate_body_rad_s;    ///< true angular velocity
-  std::array<Eigen::Vector3d, kImuCount> specific_force_body_m_s2;
-  std::array<Eigen::Vector3d, kImuCount> field_body_uT;
-  Eigen::Vector3d wrist_tracking_m;  ///< wrist marker position, tracking frame
-  double index_flexion_rad = 0;      ///< true MCP + PIP flexion
+  ImuQuaternions sensor_to_enu = identities();   ///< sensor orientations
+  ImuQuaternions segment_to_enu = identities();  ///< their segments' orientations
+  ImuVectors rate_body_rad_s = zeros();          ///< true angular velocity
+  ImuVectors specific_force_body_m_s2 = zeros();
+  ImuVectors field_body_uT = zeros();
+  Eigen::Vector3d wrist_tracking_m = Eigen::Vector3d::Zero();  ///< wrist marker, tracking frame
+  double index_flexion_rad = 0;                                ///< true index MCP + PIP flexion
+
+  static ImuQuaternions identities() {
+    ImuQuaternions q;
+    q.fill(Eigen::Quaterniond::Identity());
+    return q;
+  }
+  static ImuVectors zeros() {
+    ImuVectors v;
+    v.fill(Eigen::Vector3d::Zero());
+    return v;
+  }
 };
 
 /// One noisy reading of one IMU (sensor frame, ABI units).
 struct GloveReading {
-  Eigen::Vector3d gyro_rad_s, accel_m_s2, mag_uT;
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mag_uT = Eigen::Vector3d::Zero();
 };
+using GloveReadings = std::array<GloveReading, kMaxImus>;
 
 class GloveModel {
  public:
+  /// Throws std::invalid_argument unless 1 <= config.imu_count <= kMaxImus.
   explicit GloveModel(const GloveConfig& config);
   GloveModel(GloveModel&&) noexcept;
   GloveModel& operator=(GloveModel&&) noexcept;
@@ -143,8 +190,9 @@ class GloveModel {
   /// generator, so a sequence of calls is reproducible for a given seed.
   GloveReading measure(int imu, double t_s);
 
-  /// Both at once (one truth evaluation for the three IMUs).
-  std::array<GloveReading, kImuCount> measure_all(const GloveTruth& truth);
+  /// All imu_count IMUs at once (one truth evaluation), their noise drawn in IMU order; the
+  /// entries from imu_count on are zero.
+  GloveReadings measure_all(const GloveTruth& truth);
 
   /// IMU i's gyro bias at time t (constant, or wandering with gyro_bias_drift_rad_s).
   Eigen::Vector3d gyro_bias_at(int imu, double t_s) const;
@@ -156,14 +204,42 @@ class GloveModel {
   const std::vector<ParticipantPhase>& participant_script() const { return participant_; }
 
  private:
+  /// Flexion of one finger's three joints (rad, positive curls): MCP, PIP, DIP; for the
+  /// thumb, CMC (the metacarpal), MCP, IP.
+  struct FingerFlexion {
+    double base_rad = 0, middle_rad = 0, end_rad = 0;
+  };
+  static constexpr int kFingers = 4;  ///< index, middle, ring, little
+  /// The hand at one instant. Only the joints an IMU needs are computed (and the index's
+  /// MCP and PIP, the flexion truth); the others stay 0.
   struct Kinematics {
-    Eigen::Quaterniond hand_enu;  ///< palm frame -> ENU
-    Eigen::Vector3d wrist_enu_m;  ///< wrist position, ENU (tracking origin)
+    Eigen::Quaterniond hand_enu;                  ///< palm frame -> ENU
+    Eigen::Vector3d wrist_enu_m;                  ///< wrist position, ENU (tracking origin)
+    std::array<FingerFlexion, kFingers> fingers;  ///< index, middle, ring, little
+    FingerFlexion thumb;
+  };
+  /// The index's MCP and PIP flexion as the motion drives them (the other fingers follow it).
+  struct IndexDrive {
     double mcp_rad = 0, pip_rad = 0;
   };
   Kinematics kinematics_at(double t_s) const;
-  std::array<Eigen::Quaterniond, kImuCount> orientations(const Kinematics& k) const;
-  std::array<Eigen::Vector3d, kImuCount> sensor_positions(const Kinematics& k) const;
+  /// The hand's motion: palm orientation relative to rest and wrist displacement (ENU).
+  void hand_motion_at(double t_s, Eigen::Quaterniond* motion, Eigen::Vector3d* disp) const;
+  IndexDrive index_drive_at(double t_s) const;
+  /// Finger 0..3 (index .. little): the index drive, lagged and scaled per finger; the DIP
+  /// 0.55 of the PIP with a wobble of its own (never the skeleton's 2/3).
+  FingerFlexion finger_flexion_at(int finger, double t_s) const;
+  /// The thumb: CMC, MCP and IP follow the index drive, lagged.
+  FingerFlexion thumb_flexion_at(double t_s) const;
+  /// Segment -> ENU of the first imu_count IMUs (the others are left unset).
+  ImuQuaternions orientations(const Kinematics& k) const;
+  /// Their sensors' positions (ENU), given those orientations (the others are left unset).
+  ImuVectors sensor_positions(const Kinematics& k, const ImuQuaternions& q) const;
+  /// The sensors' positions at t (ENU).
+  ImuVectors positions_at(double t_s) const;
+  bool has_imu(int imu) const { return imu < config_.imu_count; }
+  /// The thumb's side of the palm frame's x axis: -1 for the right hand, +1 for the left.
+  double thumb_side() const { return config_.hand == SH_HAND_RIGHT ? -1.0 : 1.0; }
   Eigen::Vector3d field_enu_at(double t_s, const Eigen::Vector3d& where_enu) const;
   /// Segment -> sensor rotation of IMU i (the mounting).
   Eigen::Quaterniond mounting(int imu) const;
@@ -171,11 +247,14 @@ class GloveModel {
   void participant_at(double t_s, Eigen::Vector3d* disp_m, double* flex) const;
 
   GloveConfig config_;
+  Eigen::Quaterniond thumb_rest_;              ///< thumb_rest_relative_to_palm(config_.hand)
   std::vector<ParticipantPhase> participant_;  ///< motion=cube_task only
   std::unique_ptr<StressScript> stress_;       ///< the stress motions only
   double participant_period_s_ = 0;
-  std::mt19937_64 rng_;
+  std::mt19937_64 rng_;        ///< the noise of IMUs 0..2
+  std::mt19937_64 extra_rng_;  ///< the noise of IMUs 3.. (drawn after theirs)
   std::normal_distribution<double> normal_{0.0, 1.0};
+  std::normal_distribution<double> extra_normal_{0.0, 1.0};
 };
 
 /// Conversions between the tracking frame (right-handed Y up: x east, y up, z south) and ENU.
