@@ -59,15 +59,6 @@ inline sh_tracker* running_glove(sh_source_id* src, const char* uri = "sim:?rate
   return t;
 }
 
-inline std::vector<sh_channel_info> channels_of(const sh_tracker* t) {
-  std::vector<sh_channel_info> ch(SH_MAX_CHANNELS);
-  for (auto& c : ch) c.struct_size = sizeof(c);
-  uint32_t n = 0;
-  EXPECT_EQ(sh_tracker_enumerate_channels(t, SH_MAX_CHANNELS, &n, ch.data()), SH_OK);
-  ch.resize(n);
-  return ch;
-}
-
 inline sh_filter_params default_filter_params() {
   sh_filter_params p;
   EXPECT_EQ(sh_filter_params_init(&p), SH_OK);

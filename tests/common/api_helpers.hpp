@@ -8,6 +8,7 @@
 #include <cstring>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -52,6 +53,30 @@ inline sh_source_status status_of(sh_tracker* t, sh_source_id id) {
   s.struct_size = sizeof(s);
   EXPECT_EQ(sh_tracker_get_source_status(t, id, &s), SH_OK) << sh_get_last_error_message();
   return s;
+}
+
+/// Every channel of the tracker, in id order.
+inline std::vector<sh_channel_info> channels_of(const sh_tracker* t) {
+  std::vector<sh_channel_info> ch(SH_MAX_CHANNELS);
+  for (auto& c : ch) c.struct_size = sizeof(c);
+  uint32_t n = 0;
+  EXPECT_EQ(sh_tracker_enumerate_channels(t, SH_MAX_CHANNELS, &n, ch.data()), SH_OK);
+  ch.resize(n);
+  return ch;
+}
+
+inline sh_channel_state channel_state_of(const sh_tracker* t, sh_channel_id id) {
+  sh_channel_state s{};
+  s.struct_size = sizeof(s);
+  EXPECT_EQ(sh_tracker_get_channel_state(t, id, &s), SH_OK) << sh_get_last_error_message();
+  return s;
+}
+
+inline sh_pose segment_pose_of(const sh_tracker* t, sh_hand hand, sh_segment segment) {
+  sh_pose p{};
+  EXPECT_EQ(sh_tracker_get_segment_pose(t, hand, segment, &p), SH_OK)
+      << sh_get_last_error_message();
+  return p;
 }
 
 /// Waits (at most timeout) until the source reaches `state`.

@@ -32,12 +32,13 @@ std::string uri_error(const std::string& uri) {
   return "";
 }
 
-/// A tracker running `uri` to its end (simulated time); the source's id in *src.
+/// A tracker running `uri` to its end (simulated time); the source's id in *src. The wait
+/// is a bound on a hang only, generous for a sanitizer build on a loaded machine.
 sh_tracker* run_to_end(const std::string& uri, sh_source_id* src) {
   sh_tracker* t = make_tracker();
   EXPECT_EQ(sh_tracker_add_source(t, uri.c_str(), src), SH_OK) << sh_get_last_error_message();
   EXPECT_EQ(sh_tracker_start(t), SH_OK);
-  EXPECT_TRUE(wait_for_state(t, *src, SH_SOURCE_FINISHED));
+  EXPECT_TRUE(wait_for_state(t, *src, SH_SOURCE_FINISHED, std::chrono::minutes(5)));
   return t;
 }
 
@@ -67,8 +68,8 @@ TEST(SimSource, ImusAndHandsAreOptionsWithClearErrors) {
   // bias_dps: one value for all, or one per IMU.
   sim::SimOptions b = parse("sim:?imus=5&bias_dps=1,1,1,1,2");
   EXPECT_NEAR(b.glove.gyro_bias_rad_s[4].norm() * 180 / M_PI, 2.0, 1e-12);
-  EXPECT_NEAR(parse("sim:?imus=16&bias_dps=1.5").glove.gyro_bias_rad_s[15].norm() * 180 / M_PI,
-              1.5, 1e-12);
+  EXPECT_NEAR(parse("sim:?imus=16&bias_dps=1.5").glove.gyro_bias_rad_s[15].norm() * 180 / M_PI, 1.5,
+              1e-12);
 
   EXPECT_NE(uri_error("sim:?imus=0").find("key 'imus'"), std::string::npos);
   EXPECT_NE(uri_error("sim:?imus=17").find("out of range"), std::string::npos);
@@ -135,7 +136,7 @@ TEST(SimSource, ThirtyTwoImusTrackEveryPhalanxOfBothHandsOnItsTruth) {
     sh_pose p = segment_pose_of(t, hand, segment);
     EXPECT_TRUE(tracked(p)) << ch[i].name << " flags " << p.flags;
     double err = quat_angle_deg(p.orientation, st.orientation_truth);
-    EXPECT_LT(err, 3.0) << ch[i].name;
+    EXPECT_LT(err, 2.0) << ch[i].name;
     worst_deg = std::max(worst_deg, err);
   }
   std::printf("32 channels, %llu samples each; worst phalanx %.2f deg from its truth\n",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
@@ -11,32 +12,41 @@ namespace steadyhand::sim {
 namespace {
 
 constexpr double kDegToRad = M_PI / 180.0;
+constexpr int kMaxHands = 2;
+static_assert(kMaxHands * (kMaxImus + 1) <= SH_MAX_CHANNELS,
+              "two simulated hands with a marker each fit a tracker");
+
+const char* hand_word(sh_hand hand) { return hand == SH_HAND_LEFT ? "left" : "right"; }
+
+/// The other hand of sim:?hands=both: the same script on the other hand, its wrist at rest
+/// mirrored in x, its noise an independent stream of the same seed.
+GloveConfig other_hand(const GloveConfig& g) {
+  GloveConfig o = g;
+  o.hand = g.hand == SH_HAND_LEFT ? SH_HAND_RIGHT : SH_HAND_LEFT;
+  o.wrist_rest_m.x() = -g.wrist_rest_m.x();
+  o.noise_stream = g.noise_stream + 1;
+  return o;
+}
+
+/// One simulated hand: its model and its channels.
+struct SimHand {
+  explicit SimHand(const GloveConfig& g) : model(g) {}
+  GloveModel model;
+  int imu[kMaxImus] = {};
+  int marker = -1;
+};
 
 class SimDriver final : public Driver {
  public:
-  explicit SimDriver(const SimOptions& o) : opt_(o), model_(o.glove) {}
+  explicit SimDriver(const SimOptions& o) : opt_(o) {
+    hands_.emplace_back(o.glove);
+    if (o.both_hands) hands_.emplace_back(other_hand(o.glove));
+  }
 
   bool has_own_clock() const override { return !opt_.realtime; }
 
   void declare(SourceContext& ctx) override {
-    std::string seed = std::to_string(opt_.glove.seed);
-    for (int i = 0; i < kImuCount; ++i) {
-      ChannelDesc d;
-      d.kind = SH_CHANNEL_IMU;
-      d.name = "sim imu" + std::to_string(i) + " (" + segment_name(kImuSegments[i]) + ")";
-      d.serial = "SIM" + seed + "-" + std::to_string(i);
-      d.hand = opt_.glove.hand;
-      d.segment = kImuSegments[i];
-      imu_[i] = ctx.add_channel(d);
-    }
-    if (opt_.marker) {
-      ChannelDesc d;
-      d.kind = SH_CHANNEL_POSITION;
-      d.name = "sim wrist marker";
-      d.hand = opt_.glove.hand;
-      d.segment = SH_SEGMENT_WRIST;
-      marker_ = ctx.add_channel(d);
-    }
+    for (size_t h = 0; h < hands_.size(); ++h) declare_hand(ctx, hands_[h], h == 0);
   }
 
   void run(SourceContext& ctx) override {
@@ -63,29 +73,7 @@ class SimDriver final : public Driver {
         int64_t wait = due - monotonic_ns();
         if (wait > 0 && ctx.wait_for_stop(std::chrono::nanoseconds(wait))) return;
       }
-      GloveTruth truth = model_.truth_at(t);
-      auto readings = model_.measure_all(truth);
-      for (int i = 0; i < kImuCount; ++i) {
-        ImuSample s;
-        s.time_ns = stamp;
-        s.gyro_rad_s = readings[i].gyro_rad_s.cast<float>();
-        s.accel_m_s2 = readings[i].accel_m_s2.cast<float>();
-        s.mag_uT = readings[i].mag_uT.cast<float>();
-        s.has_truth = true;
-        s.truth = truth.sensor_to_enu[i].cast<float>();
-        s.truth_segment = truth.segment_to_enu[i].cast<float>();
-        s.bias_truth_rad_s = model_.gyro_bias_at(i, t).cast<float>();
-        ctx.push_imu(imu_[i], s);
-      }
-      if (opt_.marker) {
-        PositionSample p;
-        p.time_ns = stamp;
-        p.tracked = true;
-        p.position_m = truth.wrist_tracking_m.cast<float>();
-        p.has_truth = true;
-        p.position_truth_m = p.position_m;
-        ctx.push_position(marker_, p);
-      }
+      for (SimHand& hand : hands_) push_hand(ctx, hand, t, stamp);
       ctx.counters().packets.fetch_add(1, std::memory_order_relaxed);
       if (!opt_.realtime) ctx.set_source_time(stamp);
     }
@@ -93,11 +81,81 @@ class SimDriver final : public Driver {
   }
 
  private:
+  /// The channels of one hand: its IMUs in kImuSegments order, then its wrist marker. The
+  /// first hand keeps the one-hand names and serials; the other's say which hand it is.
+  void declare_hand(SourceContext& ctx, SimHand& hand, bool first) {
+    const GloveConfig& g = hand.model.config();
+    const std::string hand_prefix = opt_.both_hands ? std::string(hand_word(g.hand)) + " " : "";
+    const std::string serial_prefix = "SIM" + std::to_string(opt_.glove.seed) + "-" +
+                                      (first                    ? ""
+                                       : g.hand == SH_HAND_LEFT ? "L"
+                                                                : "R");
+    for (int i = 0; i < g.imu_count; ++i) {
+      ChannelDesc d;
+      d.kind = SH_CHANNEL_IMU;
+      d.name =
+          "sim imu" + std::to_string(i) + " (" + hand_prefix + segment_name(kImuSegments[i]) + ")";
+      d.serial = serial_prefix + std::to_string(i);
+      d.hand = g.hand;
+      d.segment = kImuSegments[i];
+      hand.imu[i] = ctx.add_channel(d);
+    }
+    if (opt_.marker) {
+      ChannelDesc d;
+      d.kind = SH_CHANNEL_POSITION;
+      d.name = "sim " + hand_prefix + "wrist marker";
+      d.hand = g.hand;
+      d.segment = SH_SEGMENT_WRIST;
+      hand.marker = ctx.add_channel(d);
+    }
+  }
+
+  /// One sample of every IMU of a hand (with its truth), then its marker.
+  void push_hand(SourceContext& ctx, SimHand& hand, double t, int64_t stamp) {
+    GloveTruth truth = hand.model.truth_at(t);
+    GloveReadings readings = hand.model.measure_all(truth);
+    for (int i = 0; i < hand.model.config().imu_count; ++i) {
+      ImuSample s;
+      s.time_ns = stamp;
+      s.gyro_rad_s = readings[i].gyro_rad_s.cast<float>();
+      s.accel_m_s2 = readings[i].accel_m_s2.cast<float>();
+      s.mag_uT = readings[i].mag_uT.cast<float>();
+      s.has_truth = true;
+      s.truth = truth.sensor_to_enu[i].cast<float>();
+      s.truth_segment = truth.segment_to_enu[i].cast<float>();
+      s.bias_truth_rad_s = hand.model.gyro_bias_at(i, t).cast<float>();
+      ctx.push_imu(hand.imu[i], s);
+    }
+    if (hand.marker >= 0) {
+      PositionSample p;
+      p.time_ns = stamp;
+      p.tracked = true;
+      p.position_m = truth.wrist_tracking_m.cast<float>();
+      p.has_truth = true;
+      p.position_truth_m = p.position_m;
+      ctx.push_position(hand.marker, p);
+    }
+  }
+
   SimOptions opt_;
-  GloveModel model_;
-  int imu_[kImuCount] = {0, 0, 0};
-  int marker_ = -1;
+  std::vector<SimHand> hands_;
 };
+
+/// bias_dps: one magnitude for every IMU or one each (deg/s), along the default directions.
+void parse_biases(const Uri& uri, UriOptions& o, GloveConfig* g) {
+  if (!o.has("bias_dps")) return;
+  std::vector<double> b =
+      o.get_doubles("bias_dps", {}, static_cast<size_t>(g->imu_count));  // imu_count or 1
+  for (int i = 0; i < g->imu_count; ++i) {
+    double dps = b[static_cast<size_t>(i)];
+    if (!(dps >= 0.0 && dps <= 100.0)) {
+      throw_bad_uri(uri.text,
+                    "key 'bias_dps': " + std::to_string(dps) + " deg/s is out of range [0, 100]");
+    }
+    Eigen::Vector3d dir = g->gyro_bias_rad_s[static_cast<size_t>(i)].normalized();
+    g->gyro_bias_rad_s[static_cast<size_t>(i)] = dir * dps * kDegToRad;
+  }
+}
 
 }  // namespace
 
@@ -108,6 +166,12 @@ SimOptions parse_sim_options(const Uri& uri) {
   UriOptions o(uri);
   SimOptions s;
   s.glove.hand = o.get_choice("hand", 1, {"left", "right"}) == 0 ? SH_HAND_LEFT : SH_HAND_RIGHT;
+  s.both_hands = o.get_choice("hands", 0, {"one", "both"}) == 1;
+  s.glove.imu_count = static_cast<int>(o.get_int("imus", kImuCount, 1, kMaxImus));
+  if (s.both_hands) {
+    // Side by side, each 0.15 m to its own side of the one-hand rest (x = 0).
+    s.glove.wrist_rest_m.x() = s.glove.hand == SH_HAND_LEFT ? -0.15 : 0.15;
+  }
   s.glove.motion = static_cast<Motion>(
       o.get_choice("motion", static_cast<int>(Motion::Demo),
                    {"static", "slow_rotation", "fast_rotation", "fast_motion", "flex", "reach",
@@ -123,13 +187,7 @@ SimOptions parse_sim_options(const Uri& uri) {
   s.glove.gyro_noise_rad_s *= noise;
   s.glove.accel_noise_m_s2 *= noise;
   s.glove.mag_noise_uT *= noise;
-  if (o.has("bias_dps")) {
-    std::vector<double> b = o.get_doubles("bias_dps", {}, kImuCount);
-    for (int i = 0; i < kImuCount; ++i) {
-      Eigen::Vector3d dir = s.glove.gyro_bias_rad_s[i].normalized();
-      s.glove.gyro_bias_rad_s[i] = dir * b[static_cast<size_t>(i)] * kDegToRad;
-    }
-  }
+  parse_biases(uri, o, &s.glove);
   s.glove.heading_deg = o.get_double("heading_deg", 0.0, -360.0, 360.0);
   s.glove.mount_error_deg = o.get_double("mount_error_deg", 0.0, 0.0, 90.0);
   s.glove.mag_disturbance = o.get_bool("mag_disturbance", false);

@@ -1,5 +1,6 @@
-// The `sim:` source: the simulated glove (three IMUs and a wrist marker) on its own thread,
-// in real time or faster than real time. Keys: docs/uris.md.
+// The `sim:` source: the simulated glove (by default three IMUs and a wrist marker; up to 16
+// IMUs a hand, one hand or both) on its own thread, in real time or faster than real time.
+// Keys: docs/uris.md.
 #pragma once
 
 #include <memory>
@@ -15,7 +16,9 @@ struct SimOptions {
   double rate_hz = 100.0;
   bool realtime = true;
   double duration_s = 0.0;  ///< 0 = endless (real time only)
-  bool marker = true;
+  bool marker = true;       ///< a wrist marker for each hand
+  /// hands=both: glove.hand and the other hand, from the same thread (docs/simulator.md).
+  bool both_hands = false;
   /// realtime=0 only: simulated seconds per host second (0 = as fast as possible).
   double speed = 0.0;
   /// Jitter and gaps (rate_hz and seed are copied here by the parser).
