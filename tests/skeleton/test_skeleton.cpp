@@ -28,7 +28,142 @@ HandInput flat_hand(sh_hand hand) {
   return in;
 }
 
+/// Binds segment `s` of `in` with orientation q (Y-up).
+void measure(HandInput& in, int s, const Quaterniond& q) {
+  in.segments[s].valid = true;
+  in.segments[s].orientation = q;
+  in.segments[s].timestamp_ns = 100;
+  in.segments[s].sequence = 1;
+}
+
+double angle_between(const Quaterniond& a, const Quaterniond& b) {
+  return rotation_angle(a.conjugate() * b);
+}
+
+struct Finger {
+  int proximal, intermediate, distal;
+};
+constexpr Finger kFingers[] = {
+    {SH_SEGMENT_INDEX_PROXIMAL, SH_SEGMENT_INDEX_INTERMEDIATE, SH_SEGMENT_INDEX_DISTAL},
+    {SH_SEGMENT_MIDDLE_PROXIMAL, SH_SEGMENT_MIDDLE_INTERMEDIATE, SH_SEGMENT_MIDDLE_DISTAL},
+    {SH_SEGMENT_RING_PROXIMAL, SH_SEGMENT_RING_INTERMEDIATE, SH_SEGMENT_RING_DISTAL},
+    {SH_SEGMENT_LITTLE_PROXIMAL, SH_SEGMENT_LITTLE_INTERMEDIATE, SH_SEGMENT_LITTLE_DISTAL}};
+
+constexpr uint32_t kTrackedFlag = SH_POSE_ORIENTATION_TRACKED;
+constexpr uint32_t kInferredFlag = SH_POSE_INFERRED;
+
+/// A turned palm and, on every finger, a flexed proximal and intermediate (and a little
+/// twist, as a real sensor would see).
+HandInput turned_hand_with_flexed_fingers(sh_hand hand) {
+  HandInput in = flat_hand(hand);
+  Quaterniond palm(Eigen::AngleAxisd(0.6, Vector3d(0.3, 1.0, -0.2).normalized()));
+  measure(in, SH_SEGMENT_PALM, palm);
+  double k = 0;
+  for (const Finger& f : kFingers) {
+    Quaterniond prox = palm * flexion_rotation(0.3 + 0.1 * k);
+    Quaterniond inter = prox * flexion_rotation(0.8 - 0.1 * k) *
+                        Quaterniond(Eigen::AngleAxisd(0.05, Vector3d::UnitZ()));
+    measure(in, f.proximal, prox);
+    measure(in, f.intermediate, inter);
+    k += 1;
+  }
+  return in;
+}
+
 }  // namespace
+
+TEST(Skeleton, AMeasuredDistalIsTakenAsMeasured) {
+  for (sh_hand hand : {SH_HAND_RIGHT, SH_HAND_LEFT}) {
+    HandInput in = turned_hand_with_flexed_fingers(hand);
+    for (const Finger& f : kFingers) {
+      // Flexed by 0.3 from its intermediate, not 2/3 of the PIP, and a little turned.
+      Quaterniond distal = in.segments[f.intermediate].orientation * flexion_rotation(0.3) *
+                           Quaterniond(Eigen::AngleAxisd(0.04, Vector3d::UnitY()));
+      measure(in, f.distal, distal);
+    }
+    HandOutput out;
+    solve_hand(in, out);
+    for (const Finger& f : kFingers) {
+      const JointPose& d = out.joints[f.distal];
+      EXPECT_LT(angle_between(d.orientation, in.segments[f.distal].orientation), 1e-9) << f.distal;
+      EXPECT_TRUE(d.flags & kTrackedFlag) << f.distal;
+      EXPECT_FALSE(d.flags & kInferredFlag) << f.distal;
+      // The tip continues the measured distal.
+      EXPECT_LT(angle_between(out.joints[f.distal + 1].orientation, d.orientation), 1e-9);
+    }
+  }
+}
+
+TEST(Skeleton, ADistalWithoutAChannelBendsTwoThirdsOfItsMeasuredIntermediate) {
+  HandInput in = turned_hand_with_flexed_fingers(SH_HAND_RIGHT);
+  HandOutput out;
+  solve_hand(in, out);
+  for (const Finger& f : kFingers) {
+    const Quaterniond& prox = in.segments[f.proximal].orientation;
+    const Quaterniond& inter = in.segments[f.intermediate].orientation;
+    Quaterniond expected = inter * flexion_rotation(kDistalCoupling * flexion_angle(prox, inter));
+    const JointPose& d = out.joints[f.distal];
+    EXPECT_LT(angle_between(d.orientation, expected), 1e-9) << f.distal;
+    EXPECT_TRUE(d.flags & kInferredFlag) << f.distal;
+    EXPECT_FALSE(d.flags & kTrackedFlag) << f.distal;
+  }
+  // Without a measured intermediate there is nothing to couple: the distal rests straight.
+  in.segments[SH_SEGMENT_MIDDLE_INTERMEDIATE] = SegmentInput{};
+  solve_hand(in, out);
+  EXPECT_LT(angle_between(out.joints[SH_SEGMENT_MIDDLE_DISTAL].orientation,
+                          in.segments[SH_SEGMENT_MIDDLE_PROXIMAL].orientation),
+            1e-9);
+  EXPECT_TRUE(out.joints[SH_SEGMENT_MIDDLE_DISTAL].flags & kInferredFlag);
+  EXPECT_TRUE(out.joints[SH_SEGMENT_MIDDLE_INTERMEDIATE].flags & kInferredFlag);
+}
+
+TEST(Skeleton, TheThumbMetacarpalIsMeasuredWhenBound) {
+  for (sh_hand hand : {SH_HAND_RIGHT, SH_HAND_LEFT}) {
+    HandInput in = turned_hand_with_flexed_fingers(hand);
+    const Quaterniond& palm = in.segments[SH_SEGMENT_PALM].orientation;
+    HandOutput out;
+    solve_hand(in, out);
+    const JointPose* mc = &out.joints[SH_SEGMENT_THUMB_METACARPAL];
+    EXPECT_LT(angle_between(mc->orientation,
+                            palm * rest_relative_to_palm(hand, SH_SEGMENT_THUMB_METACARPAL)),
+              1e-9);
+    EXPECT_TRUE(mc->flags & kInferredFlag);
+    // Bound: the thumb's three segments take their channels.
+    Quaterniond q_mc = palm * rest_relative_to_palm(hand, SH_SEGMENT_THUMB_METACARPAL) *
+                       flexion_rotation(0.4) *
+                       Quaterniond(Eigen::AngleAxisd(0.2, Vector3d::UnitZ()));
+    Quaterniond q_prox = q_mc * flexion_rotation(0.3);
+    Quaterniond q_distal = q_prox * flexion_rotation(0.5);
+    measure(in, SH_SEGMENT_THUMB_METACARPAL, q_mc);
+    measure(in, SH_SEGMENT_THUMB_PROXIMAL, q_prox);
+    measure(in, SH_SEGMENT_THUMB_DISTAL, q_distal);
+    solve_hand(in, out);
+    for (int s :
+         {SH_SEGMENT_THUMB_METACARPAL, SH_SEGMENT_THUMB_PROXIMAL, SH_SEGMENT_THUMB_DISTAL}) {
+      EXPECT_LT(angle_between(out.joints[s].orientation, in.segments[s].orientation), 1e-9) << s;
+      EXPECT_TRUE(out.joints[s].flags & kTrackedFlag) << s;
+      EXPECT_FALSE(out.joints[s].flags & kInferredFlag) << s;
+    }
+    EXPECT_LT(angle_between(out.joints[SH_SEGMENT_THUMB_TIP].orientation, q_distal), 1e-9);
+  }
+}
+
+TEST(Skeleton, FingerMetacarpalsFollowThePalm) {
+  HandInput in = turned_hand_with_flexed_fingers(SH_HAND_LEFT);
+  const Quaterniond& palm = in.segments[SH_SEGMENT_PALM].orientation;
+  HandOutput out;
+  solve_hand(in, out);
+  for (int s : {SH_SEGMENT_INDEX_METACARPAL, SH_SEGMENT_MIDDLE_METACARPAL,
+                SH_SEGMENT_RING_METACARPAL, SH_SEGMENT_LITTLE_METACARPAL}) {
+    EXPECT_LT(angle_between(out.joints[s].orientation, palm), 1e-9) << s;
+    EXPECT_TRUE(out.joints[s].flags & kTrackedFlag) << s;  // as tracked as the palm
+    EXPECT_FALSE(out.joints[s].flags & kInferredFlag) << s;
+  }
+  // An untracked palm: the metacarpals are no more tracked than it is.
+  in.segments[SH_SEGMENT_PALM] = SegmentInput{};
+  solve_hand(in, out);
+  EXPECT_FALSE(out.joints[SH_SEGMENT_MIDDLE_METACARPAL].flags & kTrackedFlag);
+}
 
 TEST(Skeleton, DistalFlexesTwoThirdsOfTheIntermediate) {
   HandInput in = flat_hand(SH_HAND_RIGHT);

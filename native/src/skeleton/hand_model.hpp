@@ -1,10 +1,12 @@
 // The hand skeleton: the 26 OpenXR joints of one hand solved from the measured segments.
 // Pure functions of their inputs, in the right-handed Y-up frame; the tracker converts to
 // the output convention. Rules (DESIGN.md §3, paper Eq. 1):
-//   - measured segments take their channel's orientation (mounting already applied);
+//   - measured segments take their channel's orientation (mounting already applied), any
+//     phalanx and the thumb metacarpal wherever a channel is bound;
 //   - palm, wrist and the four finger metacarpals follow the palm (back-of-hand IMU);
-//   - the distal phalanx bends 2/3 of the intermediate's flexion relative to the proximal
-//     (swing-twist about the segment's x axis) when its finger has an intermediate sensor;
+//   - a distal phalanx without its own channel bends 2/3 of the intermediate's flexion
+//     relative to the proximal (swing-twist about the segment's x axis) when its finger has
+//     an intermediate sensor;
 //   - other segments keep the rest pose relative to their parent and are flagged inferred;
 //   - positions: wrist from the position channel (or the anchor), then forward kinematics
 //     along the bone lengths.
