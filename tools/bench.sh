@@ -24,7 +24,7 @@ echo "=== build (release, benchmarks on) ==="
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEADYHAND_BUILD_TESTS=OFF \
   -DSTEADYHAND_BUILD_BENCH=ON -DSTEADYHAND_BROAD_DIR="$data" >"$work/configure.log"
 cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost \
-  steadyhand_bench_stress
+  steadyhand_bench_stress steadyhand_bench_scale bench_yost natnet_bench
 
 echo "=== anchors: virtual environment (PyPI: numpy scipy vqf imufusion) ==="
 venv="$build/venv"
@@ -69,8 +69,16 @@ rate=$("$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" -
 "$work/anchor_cost" "$work/trial01.f64" "$rate" --benchmark_min_time=0.5 \
   --benchmark_out="$work/cost_anchors.json" --benchmark_out_format=json
 
+echo "=== latency per stage, 32 IMUs at 1 kHz, growth (bench/scale/bench_scale.cpp) ==="
+"$build/bench/steadyhand_bench_scale" --markdown "$work/scale.md"
+echo "=== through the Yost emulator's pseudo-terminals, up to 32 sensors at 1 kHz ==="
+"$build/bench/yost/bench_yost" 10 --scale --markdown "$work/yost.md"
+echo "=== through the NatNet emulator: 1 rigid body at 120 Hz, 2 at 240 Hz ==="
+"$build/bench/natnet/natnet_bench" 10 --markdown "$work/natnet.md"
+
 echo "=== scoring every filter with one metric; writing bench/RESULTS.md and README.md ==="
 "$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" --native "$work/native" \
   --cost "$work/cost_steadyhand.json,$work/cost_anchors.json" \
   --heldout "$work/native_A,$work/native_B" --folds "$folds" --stress "$work/stress.json,$work/stress" \
+  --scale "$work/scale.md,$work/yost.md,$work/natnet.md" \
   --results "$root/bench/RESULTS.md" --readme "$root/README.md"
