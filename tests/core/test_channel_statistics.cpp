@@ -11,15 +11,6 @@
 namespace steadyhand::testing {
 namespace {
 
-std::vector<sh_channel_info> channels_of(sh_tracker* t) {
-  std::vector<sh_channel_info> list(SH_MAX_CHANNELS);
-  for (auto& c : list) c.struct_size = sizeof c;
-  uint32_t n = 0;
-  EXPECT_EQ(sh_tracker_enumerate_channels(t, SH_MAX_CHANNELS, &n, list.data()), SH_OK);
-  list.resize(n);
-  return list;
-}
-
 sh_channel_statistics stats_of(sh_tracker* t, sh_channel_id id) {
   sh_channel_statistics s{};
   s.struct_size = sizeof s;

@@ -475,8 +475,9 @@ SH_API int64_t SH_CALL sh_get_time_ns(void);
 /**
  * Reads one segment's pose, in the tracker's convention: a copy of the hand's last solve (the
  * driver thread solves the hand once for every new sample of a channel bound to it), with
- * SH_POSE_STALE and SH_POSE_POSITION_TRACKED judged now, on each input's source clock. Never
- * blocks, never allocates, never a torn value.
+ * SH_POSE_STALE and SH_POSE_POSITION_TRACKED judged now, on each input's source clock (the
+ * host's coarse monotonic clock: up to one kernel tick late, a few ms). Never blocks, never
+ * allocates, never a torn value.
  * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (bad hand/segment, NULL out).
  *         A hand with no data is not an error: out_pose->flags is then 0.
  * @thread_safety any thread, wait-free with respect to driver threads. @since 0.1

@@ -53,6 +53,15 @@ int64_t ChannelRegistry::source_now_ns(int index) const {
                                                : monotonic_ns();
 }
 
+int64_t ChannelRegistry::source_now_coarse_ns(int index, int64_t& host_now) const {
+  if (index >= 0 && index < SH_MAX_SOURCES) {
+    const SourceClock& c = clocks_[static_cast<size_t>(index)];
+    if (c.own.load(std::memory_order_acquire)) return c.now_ns.load(std::memory_order_acquire);
+  }
+  if (host_now == 0) host_now = monotonic_coarse_ns();
+  return host_now;
+}
+
 bool ChannelRegistry::has_own_clock(int index) const {
   if (index < 0 || index >= SH_MAX_SOURCES) return false;
   return clocks_[static_cast<size_t>(index)].own.load(std::memory_order_acquire);

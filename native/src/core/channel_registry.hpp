@@ -68,6 +68,9 @@ class ChannelRegistry {
   sh_source_id source_id_locked(int index) const;
   /// The source's clock: its own time if it has one, else the host's (any thread).
   int64_t source_now_ns(int index) const;
+  /// The source's clock for a staleness judgement: its own time, or the host's coarse clock
+  /// (base/clock.hpp), read at most once per `host_now` (0: not read yet). Any thread.
+  int64_t source_now_coarse_ns(int index, int64_t& host_now) const;
   /// True if the source stamps its samples on its own clock, not the host's (any thread).
   bool has_own_clock(int index) const;
   /// The source's driver thread: its clock now.

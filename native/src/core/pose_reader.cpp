@@ -160,9 +160,11 @@ uint32_t PoseReader::stale_now(const HandSnapshot::Input* inputs,
                                const HandSnapshot::Timeouts& timeouts, uint32_t wanted,
                                bool* position_lost) const {
   uint32_t stale = 0;
+  int64_t host_now = 0;  // the host's clock, read once for all the inputs on it
   for (uint32_t m = wanted; m != 0; m &= m - 1) {
     const int i = __builtin_ctz(m);
-    const int64_t age = registry_.source_now_ns(inputs[i].source_index) - inputs[i].last_ns;
+    const int64_t age =
+        registry_.source_now_coarse_ns(inputs[i].source_index, host_now) - inputs[i].last_ns;
     if (age > timeouts.stale_ns) stale |= 1u << i;
     if (i == skeleton::kPositionInput && age > timeouts.lost_ns) *position_lost = true;
   }

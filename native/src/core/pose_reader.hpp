@@ -52,7 +52,9 @@ class PoseReader {
   /// `times`: a measured solve (no input stale, the position tracked), the inputs' sources and
   /// times recorded there; null: the truth solve.
   void build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const;
-  /// The inputs among `wanted` that are stale now, and whether the position is lost.
+  /// The inputs among `wanted` that are stale now, and whether the position is lost; "now" on
+  /// each input's source clock, the host's read once, coarse (a tick's error, a few ms, against
+  /// time-outs of 0.25 s and 2 s by default).
   uint32_t stale_now(const HandSnapshot::Input* inputs, const HandSnapshot::Timeouts& timeouts,
                      uint32_t wanted, bool* position_lost) const;
 
