@@ -13,9 +13,9 @@
 #include <time.h>
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -228,8 +228,7 @@ void latency(const Setup& s, bool hog, double seconds) {
   std::vector<std::string> row = {s.label + (hog ? ", CPU hog on every core" : ", unloaded")};
   for (int k = 0; k < 6; ++k) {
     std::printf("  %-15s %8.1f %8.1f %9.1f\n", names[k], pct(p50[k], 0.5), p99[k], mx[k]);
-    row.push_back(num(pct(p50[k], 0.5), 0) + " / " + num(p99[k], 0) + " / " +
-                  num(mx[k], 0));
+    row.push_back(num(pct(p50[k], 0.5), 0) + " / " + num(p99[k], 0) + " / " + num(mx[k], 0));
   }
   row.push_back(p99[5] <= 1000 ? "met" : "not met");
   md_row(row);
@@ -269,8 +268,8 @@ void scale(const Setup& s, double seconds, double window_s) {
       "%llu; fewest samples on a channel %llu; lag p99 per %.0f s window (ms): %s\n",
       s.label.c_str(), seconds, 100 * core, 100 * physics, pct(reads.segment_ns, 0.5),
       pct(reads.segment_ns, 0.99), pct(reads.hand_ns, 0.5), pct(reads.hand_ns, 0.99),
-      static_cast<unsigned long long>(gaps), static_cast<unsigned long long>(min_samples),
-      window_s, windows.c_str());
+      static_cast<unsigned long long>(gaps), static_cast<unsigned long long>(min_samples), window_s,
+      windows.c_str());
   md_row({s.label, num(seconds, 0) + " s", num(100 * core, 1) + " %",
           num(100 * (core - physics), 1) + " %", num(pct(reads.segment_ns, 0.5), 0),
           num(pct(reads.hand_ns, 0.5), 0), std::to_string(gaps), windows,
@@ -285,23 +284,6 @@ struct GrowthPoint {
   uint64_t gaps;
   double cpu_us_per_s = 0;  ///< the tracker's threads, physics excluded
 };
-
-/// Least squares of cost = a * wake-ups + b * samples (both per second): a source thread
-/// wakes once per instant (rate_hz) and handles `channels` samples then.
-void fit_wakeups_and_samples(const std::vector<GrowthPoint>& g, double* a_us, double* b_us) {
-  double sww = 0, swn = 0, snn = 0, swc = 0, snc = 0;
-  for (const auto& p : g) {
-    const double w = p.rate_hz, n = p.rate_hz * p.channels, c = p.cpu_us_per_s;
-    sww += w * w;
-    swn += w * n;
-    snn += n * n;
-    swc += w * c;
-    snc += n * c;
-  }
-  const double det = sww * snn - swn * swn;
-  *a_us = (swc * snn - snc * swn) / det;
-  *b_us = (snc * sww - swc * swn) / det;
-}
 
 GrowthPoint growth_point(int channels, double rate_hz, double seconds) {
   Setup s = imus(channels, rate_hz);
@@ -354,7 +336,8 @@ int main(int argc, char** argv) {
      << " s each after a 1 s warm-up. The transport wait here is the driver thread's wake-up "
         "after the sample fell due; through the Yost emulator's pseudo-terminals it is the serial "
         "path (`bench_yost` below). Goal: total p99 ≤ 1 ms at 3 × 200 Hz.\n\n";
-  md_row({"setup", "transport wait", "decode", "filter", "solve", "publish", "total", "p99 ≤ 1 ms"});
+  md_row(
+      {"setup", "transport wait", "decode", "filter", "solve", "publish", "total", "p99 ≤ 1 ms"});
   md_row({"---", "---", "---", "---", "---", "---", "---", "---"});
   for (bool hog : {false, true}) {
     latency(imus(3, 200), hog, lat_s);
@@ -366,7 +349,8 @@ int main(int argc, char** argv) {
         "time minus the reading thread's) per second of wall time; `tracker` subtracts the "
         "simulator's physics, measured alone. Reads: every millisecond, 52 segment reads and 2 "
         "hand reads, median cost per call — a frame's reads, after the writers on the other core "
-        "rewrote those cache lines, so above the hot-loop figures of the pose-read table. Lag: the worst channel's p99 of sample time to pose "
+        "rewrote those cache lines, so above the hot-loop figures of the pose-read table. Lag: the "
+        "worst channel's p99 of sample time to pose "
         "readable, per window. Goals: tracker < 10 % of one core, lag p99 ≤ 5 ms without "
         "growth, no sequence gaps.\n\n";
   md_row({"setup", "run", "CPU", "tracker", "segment read ns", "hand read ns", "sequence gaps",
@@ -382,46 +366,56 @@ int main(int argc, char** argv) {
     for (double r : rates) g.push_back(growth_point(c, r, growth_s));
   }
   md << "\n## Growth: cost per sample and per read\n\n"
-     << "One source thread per hand's worth of IMUs (32: both hands in one), "
-     << num(growth_s, 0)
+     << "One source thread per hand's worth of IMUs (32: both hands in one), " << num(growth_s, 0)
      << " s each. µs of the tracker's threads per sample (with the simulator's physics, and "
         "without it), the median whole-hand read while they run, and the worst lag p99.\n\n";
   md_row({"channels", "rate", "µs per sample", "tracker µs per sample", "hand read ns",
           "lag p99 ms", "gaps"});
   md_row({"---", "---", "---", "---", "---", "---", "---"});
-  double lo = 1e9, hi = 0;
   std::string knee;
   for (const auto& p : g) {
     md_row({std::to_string(p.channels), num(p.rate_hz, 0) + " Hz", num(p.us_per_sample, 2),
             num(p.tracker_us_per_sample, 2), num(p.read_ns, 0), num(p.lag_p99_ms, 2),
             std::to_string(p.gaps)});
-    if (p.channels >= 3) {
-      lo = std::min(lo, p.tracker_us_per_sample);
-      hi = std::max(hi, p.tracker_us_per_sample);
-    }
     if (knee.empty() && (p.lag_p99_ms > 5.0 || p.gaps > 0)) {
       knee = std::to_string(p.channels) + " channels at " + num(p.rate_hz, 0) + " Hz";
     }
   }
-  double wake_us = 0, sample_us = 0;
-  fit_wakeups_and_samples(g, &wake_us, &sample_us);
-  double worst_rel = 0;
-  for (const auto& p : g) {
-    const double model = wake_us * p.rate_hz + sample_us * p.rate_hz * p.channels;
-    worst_rel = std::max(worst_rel, std::abs(p.cpu_us_per_s - model) / std::max(model, 1.0));
+  // Where adding channels stops being cheaper per sample: per rate, the fewest channels whose
+  // cost per sample is within 25 % of the 32-channel figure.
+  auto at = [&](int c, double r) -> const GrowthPoint& {
+    for (const auto& p : g) {
+      if (p.channels == c && p.rate_hz == r) return p;
+    }
+    return g.front();
+  };
+  std::string knees;
+  for (double r : rates) {
+    const double c32 = at(32, r).tracker_us_per_sample;
+    int knee_c = 32;
+    for (int c : channel_counts) {
+      if (at(c, r).tracker_us_per_sample <= 1.25 * c32) {
+        knee_c = c;
+        break;
+      }
+    }
+    knees += (knees.empty() ? "" : "; ") + num(r, 0) + " Hz: " +
+             (knee_c < 32 ? std::to_string(knee_c) + " channels"
+                          : std::string("none up to 32 channels (still falling)"));
   }
-  std::printf("fit: %.2f us per wake-up + %.2f us per sample; worst point off by %.0f %%\n",
-              wake_us, sample_us, 100 * worst_rel);
-  md << "\nThe tracker's cost (physics excluded) fits " << num(wake_us, 1)
-     << " µs per wake-up of a source thread plus " << num(sample_us, 2)
-     << " µs per sample (least squares over the table; the worst point is off by "
-     << num(100 * worst_rel, 0)
-     << " %): linear in the rate and in the channels, the per-sample cost falling as more "
-        "channels share a wake-up (from "
-     << num(lo, 2) << " to " << num(hi, 2) << " µs per sample from 3 to 32 channels). "
-     << (knee.empty() ? std::string("No knee up to 32 × 1 kHz: no configuration lost a sample "
-                                    "or lagged beyond 5 ms.")
-                      : "The knee: " + knee + " is the first to lag beyond 5 ms or lose samples.")
+  const double doubling = at(32, 1000).cpu_us_per_s / std::max(at(16, 1000).cpu_us_per_s, 1.0);
+  std::printf("knees: %s; 16 -> 32 channels at 1 kHz: x%.2f CPU\n", knees.c_str(), doubling);
+  md << "\nPer second, the tracker's cost (physics excluded) grows with the rate and with the "
+        "channels, but less than in proportion to the channels: a source thread's wake-up costs "
+        "more than a sample's processing, so channels that share a wake-up are cheaper (at 1 kHz, "
+     << num(at(1, 1000).tracker_us_per_sample, 2) << " µs per sample with 1 channel, "
+     << num(at(32, 1000).tracker_us_per_sample, 2)
+     << " with 32; doubling 16 → 32 channels multiplies the CPU by " << num(doubling, 2)
+     << "). The knee, from where one more channel costs about what the last did (cost per "
+        "sample within 25 % of the 32-channel figure): "
+     << knees << ". "
+     << (knee.empty() ? std::string("No configuration lost a sample or lagged beyond 5 ms.")
+                      : "The first to lag beyond 5 ms or lose samples: " + knee + ".")
      << "\n";
   std::printf("\n%s", md.str().c_str());
   if (!out.empty()) std::ofstream(out) << md.str();

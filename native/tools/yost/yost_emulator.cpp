@@ -135,7 +135,7 @@ struct Emulator::Sensor {
 };
 
 Emulator::Emulator(Config config) : cfg_(std::move(config)) {
-  if (cfg_.sensors < 1 || cfg_.sensors > 16) throw std::runtime_error("sensors must be 1..16");
+  if (cfg_.sensors < 1 || cfg_.sensors > 32) throw std::runtime_error("sensors must be 1..32");
   model_ = std::make_unique<sim::GloveModel>(cfg_.glove);
   for (int i = 0; i < cfg_.sensors; ++i) {
     auto s = std::make_unique<Sensor>();

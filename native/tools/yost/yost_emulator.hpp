@@ -39,7 +39,7 @@ struct Faults {
 };
 
 struct Config {
-  int sensors = 3;
+  int sensors = 3;                     ///< 1..32 pseudo-terminals
   sim::GloveConfig glove;              ///< motion, seed, hand, noise
   uint32_t first_serial = 0x12345678;  ///< sensor i: first_serial + i
   std::string firmware = "01Jan2016E00";
