@@ -13,7 +13,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cpu_hog.hpp"
 #include "drivers/sim/glove_model.hpp"
 #include "steadyhand/steadyhand.h"
 
@@ -180,27 +180,8 @@ std::string num(double v, int decimals) {
 
 // --- latency ---------------------------------------------------------------------------------
 
-struct Hog {
-  std::atomic<bool> stop{false};
-  std::vector<std::thread> threads;
-  void start() {
-    unsigned n = std::max(1u, std::thread::hardware_concurrency());
-    for (unsigned i = 0; i < n; ++i) {
-      threads.emplace_back([this] {
-        volatile double x = 1;
-        while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
-      });
-    }
-  }
-  ~Hog() {
-    stop = true;
-    for (auto& t : threads) t.join();
-  }
-};
-
 void latency(const Setup& s, bool hog, double seconds) {
-  Hog h;
-  if (hog) h.start();
+  steadyhand::bench::CpuHog h(hog);
   Run r(s);
   run_reads_for(r, 1.0, nullptr);  // warm-up: filters initialised
   sh_tracker_reset_channel_statistics(r.t, SH_INVALID_ID);

@@ -4,5 +4,6 @@
 if(STEADYHAND_WITH_YOST)
   add_executable(bench_yost bench_yost.cpp)
   target_link_libraries(bench_yost PRIVATE steadyhand_static steadyhand_yost_emulator steadyhand_yost_codec)
+  target_include_directories(bench_yost PRIVATE ${PROJECT_SOURCE_DIR}/bench)
   steadyhand_warnings(bench_yost)
 endif()

@@ -9,7 +9,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/cpu_hog.hpp"
 #include "drivers/yost/codec.hpp"
 #include "steadyhand/steadyhand.h"
 #include "yost_emulator.hpp"
@@ -116,24 +116,6 @@ std::string thread_name(int tid) {
   return s;
 }
 
-struct Hog {
-  std::atomic<bool> stop{false};
-  std::vector<std::thread> threads;
-  explicit Hog(bool on) {
-    if (!on) return;
-    for (unsigned i = 0; i < std::max(1u, std::thread::hardware_concurrency()); ++i) {
-      threads.emplace_back([this] {
-        volatile double x = 1;
-        while (!stop.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
-      });
-    }
-  }
-  ~Hog() {
-    stop = true;
-    for (auto& t : threads) t.join();
-  }
-};
-
 // The paper's three segments, then the rest of a hand, then the other hand.
 const char* const kSeg[] = {"palm",          "index_proximal",   "index_intermediate",
                             "index_distal",  "middle_proximal",  "middle_intermediate",
@@ -157,7 +139,7 @@ bool run_config(int sensors, int rate_hz, bool hog, double seconds, bool cpu_pha
   yost_emu::Emulator emu(cfg);
   emu.start();
   emu.record_writes(true);
-  Hog h(hog);
+  steadyhand::bench::CpuHog h(hog);
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
   sh_tracker* tr = nullptr;

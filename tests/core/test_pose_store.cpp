@@ -20,6 +20,29 @@
 using namespace steadyhand;
 using namespace steadyhand::testing;
 
+namespace {
+
+/// The channel bound to the right palm (SH_INVALID_ID if none).
+sh_channel_id palm_channel(const sh_tracker* t) {
+  for (const sh_channel_info& c : channels_of(t)) {
+    if (c.hand == SH_HAND_RIGHT && c.segment == SH_SEGMENT_PALM) return c.id;
+  }
+  return SH_INVALID_ID;
+}
+
+/// Runs a finite source to its end with `watch` attached to the pipeline; false if it did not
+/// finish. The tracker is stopped and the tap detached afterwards.
+bool run_watched(sh_tracker* t, sh_source_id src, WatchTap& watch) {
+  t->impl.attach_tap(watch);
+  bool ok = sh_tracker_start(t) == SH_OK &&
+            wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(60));
+  ok = sh_tracker_stop(t) == SH_OK && ok;
+  t->impl.detach_tap(watch);
+  return ok;
+}
+
+}  // namespace
+
 // Inside the tap's `published` (the driver thread, right after the sample): the hand read then
 // carries that very sample — its time stamp and its sample count — for every palm sample.
 TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
@@ -27,14 +50,7 @@ TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
   sh_source_id src;
   ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=demo&realtime=0&marker=0&duration_s=3", &src),
             SH_OK);
-  sh_channel_id palm = SH_INVALID_ID;
-  uint32_t n = 0;
-  sh_channel_info ch[8];
-  for (auto& c : ch) c.struct_size = sizeof(c);
-  ASSERT_EQ(sh_tracker_enumerate_channels(t, 8, &n, ch), SH_OK);
-  for (uint32_t i = 0; i < n; ++i) {
-    if (ch[i].segment == SH_SEGMENT_PALM) palm = ch[i].id;
-  }
+  const sh_channel_id palm = palm_channel(t);
   ASSERT_NE(palm, SH_INVALID_ID);
   std::mutex mu;
   int checked = 0, behind = 0;
@@ -46,11 +62,7 @@ TEST(PoseStore, AReadAfterASamplesPublicationReflectsIt) {
     ++checked;
     if (p.timestamp_ns != snap.timestamp_ns || p.sequence != snap.samples) ++behind;
   });
-  t->impl.attach_tap(watch);
-  ASSERT_EQ(sh_tracker_start(t), SH_OK);
-  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(60)));
-  ASSERT_EQ(sh_tracker_stop(t), SH_OK);
-  t->impl.detach_tap(watch);
+  ASSERT_TRUE(run_watched(t, src, watch));
   EXPECT_GT(checked, 200);
   EXPECT_EQ(behind, 0) << "reads that did not show the sample just published, of " << checked;
   sh_tracker_destroy(t);
@@ -64,14 +76,7 @@ TEST(PoseStore, AFrameOfChannelsIsSolvedOnceWithAllOfThem) {
   sh_source_id src;
   ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=flex&realtime=0&marker=0&duration_s=2", &src),
             SH_OK);
-  sh_channel_id palm = SH_INVALID_ID;
-  uint32_t n = 0;
-  sh_channel_info ch[8];
-  for (auto& c : ch) c.struct_size = sizeof(c);
-  ASSERT_EQ(sh_tracker_enumerate_channels(t, 8, &n, ch), SH_OK);
-  for (uint32_t i = 0; i < n; ++i) {
-    if (ch[i].segment == SH_SEGMENT_PALM) palm = ch[i].id;
-  }
+  const sh_channel_id palm = palm_channel(t);
   ASSERT_NE(palm, SH_INVALID_ID);
   std::mutex mu;
   int checked = 0, mixed = 0;
@@ -85,11 +90,7 @@ TEST(PoseStore, AFrameOfChannelsIsSolvedOnceWithAllOfThem) {
     ++checked;
     if (inter != 3 * snap.samples) ++mixed;
   });
-  t->impl.attach_tap(watch);
-  ASSERT_EQ(sh_tracker_start(t), SH_OK);
-  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED, std::chrono::seconds(60)));
-  ASSERT_EQ(sh_tracker_stop(t), SH_OK);
-  t->impl.detach_tap(watch);
+  ASSERT_TRUE(run_watched(t, src, watch));
   EXPECT_GT(checked, 150);
   EXPECT_EQ(mixed, 0) << "hand reads mixing two instants, of " << checked;
   sh_tracker_destroy(t);
