@@ -474,7 +474,8 @@ SH_API int64_t SH_CALL sh_get_time_ns(void);
 
 /**
  * Reads one segment's pose, in the tracker's convention: a copy of the hand's last solve (the
- * driver thread solves the hand once for every new sample of a channel bound to it), with
+ * driver thread solves the hand after every new sample of a channel bound to it, or once per
+ * frame for a source that delivers its channels of one instant together), with
  * SH_POSE_STALE and SH_POSE_POSITION_TRACKED judged now, on each input's source clock (the
  * host's coarse monotonic clock: up to one kernel tick late, a few ms). Never blocks, never
  * allocates, never a torn value.
