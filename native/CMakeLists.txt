@@ -47,11 +47,12 @@ function(steadyhand_layer name)
   steadyhand_layer_includes(${name} ${layer})
 endfunction()
 
-# base: errors, clocks, the seqlock, logging, URIs, names, the driver interface, the sample
-# types and the sample-tap interface. Its public include paths are the public header's folder
+# base: errors, clocks, the seqlock, logging, URIs, names, UDP sockets, the driver interface,
+# the sample types and the sample-tap interface. Its public include paths are the public header's folder
 # and the generated version header.
 steadyhand_layer(steadyhand_base
   SOURCES src/base/clock.cpp src/base/latency_histogram.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
+          src/base/udp_socket.cpp
   USES Eigen3::Eigen Threads::Threads)
 target_include_directories(steadyhand_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include

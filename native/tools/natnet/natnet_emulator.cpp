@@ -7,12 +7,12 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "drivers/natnet/natnet_udp.hpp"
+#include "base/udp_socket.hpp"
 
 namespace steadyhand::natnet_emu {
 
-using natnet::Endpoint;
-using natnet::UdpSocket;
+using net::Endpoint;
+using net::UdpSocket;
 
 namespace {
 
@@ -91,10 +91,10 @@ Emulator::Emulator(EmulatorConfig config) : config_(std::move(config)) {
     throw std::invalid_argument("rate_hz out of range");
   if (config_.markers < 0 || config_.markers > 1000)
     throw std::invalid_argument("markers out of range");
-  if (!natnet::parse_ipv4(config_.bind_address, bind_be_)) {
+  if (!net::parse_ipv4(config_.bind_address, bind_be_)) {
     throw std::invalid_argument("bind address must be a dotted IPv4 address");
   }
-  if (!natnet::parse_ipv4(config_.group, group_be_) || !natnet::is_multicast(group_be_)) {
+  if (!net::parse_ipv4(config_.group, group_be_) || !net::is_multicast(group_be_)) {
     throw std::invalid_argument("group must be an IPv4 multicast address");
   }
   rigid_body_name_ = config_.rigid_body_name;
@@ -543,7 +543,7 @@ void Emulator::run() {
     bool ready[1] = {false};
     const UdpSocket* socks[1] = {cmd};
     if (cmd) {
-      natnet::wait_readable(socks, 1, timeout_ms, ready);
+      net::wait_readable(socks, 1, timeout_ms, ready);
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
     }

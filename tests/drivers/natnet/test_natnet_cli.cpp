@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/udp_socket.hpp"
 #include "drivers/natnet/natnet_client_encoder.hpp"
 #include "drivers/natnet/natnet_golden.hpp"
-#include "drivers/natnet/natnet_udp.hpp"
 
 using natnet_test::golden_path;
 using nlohmann::json;
@@ -172,6 +172,7 @@ TEST(NatNetCli, EmulatorProcessAnswersConnect) {
   }
   ASSERT_GT(port, 0u) << "no 'client URI' line";
   using namespace steadyhand::natnet;
+  using namespace steadyhand::net;
   UdpSocket s;
   s.open();
   s.bind(ipv4_be(127, 0, 0, 1), 0);

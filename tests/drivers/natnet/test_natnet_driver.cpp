@@ -26,10 +26,10 @@
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/udp_socket.hpp"
 #include "common/robustness_log.hpp"
 #include "drivers/natnet/natnet_driver.hpp"
 #include "drivers/natnet/natnet_helpers.hpp"
-#include "drivers/natnet/natnet_udp.hpp"
 #include "natnet/natnet_emulator.hpp"
 
 using namespace steadyhand;
@@ -634,9 +634,9 @@ TEST(NatNetRobustness, VersionChangeUnderARunningSessionIsFollowed) {
 
 TEST(NatNetRobustness, NoServerReportsDisconnected) {
   // A port with nobody listening on 127.0.0.1.
-  natnet::UdpSocket hold;
+  net::UdpSocket hold;
   hold.open();
-  hold.bind(natnet::ipv4_be(127, 0, 0, 1), 0);
+  hold.bind(net::ipv4_be(127, 0, 0, 1), 0);
   uint16_t port = hold.local_endpoint().port;
   hold.close();
   LedgerLine led("natnet");
@@ -731,10 +731,10 @@ std::string setup_namespace_loopback() {
   rtentry rt{};
   auto* dst = reinterpret_cast<sockaddr_in*>(&rt.rt_dst);
   dst->sin_family = AF_INET;
-  dst->sin_addr.s_addr = natnet::ipv4_be(224, 0, 0, 0);
+  dst->sin_addr.s_addr = net::ipv4_be(224, 0, 0, 0);
   auto* mask = reinterpret_cast<sockaddr_in*>(&rt.rt_genmask);
   mask->sin_family = AF_INET;
-  mask->sin_addr.s_addr = natnet::ipv4_be(240, 0, 0, 0);
+  mask->sin_addr.s_addr = net::ipv4_be(240, 0, 0, 0);
   char dev[] = "lo";
   rt.rt_dev = dev;
   rt.rt_flags = RTF_UP;

@@ -7,8 +7,8 @@
 #include <cstring>
 #include <thread>
 
+#include "base/udp_socket.hpp"
 #include "drivers/natnet/natnet_golden.hpp"
-#include "drivers/natnet/natnet_udp.hpp"
 #include "natnet/natnet_emulator.hpp"
 #include "natnet/natnet_server_encoder.hpp"
 
@@ -126,9 +126,9 @@ TEST(NatNetServerEncoder, Responses) {
 
 // Raw-socket client: no steadyhand client code, so this checks the emulator alone.
 namespace {
-using steadyhand::natnet::Endpoint;
-using steadyhand::natnet::ipv4_be;
-using steadyhand::natnet::UdpSocket;
+using steadyhand::net::Endpoint;
+using steadyhand::net::ipv4_be;
+using steadyhand::net::UdpSocket;
 
 struct RawClient {
   UdpSocket s;
@@ -152,7 +152,7 @@ struct RawClient {
         b.resize(static_cast<size_t>(n));
         return b;
       }
-      steadyhand::natnet::wait_readable(socks, 1, 20, ready);
+      steadyhand::net::wait_readable(socks, 1, 20, ready);
     }
     return {};
   }

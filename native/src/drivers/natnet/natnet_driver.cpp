@@ -10,12 +10,22 @@
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/udp_socket.hpp"
 #include "drivers/natnet/natnet_client_encoder.hpp"
 #include "drivers/natnet/natnet_clock.hpp"
 #include "drivers/natnet/natnet_parser.hpp"
-#include "drivers/natnet/natnet_udp.hpp"
 
 namespace steadyhand::natnet {
+
+using net::Endpoint;
+using net::ipv4_be;
+using net::ipv4_to_string;
+using net::is_multicast;
+using net::parse_ipv4;
+using net::resolve_ipv4;
+using net::UdpSocket;
+using net::wait_readable;
+
 namespace {
 
 [[noreturn]] void uri_fail(const Uri& uri, const std::string& what) {

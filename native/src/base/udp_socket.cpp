@@ -1,4 +1,4 @@
-#include "drivers/natnet/natnet_udp.hpp"
+#include "base/udp_socket.hpp"
 
 #include <arpa/inet.h>
 #include <netdb.h>
@@ -10,7 +10,7 @@
 #include <cstring>
 #include <stdexcept>
 
-namespace steadyhand::natnet {
+namespace steadyhand::net {
 namespace {
 
 [[noreturn]] void os_fail(const std::string& what) {
@@ -190,4 +190,4 @@ int wait_readable(const UdpSocket* const* sockets, size_t count, int timeout_ms,
   return k;
 }
 
-}  // namespace steadyhand::natnet
+}  // namespace steadyhand::net

@@ -1,4 +1,4 @@
-// Minimal IPv4 UDP socket wrapper (POSIX) used by the NatNet driver and the emulator.
+// Minimal IPv4 UDP socket wrapper (POSIX): the NatNet driver and emulator, the pose outputs.
 // Errors throw std::runtime_error with the OS message; receive never blocks (poll first).
 #pragma once
 
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace steadyhand::natnet {
+namespace steadyhand::net {
 
 /// An IPv4 endpoint; the address in network byte order.
 struct Endpoint {
@@ -70,4 +70,4 @@ class UdpSocket {
 /// (0 on timeout). EINTR counts as a timeout.
 int wait_readable(const UdpSocket* const* sockets, size_t count, int timeout_ms, bool* ready);
 
-}  // namespace steadyhand::natnet
+}  // namespace steadyhand::net
