@@ -63,6 +63,6 @@ if(STEADYHAND_BUILD_DEMO)
 endif()
 # Engine bindings: each folder decides what it can build here (and says so when it cannot).
 if(NOT STEADYHAND_FUZZ)
-  add_subdirectory(unity_plugin)
+  add_subdirectory(unity_plugin/Build~ unity_plugin)  # the package's build files live in Build~
   add_subdirectory(godot_plugin)
 endif()

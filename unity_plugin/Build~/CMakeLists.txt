@@ -1,4 +1,7 @@
-# The Unity package (UPM). What CMake does here:
+# The Unity package (UPM). This file is in Build~ because Unity imports every file of a package
+# folder except hidden ones (names ending in "~" or starting with "."): a CMakeLists.txt at the
+# package root would be imported as a text asset. The root CMakeLists.txt adds this folder with
+# the binary folder <build>/unity_plugin. What CMake does here:
 #  - links libsteadyhand.so once more for the package (same objects as the public library, but
 #    with RPATH $ORIGIN and no version suffix, so Unity finds it and its libserialport beside it);
 #  - install component "unity": copies it (and libserialport's .so, LGPL, as its own library)
@@ -7,6 +10,9 @@
 #  - target "unity_package": a UPM tarball with the binaries inside ("Add package from tarball"):
 #      cmake --build <build> --target unity_package   ->  <build>/unity_plugin/com.steadyhand.tracking-X.Y.Z.tgz
 # The C# tests are in tests/bindings/csharp.
+
+# The package folder (this file's parent).
+get_filename_component(_package_dir "${CMAKE_CURRENT_SOURCE_DIR}" DIRECTORY)
 
 if(STEADYHAND_SANITIZE)
   message(STATUS "steadyhand: Unity package binaries not built in a sanitizer build "
@@ -37,7 +43,7 @@ if(STEADYHAND_WITH_YOST AND SERIALPORT_LINK_LIBRARIES)
   string(REGEX REPLACE "^(libserialport\\.so\\.[0-9]+).*$" "\\1" _serial_name "${_serial_base}")
 endif()
 
-set(_plugin_dir ${CMAKE_CURRENT_SOURCE_DIR}/Runtime/Plugins/Linux/x86_64)
+set(_plugin_dir ${_package_dir}/Runtime/Plugins/Linux/x86_64)
 install(FILES $<TARGET_FILE:steadyhand_unity> DESTINATION ${_plugin_dir} COMPONENT unity
         EXCLUDE_FROM_ALL)
 if(_serial_file)
@@ -48,7 +54,7 @@ endif()
 set(STEADYHAND_UNITY_TARBALL
     ${CMAKE_CURRENT_BINARY_DIR}/com.steadyhand.tracking-${PROJECT_VERSION}.tgz)
 set(_pack_args
-  -DPACKAGE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+  -DPACKAGE_DIR=${_package_dir}
   -DSTAGE_DIR=${CMAKE_CURRENT_BINARY_DIR}/stage
   -DTARBALL=${STEADYHAND_UNITY_TARBALL}
   -DVERSION=${PROJECT_VERSION}
@@ -56,7 +62,7 @@ set(_pack_args
   -DSERIAL_LIB=${_serial_file}
   -DSERIAL_NAME=${_serial_name})
 add_custom_target(unity_package
-  COMMAND ${CMAKE_COMMAND} ${_pack_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/Build~/pack.cmake
+  COMMAND ${CMAKE_COMMAND} ${_pack_args} -P ${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake
   DEPENDS steadyhand_unity
   BYPRODUCTS ${STEADYHAND_UNITY_TARBALL}
   COMMENT "Unity package tarball ${STEADYHAND_UNITY_TARBALL}"
@@ -69,13 +75,13 @@ if(STEADYHAND_BUILD_TESTS)
     # binaries present, libsteadyhand's RPATH and its libserialport beside it.
     set(_test_tgz ${CMAKE_CURRENT_BINARY_DIR}/test-pack/com.steadyhand.tracking-${PROJECT_VERSION}.tgz)
     add_test(NAME unity_package_tarball
-      COMMAND ${CMAKE_COMMAND} -DPACKAGE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+      COMMAND ${CMAKE_COMMAND} -DPACKAGE_DIR=${_package_dir}
               -DSTAGE_DIR=${CMAKE_CURRENT_BINARY_DIR}/test-pack/stage -DTARBALL=${_test_tgz}
               -DVERSION=${PROJECT_VERSION} -DSTEADYHAND_LIB=$<TARGET_FILE:steadyhand_unity>
               -DSERIAL_LIB=${_serial_file} -DSERIAL_NAME=${_serial_name}
               -DPYTHON=${Python3_EXECUTABLE}
               -DCHECKER=${PROJECT_SOURCE_DIR}/tests/bindings/csharp/check_unity_package.py
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/Build~/pack.cmake)
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake)
     set_tests_properties(unity_package_tarball PROPERTIES TIMEOUT 60 LABELS "bindings;unity")
   endif()
 endif()
