@@ -56,7 +56,7 @@ namespace Steadyhand
         private void OnEnable()
         {
             if (tracker == null)
-                tracker = FindObjectOfType<SteadyhandTracker>();
+                tracker = SteadyhandTracker.FindInScene();
             Application.onBeforeRender += Follow;
         }
 

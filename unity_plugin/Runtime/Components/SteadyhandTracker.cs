@@ -186,6 +186,21 @@ namespace Steadyhand
             }
         }
 
+        /// <summary>
+        /// A tracker component of the open scenes (any one if there are several; null if none),
+        /// for followers left without one. Unity 2023.1 made FindObjectOfType obsolete (it sorts
+        /// by instance ID); FindAnyObjectByType (no sorting) replaces it there. Both are compiled
+        /// by Unity only: the #if picks by the editor's version define.
+        /// </summary>
+        public static SteadyhandTracker FindInScene()
+        {
+#if UNITY_2023_1_OR_NEWER
+            return FindAnyObjectByType<SteadyhandTracker>();
+#else
+            return FindObjectOfType<SteadyhandTracker>();
+#endif
+        }
+
         /// <summary>Flat-hand tare now (hand flat, palm down, pointing forward = +Z in Unity).</summary>
         public bool CalibrateFlatHand(Hand hand)
         {

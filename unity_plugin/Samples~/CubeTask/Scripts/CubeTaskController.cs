@@ -43,7 +43,7 @@ namespace Steadyhand.Samples.CubeTask
         private void Start()
         {
             if (tracker == null)
-                tracker = FindObjectOfType<SteadyhandTracker>();
+                tracker = SteadyhandTracker.FindInScene();
             tracker.onFlexBegin.AddListener(OnFlexBegin);
             _handMaterial = new Material(Shader.Find("Standard"));
             _handMaterial.color = Color.white;
