@@ -65,7 +65,7 @@ internal static class Check
     }
 }
 
-public static class BindingTests
+public static partial class BindingTests
 {
     private static string s_abiPath;
     private static string s_headerPath;

@@ -10,7 +10,9 @@ namespace Steadyhand
     /// driven (index = Segment value; leave the others empty). Bones are placed in the tracker
     /// Transform's space. A rig whose bones do not follow OpenXR's joint axes (-Z toward the
     /// fingertip in OpenXR, +Z in Unity after mirroring; +Y out of the back of the hand) needs
-    /// a child object per bone carrying the rig's own rotation offset.
+    /// a child object per bone carrying the rig's own rotation offset. Bones are set parents
+    /// first (<see cref="HandHierarchy.ApplyOrder"/>: wrist, palm, metacarpals, ...), so a rig
+    /// parented like the OpenXR joints keeps every bone on its pose.
     /// </summary>
     [AddComponentMenu("Steadyhand/Steadyhand Hand")]
     public sealed class SteadyhandHand : MonoBehaviour
@@ -80,10 +82,13 @@ namespace Steadyhand
             if (!_valid || bones == null)
                 return;
             Transform space = tracker.transform;
-            int n = Mathf.Min(bones.Length, HandPose.SegmentCount);
-            for (int i = 0; i < n; ++i)
+            // Parents before children (the wrist before the palm): setting a bone's world pose
+            // moves its children, so a child set first would be carried off its pose.
+            var order = HandHierarchy.ApplyOrder;
+            for (int k = 0; k < order.Count; ++k)
             {
-                Transform b = bones[i];
+                int i = (int)order[k];
+                Transform b = i < bones.Length ? bones[i] : null;
                 if (b == null)
                     continue;
                 SegmentPose p = _pose.GetSegment((Segment)i);

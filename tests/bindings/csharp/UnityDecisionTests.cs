@@ -1,0 +1,130 @@
+// The decisions of the Unity components, tested here because the components themselves need
+// UnityEngine and are never compiled here: each decision lives in the plain C# layer
+// (unity_plugin/Runtime/Core) and its component only asks it. Same runner as BindingTests.cs
+// (this is the same partial class); every test fails on the component's old behaviour.
+using System;
+using System.Collections.Generic;
+using System.IO;
+using System.Linq;
+using System.Runtime.InteropServices;
+using Steadyhand;
+
+public static partial class BindingTests
+{
+    // SteadyhandHand: bones are set parents first --------------------------------------------
+
+    public static void TestHandHierarchyMatchesTheLibrarysJointNames()
+    {
+        // The parent table is mirrored as data (the C API has none): check it against the
+        // library's own joint names, "<finger>_<joint>" along each finger.
+        string[] chain = { "metacarpal", "proximal", "intermediate", "distal", "tip" };
+        Check.Equal(Segment.None, HandHierarchy.Parent(Segment.Wrist), "the wrist is the root");
+        Check.Equal(Segment.Wrist, HandHierarchy.Parent(Segment.Palm), "the palm is a child of the wrist");
+        for (int i = 0; i < HandPose.SegmentCount; ++i)
+        {
+            var s = (Segment)i;
+            if (s == Segment.Wrist || s == Segment.Palm)
+                continue;
+            string[] name = Library.SegmentName(s).Split('_');
+            Segment parent = HandHierarchy.Parent(s);
+            if (name[1] == "metacarpal")
+            {
+                Check.Equal(Segment.Wrist, parent, name[0] + " metacarpal's parent");
+                continue;
+            }
+            string[] p = Library.SegmentName(parent).Split('_');
+            Check.Equal(name[0], p[0], Library.SegmentName(s) + "'s parent is on the same finger");
+            int at = Array.IndexOf(chain, name[1]);
+            int prev = name[0] == "thumb" && name[1] == "distal" ? 1 : at - 1;  // no thumb intermediate
+            Check.Equal(chain[prev], p[1], Library.SegmentName(s) + "'s parent");
+        }
+        Check.Throws<ArgumentOutOfRangeException>(() => HandHierarchy.Parent(Segment.None), "no parent of None");
+    }
+
+    public static void TestHandBonesAreSetParentsFirst()
+    {
+        var order = HandHierarchy.ApplyOrder;
+        Check.Equal(HandPose.SegmentCount, order.Count, "every joint once");
+        Check.Equal(HandPose.SegmentCount, order.Distinct().Count(), "no joint twice");
+        Check.True(IndexIn(order, Segment.Wrist) < IndexIn(order, Segment.Palm), "the wrist before the palm");
+        for (int k = 0; k < order.Count; ++k)
+        {
+            Segment parent = HandHierarchy.Parent(order[k]);
+            if (parent != Segment.None)
+                Check.True(IndexIn(order, parent) < k, order[k] + " after its parent " + parent);
+        }
+
+        // A rig parented like the OpenXR joints, setting world positions the way Transform does
+        // (a node's world position = its parent's + its local offset; setting it keeps the
+        // children's local offsets, so they move along). Targets: the simulated glove's pose.
+        var targets = new Vec3[HandPose.SegmentCount];
+        using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        {
+            t.AddSource("sim:?motion=static&rate_hz=200");
+            t.Start();
+            HandPose hp = default(HandPose);
+            Check.True(WaitFor(() => t.TryGetHandPose(Hand.Right, out hp) &&
+                                     hp.GetSegment(Segment.Palm).IsPositionValid, 20), "hand pose");
+            for (int i = 0; i < targets.Length; ++i)
+                targets[i] = hp.GetSegment((Segment)i).PositionM;
+        }
+        var rig = new TranslationRig();
+        foreach (var s in order)
+            rig.SetWorld(s, targets[(int)s]);
+        for (int i = 0; i < targets.Length; ++i)
+            Check.Near(0, rig.Distance((Segment)i, targets[i]), 1e-5, (Segment)i + " stays where it was put");
+
+        // The old loop (Segment order: palm 0 before wrist 1) drags the palm off its pose.
+        var old = new TranslationRig();
+        for (int i = 0; i < HandPose.SegmentCount; ++i)
+            old.SetWorld((Segment)i, targets[i]);
+        Check.True(old.Distance(Segment.Palm, targets[(int)Segment.Palm]) > 1e-3,
+                   "the enum order moves the palm (the defect this order fixes)");
+
+        // Only the assigned bones, still parents first, into a caller's buffer.
+        var assigned = new bool[HandPose.SegmentCount];
+        assigned[(int)Segment.IndexTip] = assigned[(int)Segment.Palm] = assigned[(int)Segment.Wrist] = true;
+        assigned[(int)Segment.IndexProximal] = true;
+        var buffer = new Segment[HandPose.SegmentCount];
+        int n = HandHierarchy.FillApplyOrder(assigned, buffer);
+        Check.Equal(4, n, "four assigned");
+        Check.Equal("Wrist Palm IndexProximal IndexTip", string.Join(" ", buffer.Take(n)), "their order");
+        Check.Equal(0, HandHierarchy.FillApplyOrder(new bool[3], buffer), "none assigned");
+    }
+
+    private static int IndexIn(IReadOnlyList<Segment> order, Segment s)
+    {
+        for (int k = 0; k < order.Count; ++k)
+            if (order[k] == s)
+                return k;
+        return -1;
+    }
+
+    /// Positions only: enough to show a child carried along by its parent.
+    private sealed class TranslationRig
+    {
+        private readonly double[,] _local = new double[HandPose.SegmentCount, 3];
+
+        private double World(Segment s, int axis)
+        {
+            double w = 0;
+            for (; s != Segment.None; s = HandHierarchy.Parent(s))
+                w += _local[(int)s, axis];
+            return w;
+        }
+
+        public void SetWorld(Segment s, Vec3 p)
+        {
+            Segment parent = HandHierarchy.Parent(s);
+            double[] target = { p.X, p.Y, p.Z };
+            for (int a = 0; a < 3; ++a)
+                _local[(int)s, a] = target[a] - (parent == Segment.None ? 0 : World(parent, a));
+        }
+
+        public double Distance(Segment s, Vec3 p)
+        {
+            double dx = World(s, 0) - p.X, dy = World(s, 1) - p.Y, dz = World(s, 2) - p.Z;
+            return Math.Sqrt(dx * dx + dy * dy + dz * dz);
+        }
+    }
+}
