@@ -127,4 +127,24 @@ public static partial class BindingTests
             return Math.Sqrt(dx * dx + dy * dy + dz * dz);
         }
     }
+
+    // SteadyhandSegmentFollower: renderers touched only when visibility changes ---------------
+
+    public static void TestFollowerTouchesRenderersOnlyWhenVisibilityChanges()
+    {
+        // Follow runs twice a frame (Update and onBeforeRender); the old code collected the
+        // renderers (GetComponentsInChildren, an array each time) on every call.
+        var v = new VisibilitySwitch();
+        bool[] valid = { false, false, true, true, true, false, true };
+        int applied = 0;
+        foreach (bool frame in valid)
+            for (int call = 0; call < 2; ++call)
+                if (v.ShouldApply(frame))
+                    ++applied;
+        Check.Equal(4, applied, "hidden once, shown, hidden, shown: 4 of 14 calls");
+        Check.True(v.Visible, "last applied: shown");
+        Check.True(!v.ShouldApply(true), "unchanged: nothing to do");
+        v.Invalidate();  // the renderers were collected again (children changed)
+        Check.True(v.ShouldApply(true), "applied again after a refresh");
+    }
 }

@@ -23,6 +23,9 @@ namespace Steadyhand
 
         private SegmentPose _pose;
         private bool _valid;
+        // Collected once (and again after RefreshRenderers / a change of children), not per frame.
+        private Renderer[] _renderers;
+        private readonly VisibilitySwitch _visibility = new VisibilitySwitch();
 
         public SteadyhandTracker Tracker
         {
@@ -57,7 +60,24 @@ namespace Steadyhand
         {
             if (tracker == null)
                 tracker = SteadyhandTracker.FindInScene();
+            RefreshRenderers();
             Application.onBeforeRender += Follow;
+        }
+
+        /// <summary>
+        /// Call after adding or removing renderers below this object other than by changing its
+        /// direct children (which Unity reports): the renderers are collected again when next
+        /// hidden or shown.
+        /// </summary>
+        public void RefreshRenderers()
+        {
+            _renderers = null;
+            _visibility.Invalidate();
+        }
+
+        private void OnTransformChildrenChanged()
+        {
+            RefreshRenderers();
         }
 
         private void OnDisable()
@@ -89,11 +109,19 @@ namespace Steadyhand
                     _pose.Orientation.X, _pose.Orientation.Y, _pose.Orientation.Z, _pose.Orientation.W);
         }
 
+        // Touches the renderers only when the visibility changes (Follow runs twice a frame).
         private void SetRenderersVisible(bool visible)
         {
-            foreach (var r in GetComponentsInChildren<Renderer>())
-                if (r.enabled != visible)
+            if (!_visibility.ShouldApply(visible))
+                return;
+            if (_renderers == null)
+                _renderers = GetComponentsInChildren<Renderer>(true);  // inactive ones too
+            for (int i = 0; i < _renderers.Length; ++i)
+            {
+                Renderer r = _renderers[i];
+                if (r != null && r.enabled != visible)
                     r.enabled = visible;
+            }
         }
     }
 }
