@@ -21,9 +21,21 @@ namespace Steadyhand.Editor
         private static void OnPlayModeChanged(PlayModeStateChange change)
         {
             // Components dispose their trackers in OnDisable; this catches trackers created
-            // from scripts and never disposed.
-            if (change == PlayModeStateChange.ExitingPlayMode || change == PlayModeStateChange.EnteredEditMode)
+            // from scripts and never disposed: on EnteredEditMode only (EditorLifecyclePolicy
+            // says why), after the play-mode scene and its components are gone.
+            if (EditorLifecyclePolicy.DisposesOn(Map(change)))
                 Report(Tracker.DisposeAll(), "play mode ended");
+        }
+
+        private static PlayModeTransition Map(PlayModeStateChange change)
+        {
+            switch (change)
+            {
+                case PlayModeStateChange.EnteredEditMode: return PlayModeTransition.EnteredEditMode;
+                case PlayModeStateChange.ExitingEditMode: return PlayModeTransition.ExitingEditMode;
+                case PlayModeStateChange.EnteredPlayMode: return PlayModeTransition.EnteredPlayMode;
+                default: return PlayModeTransition.ExitingPlayMode;
+            }
         }
 
         private static void OnBeforeAssemblyReload()
@@ -38,8 +50,9 @@ namespace Steadyhand.Editor
 
         private static void Report(int n, string why)
         {
-            if (n > 0)
-                Debug.Log(string.Format("steadyhand: stopped {0} tracker(s) still running ({1}).", n, why));
+            string line = EditorLifecyclePolicy.Report(n, why);
+            if (line != null)
+                Debug.Log(line);
         }
     }
 }

@@ -147,4 +147,53 @@ public static partial class BindingTests
         v.Invalidate();  // the renderers were collected again (children changed)
         Check.True(v.ShouldApply(true), "applied again after a refresh");
     }
+
+    // The editor's play-mode hook: only trackers nobody will dispose -------------------------
+
+    public static void TestPlayModeExitLeavesComponentTrackersToTheirComponents()
+    {
+        // What the editor does on leaving play mode: ExitingPlayMode, then the scene's
+        // components are disabled (each disposes its tracker), then EnteredEditMode.
+        Func<PlayModeTransition, bool> policy = EditorLifecyclePolicy.DisposesOn;
+        var lines = PlayModeExit(policy, scriptTrackers: 0);
+        Check.Equal(0, lines.Count, "component trackers only: nothing disposed twice, nothing said: " +
+                                    string.Join(" | ", lines));
+        lines = PlayModeExit(policy, scriptTrackers: 2);
+        Check.Equal(1, lines.Count, "a leaked script tracker is reported once");
+        Check.True(lines[0].Contains("stopped 2 tracker(s)"), "counts the leaked ones only: " + lines[0]);
+
+        // The old hook (ExitingPlayMode too) disposed the component's tracker and said so.
+        lines = PlayModeExit(c => c == PlayModeTransition.ExitingPlayMode || c == PlayModeTransition.EnteredEditMode,
+                             scriptTrackers: 0);
+        Check.Equal(1, lines.Count, "the old hook's misleading line (sanity check of this test)");
+        foreach (PlayModeTransition c in Enum.GetValues(typeof(PlayModeTransition)))
+            Check.Equal(c == PlayModeTransition.EnteredEditMode, EditorLifecyclePolicy.DisposesOn(c), c.ToString());
+        Check.True(EditorLifecyclePolicy.Report(0, "x") == null, "nothing to say for 0");
+    }
+
+    private static List<string> PlayModeExit(Func<PlayModeTransition, bool> disposesOn, int scriptTrackers)
+    {
+        var lines = new List<string>();
+        Action<PlayModeTransition> hook = c =>
+        {
+            if (disposesOn(c))
+            {
+                string line = EditorLifecyclePolicy.Report(Tracker.DisposeAll(), "play mode ended");
+                if (line != null)
+                    lines.Add(line);
+            }
+        };
+        var component = new Tracker();  // what a SteadyhandTracker owns
+        component.AddSource("sim:");
+        component.Start();
+        var leaked = new List<Tracker>();
+        for (int i = 0; i < scriptTrackers; ++i)
+            leaked.Add(new Tracker());
+        hook(PlayModeTransition.ExitingPlayMode);
+        component.Dispose();  // the component's OnDisable
+        hook(PlayModeTransition.EnteredEditMode);
+        Check.Equal(0, Tracker.LiveCount, "no tracker left");
+        Check.True(leaked.All(t => t.IsDisposed), "leaked trackers disposed");
+        return lines;
+    }
 }
