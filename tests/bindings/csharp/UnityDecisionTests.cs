@@ -196,4 +196,53 @@ public static partial class BindingTests
         Check.True(leaked.All(t => t.IsDisposed), "leaked trackers disposed");
         return lines;
     }
+
+    // SteadyhandTracker: the automatic tare retries on an interval and logs once --------------
+
+    public static void TestAutoCalibrationRetriesOnAnIntervalAndLogsOnce()
+    {
+        // A running tracker without a glove: every tare fails (no palm orientation), as while a
+        // real glove is still connecting. 90 frames a second for 10 s, first try after 2 s.
+        using (var t = new Tracker())
+        {
+            t.Start();
+            var auto = new AutoCalibration(2.0, 0.5);
+            auto.Restart(100.0);
+            int tries = 0, logs = 0;
+            string firstError = null;
+            for (int frame = 0; frame <= 900; ++frame)
+            {
+                double now = 100.0 + frame / 90.0;
+                if (!auto.ShouldTry(now))
+                    continue;
+                Check.True(now >= 102.0 - 1e-9, "not before the delay");
+                ++tries;
+                string error;
+                if (t.TryCalibrateFlatHand(Hand.Right, true, out error))
+                    auto.Succeeded();
+                else if (auto.Failed(now))
+                {
+                    ++logs;
+                    firstError = error;
+                }
+            }
+            // The old Update tried (and built an error string) on each of the 720 frames after 2 s.
+            Check.True(tries >= 16 && tries <= 17, "one try per 0.5 s over 8 s, got " + tries);
+            Check.Equal(tries, auto.Attempts, "attempts counted");
+            Check.Equal(1, logs, "the failure is logged once");
+            Check.True(firstError != null && firstError.StartsWith("SH_ERROR_NOT_READY", StringComparison.Ordinal),
+                       "the logged reason: " + firstError);
+            Check.True(!auto.IsDone, "still trying");
+            auto.Succeeded();
+            Check.True(auto.IsDone && !auto.ShouldTry(1e6), "no try after a success");
+            auto.Restart(200.0);  // the component re-enabled: start over, may log again
+            Check.True(!auto.ShouldTry(201.9) && auto.ShouldTry(202.0), "delay from the restart");
+            Check.True(auto.Failed(202.0), "a new session logs its first failure");
+        }
+        var never = new AutoCalibration(-1, 0.5);
+        never.Restart(0);
+        Check.True(!never.Enabled && !never.ShouldTry(1e6), "a negative delay never tries");
+        var tight = new AutoCalibration(0, 0);
+        Check.Near(0.05, tight.RetryIntervalS, 1e-12, "the interval has a floor");
+    }
 }

@@ -48,6 +48,8 @@ namespace Steadyhand
         [Tooltip("Flat-hand tare of this hand this many seconds after start (negative: never).")]
         [SerializeField] private float autoCalibrateAfterSeconds = -1f;
         [SerializeField] private Hand autoCalibrateHand = Hand.Right;
+        [Tooltip("Seconds between automatic tare tries while it cannot succeed yet (no valid palm orientation); the first failure is logged once.")]
+        [SerializeField] private float autoCalibrateRetrySeconds = (float)AutoCalibration.DefaultRetryIntervalS;
 
         [Header("Events (raised in Update, on the main thread)")]
         public HandFlexEvent onFlexBegin = new HandFlexEvent();
@@ -59,8 +61,7 @@ namespace Steadyhand
 
         private Tracker _tracker;
         private TrackerEvent _event;
-        private float _startTime;
-        private bool _autoCalibrated;
+        private AutoCalibration _autoCalibration;
         private string _lastError = "";
 
         /// <summary>The running tracker, or null while disabled (or after a failed start).</summary>
@@ -113,8 +114,8 @@ namespace Steadyhand
                 if (!string.IsNullOrEmpty(calibrationFile))
                     _tracker.LoadCalibration(calibrationFile);
                 _tracker.Start();
-                _startTime = Time.realtimeSinceStartup;
-                _autoCalibrated = false;
+                _autoCalibration = new AutoCalibration(autoCalibrateAfterSeconds, autoCalibrateRetrySeconds);
+                _autoCalibration.Restart(Time.realtimeSinceStartup);
             }
             catch (Exception e)
             {
@@ -148,12 +149,17 @@ namespace Steadyhand
         {
             if (_tracker == null)
                 return;
-            if (!_autoCalibrated && autoCalibrateAfterSeconds >= 0f &&
-                Time.realtimeSinceStartup - _startTime >= autoCalibrateAfterSeconds)
+            // One try per retry interval, not per frame (a failed try formats an error string).
+            double now = Time.realtimeSinceStartup;
+            if (_autoCalibration != null && _autoCalibration.ShouldTry(now))
             {
                 string error;
                 if (_tracker.TryCalibrateFlatHand(autoCalibrateHand, true, out error))
-                    _autoCalibrated = true;
+                    _autoCalibration.Succeeded();
+                else if (_autoCalibration.Failed(now))
+                    Debug.LogWarning(string.Format(
+                        "steadyhand: automatic flat-hand tare not possible yet ({0}); retrying every {1:F1} s " +
+                        "without logging again", error, _autoCalibration.RetryIntervalS), this);
             }
             TrackerEvent e;
             while (_tracker != null && _tracker.TryPollEvent(out e))
