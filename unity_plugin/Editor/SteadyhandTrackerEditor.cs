@@ -9,6 +9,10 @@ namespace Steadyhand.Editor
     [CustomEditor(typeof(SteadyhandTracker))]
     internal sealed class SteadyhandTrackerEditor : UnityEditor.Editor
     {
+        // One probe per editor session (a loaded native library stays loaded until the editor
+        // restarts), one console line per problem; the help box shows it on every repaint.
+        private static readonly LibraryCheck s_library = new LibraryCheck();
+
         public override bool RequiresConstantRepaint()
         {
             return Application.isPlaying;
@@ -20,19 +24,15 @@ namespace Steadyhand.Editor
             var component = (SteadyhandTracker)target;
             EditorGUILayout.Space();
             EditorGUILayout.LabelField("Native library", EditorStyles.boldLabel);
-            try
-            {
-                string message;
-                bool ok = Library.IsCompatible(out message);
-                EditorGUILayout.HelpBox(message, ok ? MessageType.None : MessageType.Error);
-            }
-            catch (System.DllNotFoundException)
-            {
-                EditorGUILayout.HelpBox("libsteadyhand is missing from Runtime/Plugins: run the CMake " +
-                                        "install step (component \"unity\") or use the release tarball.",
-                                        MessageType.Error);
+            // Missing (DllNotFoundException) and stale (EntryPointNotFoundException) libraries
+            // are both caught inside LibraryCheck, once.
+            EditorGUILayout.HelpBox(s_library.Message, s_library.IsCompatible ? MessageType.None : MessageType.Error);
+            if (s_library.TakeReport())
+                Debug.LogError("steadyhand: " + s_library.Message, target);
+            if (!s_library.IsCompatible && GUILayout.Button("Check the native library again"))
+                s_library.Recheck();
+            if (s_library.IsUnusable)
                 return;
-            }
             if (!string.IsNullOrEmpty(component.LastError))
                 EditorGUILayout.HelpBox(component.LastError, MessageType.Warning);
 

@@ -245,4 +245,63 @@ public static partial class BindingTests
         var tight = new AutoCalibration(0, 0);
         Check.Near(0.05, tight.RetryIntervalS, 1e-12, "the interval has a floor");
     }
+
+    // The inspector: missing and stale libraries caught, probed and reported once -------------
+
+    [DllImport("steadyhand_not_installed", EntryPoint = "sh_get_api_version")]
+    private static extern uint MissingLibraryApiVersion();
+
+    [DllImport("steadyhand", EntryPoint = "sh_function_of_a_newer_build")]
+    private static extern uint StaleLibraryFunction();
+
+    public static void TestInspectorLibraryCheckCatchesMissingAndStaleOnce()
+    {
+        int calls = 0;
+        var missing = new LibraryCheck((out string m) =>
+        {
+            ++calls;
+            m = "v" + MissingLibraryApiVersion();
+            return true;
+        });
+        var stale = new LibraryCheck((out string m) =>
+        {
+            ++calls;
+            m = "v" + StaleLibraryFunction();
+            return true;
+        });
+        int reports = 0;
+        for (int repaint = 0; repaint < 100; ++repaint)
+        {
+            // What the inspector does on every repaint (the old one caught DllNotFoundException
+            // only and called the library on every repaint).
+            foreach (var c in new[] { missing, stale })
+            {
+                Check.True(c.Message.Length > 0 && !c.IsCompatible, "a message to show");
+                if (c.TakeReport())
+                    ++reports;
+            }
+        }
+        Check.Equal(LibraryState.Missing, missing.State, "DllNotFoundException: missing");
+        Check.Equal(LibraryState.Stale, stale.State, "EntryPointNotFoundException: stale");
+        Check.True(missing.IsUnusable && stale.IsUnusable, "neither can be called");
+        Check.True(missing.Message.Contains("missing from Runtime/Plugins"), missing.Message);
+        Check.True(stale.Message.Contains("older than this package") && stale.Message.Contains("sh_function_of_a_newer_build"),
+                   stale.Message);
+        Check.Equal(2, calls, "each probed once in 100 repaints");
+        Check.Equal(2, reports, "each reported once");
+        stale.Recheck();
+        Check.True(stale.TakeReport(), "after a recheck a problem still there is reported again");
+        Check.Equal(3, calls, "the recheck probed again");
+
+        var real = new LibraryCheck();
+        Check.Equal(LibraryState.Compatible, real.State, "the freshly built library: " + real.Message);
+        Check.True(!real.TakeReport(), "nothing to report");
+        Check.True(real.Message.Contains(Library.BindingVersion), "the versions: " + real.Message);
+        var older = new LibraryCheck((out string m) => { m = "API 9.0"; return false; });
+        Check.Equal(LibraryState.Incompatible, older.State, "a false probe: incompatible");
+        Check.True(!older.IsUnusable && older.TakeReport() && !older.TakeReport(), "reported once");
+        Check.Throws<InvalidOperationException>(
+            () => Console.WriteLine(new LibraryCheck((out string m) => { throw new InvalidOperationException("bug"); }).State),
+            "other exceptions are not swallowed");
+    }
 }

@@ -1,14 +1,29 @@
 // steadyhand — play-mode/runtime tests inside Unity (NUnit, Unity Test Framework).
 // SPDX-License-Identifier: MIT
-// Uses only [Test] and Assert members common to NUnit 2.6 and 3, and no UnityEngine API, so
-// the same checks also run outside Unity (CI runs the fuller tests/bindings/csharp suite).
+// UnityEngine/NUnit code: compiled by Unity only (not in CI; see the package README). CI runs
+// the same checks, and more, in tests/bindings/csharp.
 using System.Threading;
 using NUnit.Framework;
+using UnityEngine;
+using UnityEngine.TestTools;
 
 namespace Steadyhand.Tests
 {
+    // Only where the package ships a binary (Linux x86_64, editor and player); elsewhere the
+    // Test Runner lists the tests as skipped. Where the platform matches but the library was
+    // never installed into Runtime/Plugins (a source checkout), SetUp ignores them, saying why.
+    [UnityPlatform(RuntimePlatform.LinuxEditor, RuntimePlatform.LinuxPlayer)]
     public class TrackerRuntimeTests
     {
+        private static readonly LibraryCheck s_library = new LibraryCheck();
+
+        [SetUp]
+        public void RequireNativeLibrary()
+        {
+            if (s_library.IsUnusable)
+                Assert.Ignore(s_library.Message);
+        }
+
         [Test]
         public void NativeLibraryIsCompatible()
         {
