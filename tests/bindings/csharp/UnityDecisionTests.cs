@@ -304,4 +304,77 @@ public static partial class BindingTests
             () => Console.WriteLine(new LibraryCheck((out string m) => { throw new InvalidOperationException("bug"); }).State),
             "other exceptions are not swallowed");
     }
+
+    // SteadyhandTracker.calibrationFile: persistentDataPath, not the working directory -------
+
+    public static void TestCalibrationFileResolvesAgainstTheBaseFolderNotTheWorkingDirectory()
+    {
+        string root = Path.Combine(Path.GetTempPath(), "sh-cs-calpath-" + Guid.NewGuid().ToString("N"));
+        string persistent = Path.Combine(root, "persistent");
+        string streaming = Path.Combine(root, "streaming");
+        string cwd = Path.Combine(root, "cwd");
+        string previousCwd = Directory.GetCurrentDirectory();
+        Directory.CreateDirectory(persistent);
+        Directory.CreateDirectory(streaming);
+        Directory.CreateDirectory(cwd);
+        try
+        {
+            var bases = new[] { persistent, streaming };
+            using (var t = new Tracker())
+            {
+                t.AddSource("sim:?motion=static");
+                t.SaveCalibration(Path.Combine(persistent, "glove.json"));
+                t.SaveCalibration(Path.Combine(streaming, "shipped.json"));
+            }
+            // The working directory holds a broken file of the same name: the old component
+            // (LoadCalibration of the name as given) would read it and fail to start.
+            File.WriteAllText(Path.Combine(cwd, "glove.json"), "{ not calibration");
+            Directory.SetCurrentDirectory(cwd);
+
+            Check.Equal(Path.Combine(persistent, "glove.json"), CalibrationFile.Resolve("glove.json", bases),
+                        "relative: in persistentDataPath");
+            Check.Equal(Path.Combine(streaming, "shipped.json"), CalibrationFile.Resolve("shipped.json", bases),
+                        "relative, only in StreamingAssets: there");
+            Check.Equal(Path.Combine(persistent, "new.json"), CalibrationFile.Resolve("new.json", bases),
+                        "relative, nowhere: where it would be saved");
+            string absolute = Path.Combine(streaming, "shipped.json");
+            Check.Equal(absolute, CalibrationFile.Resolve(absolute, bases), "absolute: as given");
+            Check.True(CalibrationFile.Resolve("", bases) == null && CalibrationFile.Resolve(null, bases) == null,
+                       "not set");
+            Check.Throws<ArgumentException>(() => CalibrationFile.Resolve("x.json", new string[0]), "no base folder");
+
+            using (var t = new Tracker())
+            {
+                t.AddSource("sim:?motion=static");
+                var r = CalibrationFile.Load(t, "glove.json", bases);
+                Check.Equal(CalibrationFileStatus.Loaded, r.Status, "loaded from persistentDataPath: " + r.Message);
+                Check.Equal(Path.Combine(persistent, "glove.json"), r.Path, "the file used");
+                Check.Equal("", r.Message, "nothing to say");
+            }
+            using (var t = new Tracker())
+            {
+                t.AddSource("sim:?motion=static");
+                var r = CalibrationFile.Load(t, "gone.json", bases);
+                Check.Equal(CalibrationFileStatus.Missing, r.Status, "missing");
+                Check.True(r.Message.Contains("not found") && r.Message.Contains(persistent), r.Message);
+                t.Start();  // the component starts the tracker anyway
+                Check.True(t.IsRunning, "a missing file does not stop the tracker");
+            }
+            using (var t = new Tracker())
+            {
+                t.AddSource("sim:?motion=static");
+                var r = CalibrationFile.Load(t, Path.Combine(cwd, "glove.json"), bases);
+                Check.Equal(CalibrationFileStatus.Rejected, r.Status, "not calibration JSON");
+                Check.True(r.Message.Contains("SH_ERROR_FORMAT"), r.Message);
+                t.Start();
+                Check.True(t.IsRunning, "a rejected file does not stop the tracker either");
+                Check.Equal(CalibrationFileStatus.NotSet, CalibrationFile.Load(t, "", bases).Status, "not set");
+            }
+        }
+        finally
+        {
+            Directory.SetCurrentDirectory(previousCwd);
+            Directory.Delete(root, true);
+        }
+    }
 }

@@ -42,7 +42,7 @@ namespace Steadyhand
         [Tooltip("Least severe native message written to the Console.")]
         [SerializeField] private LogLevel logLevel = LogLevel.Warning;
 
-        [Tooltip("Optional calibration file (JSON) loaded after the sources are added.")]
+        [Tooltip("Optional calibration file (JSON) loaded after the sources are added. A relative name is looked up in Application.persistentDataPath, then in StreamingAssets; a missing file is a warning and the tracker starts uncalibrated.")]
         [SerializeField] private string calibrationFile = "";
 
         [Tooltip("Flat-hand tare of this hand this many seconds after start (negative: never).")]
@@ -111,8 +111,15 @@ namespace Steadyhand
                         Debug.LogError("steadyhand: cannot add source \"" + uri + "\": " + error, this);
                     }
                 }
-                if (!string.IsNullOrEmpty(calibrationFile))
-                    _tracker.LoadCalibration(calibrationFile);
+                var calibration = CalibrationFile.Load(
+                    _tracker, calibrationFile,
+                    new[] { Application.persistentDataPath, Application.streamingAssetsPath });
+                if (calibration.Status == CalibrationFileStatus.Missing)
+                    Debug.LogWarning("steadyhand: " + calibration.Message, this);
+                else if (calibration.Status == CalibrationFileStatus.Rejected)
+                    Debug.LogError("steadyhand: " + calibration.Message, this);
+                if (calibration.Message.Length > 0)
+                    _lastError = calibration.Message;
                 _tracker.Start();
                 _autoCalibration = new AutoCalibration(autoCalibrateAfterSeconds, autoCalibrateRetrySeconds);
                 _autoCalibration.Restart(Time.realtimeSinceStartup);
