@@ -2,8 +2,13 @@
 // hand, feeds CubeTaskLogic with the knuckle position every frame and with every FLEX_BEGIN
 // event (its timestamp), colours the hand green while the index is flexed, and writes the
 // results CSV and Table 1 when the task is finished.
+// Colours: each primitive keeps the material Unity gives it (the render pipeline's default:
+// Standard in the built-in pipeline, Lit in URP/HDRP) and only its main colour is set
+// (Material.color is the shader's [MainColor] property, _Color or _BaseColor). A shader looked
+// up by name would be magenta in a pipeline it was not written for.
 // SPDX-License-Identifier: MIT
 // UnityEngine code: compiled by Unity only (see the package README's limits).
+using System.Collections.Generic;
 using System.IO;
 using UnityEngine;
 
@@ -33,6 +38,7 @@ namespace Steadyhand.Samples.CubeTask
         private readonly GameObject[] _cubes = new GameObject[5];
         private readonly Transform[] _joints = new Transform[Drawn.Length];
         private Material _handMaterial;
+        private readonly List<Material> _materials = new List<Material>();  // copies made here
         private bool _saved;
 
         public CubeTaskLogic Logic
@@ -45,15 +51,20 @@ namespace Steadyhand.Samples.CubeTask
             if (tracker == null)
                 tracker = SteadyhandTracker.FindInScene();
             tracker.onFlexBegin.AddListener(OnFlexBegin);
-            _handMaterial = new Material(Shader.Find("Standard"));
-            _handMaterial.color = Color.white;
             for (int i = 0; i < Drawn.Length; ++i)
             {
                 var go = GameObject.CreatePrimitive(PrimitiveType.Sphere);
                 go.name = "joint " + Library.SegmentName(Drawn[i]);
                 go.transform.SetParent(tracker.transform, false);
                 go.transform.localScale = Vector3.one * (Drawn[i] == Segment.Palm ? 0.05f : 0.018f);
-                go.GetComponent<Renderer>().sharedMaterial = _handMaterial;
+                var r = go.GetComponent<Renderer>();
+                if (_handMaterial == null)
+                {
+                    // One copy of the first sphere's own material, shared by all the joints so
+                    // that one colour change recolours the hand.
+                    _handMaterial = Colored(r, Color.white);
+                }
+                r.sharedMaterial = _handMaterial;
                 Destroy(go.GetComponent<Collider>());
                 _joints[i] = go.transform;
             }
@@ -66,11 +77,29 @@ namespace Steadyhand.Samples.CubeTask
             go.transform.SetParent(tracker.transform, false);
             go.transform.localPosition = new Vector3(p.X, p.Y, p.Z);
             go.transform.localScale = Vector3.one * cubeSizeM;
-            var m = new Material(Shader.Find("Standard"));
-            m.color = color;
-            go.GetComponent<Renderer>().material = m;
+            Colored(go.GetComponent<Renderer>(), color);
             Destroy(go.GetComponent<Collider>());
             return go;
+        }
+
+        // Renderer.material makes this renderer its own copy of its material; copies are not
+        // destroyed with the objects, so they are kept to be destroyed in OnDestroy.
+        private Material Colored(Renderer r, Color color)
+        {
+            Material m = r.material;
+            m.color = color;
+            _materials.Add(m);
+            return m;
+        }
+
+        private void OnDestroy()
+        {
+            if (tracker != null)
+                tracker.onFlexBegin.RemoveListener(OnFlexBegin);
+            foreach (var m in _materials)
+                if (m != null)
+                    Destroy(m);
+            _materials.Clear();
         }
 
         private void Update()
