@@ -5,13 +5,24 @@
   check_unity_package.py --self-test --package unity_plugin --version X.Y.Z
 
 - package.json parses, has a valid UPM name, version == the CMake project version, a Unity
-  minimum version, and samples whose paths exist; the binding's C# version constant agrees;
+  minimum version, samples whose paths exist, and https documentationUrl, changelogUrl and
+  licensesUrl (a URL into the repository's unity_plugin/ names a file the package has); the
+  binding's C# version constant agrees;
+- CHANGELOG.md: every version heading reads "## [x.y.z] - YYYY-MM-DD" (a real date), the first
+  one is the package version;
+- no build files (CMakeLists.txt, *.cmake) where Unity imports them: they live in Build~;
 - every .asmdef parses, names are unique, references resolve, test assemblies carry the
   UNITY_INCLUDE_TESTS constraint and editor assemblies are Editor-only;
 - every file and folder Unity imports (and every file of a sample) has a .meta with
   fileFormatVersion 2 and a well-formed GUID, GUIDs are unique, no .meta is orphaned (except the
-  committed .meta of gitignored native binaries), scripts referenced from sample scenes exist;
+  committed .meta of gitignored native binaries under Runtime/Plugins), scripts referenced from
+  sample scenes exist;
 - the plain C# layer (Runtime/Interop, Runtime/Core) never mentions UnityEngine/UnityEditor;
+- every C# file that uses UnityEngine, UnityEditor or NUnit is listed in the README's section
+  "What was never compiled here" (nothing here compiles them);
+- FindObjectOfType/FindObjectsOfType (obsolete from Unity 2023.1) only in the #else branch of
+  an #if UNITY_2023_1_OR_NEWER; no Shader.Find (a built-in pipeline shader is magenta in
+  URP/HDRP, and a shader no scene references is stripped from players);
 - with --tarball: the tarball holds package/ with the same checks plus the native binaries,
   and libsteadyhand.so has RPATH/RUNPATH $ORIGIN and its libserialport beside it.
 --self-test breaks copies of the package in known ways and expects each to be caught.
@@ -32,6 +43,13 @@ NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*\.[a-z0-9._-]+$")
 UNITY_ASSEMBLIES = {"UnityEngine.TestRunner", "UnityEditor.TestRunner"}
 BINARIES = ("Runtime/Plugins/Linux/x86_64/libsteadyhand.so",
             "Runtime/Plugins/Linux/x86_64/libserialport.so.0")
+NATIVE_BINARY = re.compile(r"^Runtime/Plugins/.+(\.so|\.so\.[0-9.]+|\.dll|\.dylib|\.bundle|\.a)$")
+URL_KEYS = ("documentationUrl", "changelogUrl", "licensesUrl")
+CHANGELOG_VERSION = re.compile(r"^## \[(\d+\.\d+\.\d+)\] - (\d{4})-(\d{2})-(\d{2})$")
+BUILD_FILE = re.compile(r"(^|/)(CMakeLists\.txt|[^/]+\.cmake)$")
+NEVER_COMPILED = "## What was never compiled here"
+UNITY_CODE = re.compile(r"\b(UnityEngine|UnityEditor|NUnit)\b")
+OBSOLETE_FIND = re.compile(r"\bFindObjects?OfType\b")
 
 
 def hidden(name):
@@ -89,6 +107,16 @@ def check_tree(root, version, errors, need_binaries):
         for s in pkg.get("samples", []):
             if not os.path.isdir(os.path.join(root, s.get("path", "?"))):
                 err("package.json: sample path %r does not exist" % s.get("path"))
+        for key in URL_KEYS:
+            url = str(pkg.get(key, ""))
+            if not re.match(r"^https://[^\s/]+/\S+$", url):
+                err("package.json: %s missing or not an https URL" % key)
+            elif "/unity_plugin/" in url:
+                # A URL into the package's own folder in the repository names a file it has.
+                rel = url.split("/unity_plugin/", 1)[1].split("#")[0]
+                if not os.path.exists(os.path.join(root, rel)):
+                    err("package.json: %s names %s, which the package does not have" % (key, rel))
+    check_changelog(root, version, err)
     lib_cs = os.path.join(root, "Runtime/Core/Library.cs")
     if os.path.exists(lib_cs):
         m = re.search(r'BindingVersion = "([^"]+)"', open(lib_cs, encoding="utf-8").read())
@@ -156,6 +184,9 @@ def check_tree(root, version, errors, need_binaries):
         guids[g] = a
         if (a.endswith(".so") or ".so." in a) and ("PluginImporter" not in text or "Linux64" not in text):
             err("%s.meta: not a PluginImporter for Linux64" % a)
+    for a in assets:
+        if BUILD_FILE.search(a):
+            err("%s: a build file where Unity imports it as an asset (put it under Build~/)" % a)
     asset_set = set(assets)
     for dirpath, _, filenames in os.walk(root):
         for f in filenames:
@@ -163,7 +194,7 @@ def check_tree(root, version, errors, need_binaries):
                 continue
             rel = os.path.relpath(os.path.join(dirpath, f), root).replace(os.sep, "/")[:-5]
             if rel not in asset_set:
-                if rel in BINARIES and not need_binaries:
+                if NATIVE_BINARY.match(rel) and not need_binaries:
                     continue  # binary not built here; its committed .meta is expected
                 err("%s.meta: orphaned (no such file or folder)" % rel)
     if need_binaries:
@@ -187,7 +218,75 @@ def check_tree(root, version, errors, need_binaries):
                     code = line.split("//")[0]
                     if "UnityEngine" in code or "UnityEditor" in code:
                         err("%s/%s:%d: the plain C# layer must not use UnityEngine" % (sub, f, n))
+    check_unity_code(root, assets, err)
     return pkg
+
+
+def check_changelog(root, version, err):
+    try:
+        lines = open(os.path.join(root, "CHANGELOG.md"), encoding="utf-8").read().splitlines()
+    except OSError:
+        return  # reported as missing below
+    versions = []
+    for n, line in enumerate(lines, 1):
+        if not line.startswith("## "):
+            continue
+        m = CHANGELOG_VERSION.match(line)
+        if not m:
+            err("CHANGELOG.md:%d: %r is not '## [x.y.z] - YYYY-MM-DD'" % (n, line))
+            continue
+        y, mo, d = (int(g) for g in m.groups()[1:])
+        if not (1 <= mo <= 12 and 1 <= d <= 31 and y >= 2000):
+            err("CHANGELOG.md:%d: %r has no real date" % (n, line))
+        versions.append(m.group(1))
+    if not versions or versions[0] != version:
+        err("CHANGELOG.md: the first version heading is %r, not the package version %s" %
+            (versions[0] if versions else None, version))
+
+
+def code_lines(path):
+    """(line number, code without // comments) of a C# file."""
+    for n, line in enumerate(open(path, encoding="utf-8"), 1):
+        yield n, line.split("//")[0]
+
+
+def check_unity_code(root, assets, err):
+    """Rules for the C# that only Unity compiles (nothing here can compile it)."""
+    try:
+        readme = open(os.path.join(root, "README.md"), encoding="utf-8").read()
+    except OSError:
+        readme = ""
+    section = ""
+    if NEVER_COMPILED in readme:
+        section = readme.split(NEVER_COMPILED, 1)[1].split("\n## ", 1)[0]
+    else:
+        err("README.md: no section %r" % NEVER_COMPILED[3:])
+    for a in assets:
+        if not a.endswith(".cs"):
+            continue
+        uses_unity = False
+        branch = []  # for each open #if: "new" (UNITY_2023_1_OR_NEWER), "old" (its #else), "-"
+        for n, code in code_lines(os.path.join(root, a)):
+            directive = code.strip()
+            if directive.startswith("#if"):
+                branch.append("new" if directive.split()[1:] == ["UNITY_2023_1_OR_NEWER"] else "-")
+            elif directive.startswith("#el"):
+                if branch:
+                    branch[-1] = "old" if branch[-1] == "new" and directive == "#else" else "-"
+            elif directive.startswith("#endif"):
+                if branch:
+                    branch.pop()
+            if UNITY_CODE.search(code):
+                uses_unity = True
+            if OBSOLETE_FIND.search(code) and "old" not in branch:
+                err("%s:%d: FindObjectOfType is obsolete from Unity 2023.1: use FindAnyObjectByType "
+                    "under #if UNITY_2023_1_OR_NEWER, the old call only in its #else" % (a, n))
+            if "Shader.Find" in code:
+                err("%s:%d: Shader.Find: keep the primitive's own material (its pipeline's default) "
+                    "and set its colour" % (a, n))
+        if uses_unity and ("`%s`" % a) not in section:
+            err("%s: uses UnityEngine/UnityEditor/NUnit but is not listed in README.md's %r" %
+                (a, NEVER_COMPILED[3:]))
 
 
 def check_binaries(root, errors):
@@ -228,6 +327,21 @@ def check_tarball(path, version, errors):
             errors.append("tarball: Build~ should not be shipped")
 
 
+def rewrite_json(root, name, change):
+    p = os.path.join(root, name)
+    d = json.load(open(p, encoding="utf-8"))
+    change(d)
+    json.dump(d, open(p, "w", encoding="utf-8"), indent=2)
+
+
+def replace_in(root, name, old, new):
+    p = os.path.join(root, name)
+    text = open(p, encoding="utf-8").read()
+    if old not in text:
+        raise RuntimeError("self-test: %r not in %s" % (old, name))
+    open(p, "w", encoding="utf-8").write(text.replace(old, new))
+
+
 def self_test(package, version):
     """Each broken copy must be reported; the intact copy must pass."""
     cases = {
@@ -244,20 +358,49 @@ def self_test(package, version):
             "fileFormatVersion: 2\nguid: 0123456789abcdef0123456789abcdef\n"),
         "UnityEngine in the plain layer": lambda r: open(
             os.path.join(r, "Runtime/Core/Library.cs"), "a").write("\nusing UnityEngine;\n"),
+        "CMakeLists.txt at the root": lambda r: (
+            open(os.path.join(r, "CMakeLists.txt"), "w").write("project(x)\n"),
+            open(os.path.join(r, "CMakeLists.txt.meta"), "w").write(
+                "fileFormatVersion: 2\nguid: 00112233445566778899aabbccddeeff\n")),
+        "no changelogUrl": lambda r: rewrite_json(r, "package.json", lambda d: d.pop("changelogUrl")),
+        "undated changelog": lambda r: replace_in(r, "CHANGELOG.md", " - 20", " - unreleased 20"),
+        "unguarded FindObjectOfType": lambda r: open(
+            os.path.join(r, "Runtime/Components/SteadyhandHand.cs"), "a").write(
+            "\n// x\nclass X { object F() { return UnityEngine.Object.FindObjectOfType<X>(); } }\n"),
+        "Shader.Find": lambda r: open(
+            os.path.join(r, "Runtime/Components/SteadyhandHand.cs"), "a").write(
+            "\nclass Y { object S = UnityEngine.Shader.Find(\"Standard\"); }\n"),
+        "unlisted UnityEngine file": lambda r: replace_in(
+            r, "README.md", "`Runtime/Components/SteadyhandHand.cs`", "SteadyhandHand"),
+    }
+    # The newer rules must be the ones that catch their breakage (not a side effect).
+    expect = {
+        "CMakeLists.txt at the root": "a build file where Unity imports it",
+        "no changelogUrl": "changelogUrl missing",
+        "undated changelog": "is not '## [x.y.z] - YYYY-MM-DD'",
+        "unguarded FindObjectOfType": "FindObjectOfType is obsolete",
+        "Shader.Find": "Shader.Find",
+        "unlisted UnityEngine file": "SteadyhandHand.cs: uses UnityEngine",
     }
     bad = 0
+    self_test.count = len(cases)
     for name, breaker in cases.items():
         with tempfile.TemporaryDirectory() as tmp:
             root = os.path.join(tmp, "p")
-            shutil.copytree(package, root, ignore=shutil.ignore_patterns("*.so", "*.so.[0-9]*"))
+            shutil.copytree(package, root,
+                            ignore=shutil.ignore_patterns("*.so", "*.so.[0-9]*", "Build~", ".*"))
             if breaker:
                 breaker(root)
             errors = []
             check_tree(root, "9.9.9" if name == "wrong version" else version, errors, need_binaries=False)
             caught = bool(errors)
             ok = caught == (breaker is not None or name == "wrong version") if name != "intact" else not caught
-            print("%s self-test %-32s %s" % ("ok  " if ok else "FAIL", name,
-                                             errors[0] if errors else "no problem found"))
+            shown = errors[0] if errors else "no problem found"
+            if name in expect:
+                hits = [e for e in errors if expect[name] in e]
+                ok = ok and bool(hits)
+                shown = hits[0] if hits else "expected %r among %s" % (expect[name], errors)
+            print("%s self-test %-32s %s" % ("ok  " if ok else "FAIL", name, shown))
             bad += 0 if ok else 1
     return bad
 
@@ -271,7 +414,7 @@ def main():
     a = ap.parse_args()
     if a.self_test:
         bad = self_test(a.package, a.version)
-        print("%d passed, %d failed" % (8 - bad, bad))
+        print("%d passed, %d failed" % (self_test.count - bad, bad))
         return 1 if bad else 0
     errors = []
     check_tree(a.package, a.version, errors, need_binaries=False)
