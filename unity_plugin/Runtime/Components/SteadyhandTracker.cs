@@ -42,12 +42,14 @@ namespace Steadyhand
         [Tooltip("Least severe native message written to the Console.")]
         [SerializeField] private LogLevel logLevel = LogLevel.Warning;
 
-        [Tooltip("Optional calibration file (JSON) loaded after the sources are added.")]
+        [Tooltip("Optional calibration file (JSON) loaded after the sources are added. A relative name is looked up in Application.persistentDataPath, then in StreamingAssets; a missing file is a warning and the tracker starts uncalibrated.")]
         [SerializeField] private string calibrationFile = "";
 
         [Tooltip("Flat-hand tare of this hand this many seconds after start (negative: never).")]
         [SerializeField] private float autoCalibrateAfterSeconds = -1f;
         [SerializeField] private Hand autoCalibrateHand = Hand.Right;
+        [Tooltip("Seconds between automatic tare tries while it cannot succeed yet (no valid palm orientation); the first failure is logged once.")]
+        [SerializeField] private float autoCalibrateRetrySeconds = (float)AutoCalibration.DefaultRetryIntervalS;
 
         [Header("Events (raised in Update, on the main thread)")]
         public HandFlexEvent onFlexBegin = new HandFlexEvent();
@@ -59,8 +61,7 @@ namespace Steadyhand
 
         private Tracker _tracker;
         private TrackerEvent _event;
-        private float _startTime;
-        private bool _autoCalibrated;
+        private AutoCalibration _autoCalibration;
         private string _lastError = "";
 
         /// <summary>The running tracker, or null while disabled (or after a failed start).</summary>
@@ -110,11 +111,18 @@ namespace Steadyhand
                         Debug.LogError("steadyhand: cannot add source \"" + uri + "\": " + error, this);
                     }
                 }
-                if (!string.IsNullOrEmpty(calibrationFile))
-                    _tracker.LoadCalibration(calibrationFile);
+                var calibration = CalibrationFile.Load(
+                    _tracker, calibrationFile,
+                    new[] { Application.persistentDataPath, Application.streamingAssetsPath });
+                if (calibration.Status == CalibrationFileStatus.Missing)
+                    Debug.LogWarning("steadyhand: " + calibration.Message, this);
+                else if (calibration.Status == CalibrationFileStatus.Rejected)
+                    Debug.LogError("steadyhand: " + calibration.Message, this);
+                if (calibration.Message.Length > 0)
+                    _lastError = calibration.Message;
                 _tracker.Start();
-                _startTime = Time.realtimeSinceStartup;
-                _autoCalibrated = false;
+                _autoCalibration = new AutoCalibration(autoCalibrateAfterSeconds, autoCalibrateRetrySeconds);
+                _autoCalibration.Restart(Time.realtimeSinceStartup);
             }
             catch (Exception e)
             {
@@ -148,12 +156,17 @@ namespace Steadyhand
         {
             if (_tracker == null)
                 return;
-            if (!_autoCalibrated && autoCalibrateAfterSeconds >= 0f &&
-                Time.realtimeSinceStartup - _startTime >= autoCalibrateAfterSeconds)
+            // One try per retry interval, not per frame (a failed try formats an error string).
+            double now = Time.realtimeSinceStartup;
+            if (_autoCalibration != null && _autoCalibration.ShouldTry(now))
             {
                 string error;
                 if (_tracker.TryCalibrateFlatHand(autoCalibrateHand, true, out error))
-                    _autoCalibrated = true;
+                    _autoCalibration.Succeeded();
+                else if (_autoCalibration.Failed(now))
+                    Debug.LogWarning(string.Format(
+                        "steadyhand: automatic flat-hand tare not possible yet ({0}); retrying every {1:F1} s " +
+                        "without logging again", error, _autoCalibration.RetryIntervalS), this);
             }
             TrackerEvent e;
             while (_tracker != null && _tracker.TryPollEvent(out e))
@@ -184,6 +197,21 @@ namespace Steadyhand
                 else if (m.Level == LogLevel.Warning) Debug.LogWarning(text, this);
                 else Debug.Log(text, this);
             }
+        }
+
+        /// <summary>
+        /// A tracker component of the open scenes (any one if there are several; null if none),
+        /// for followers left without one. Unity 2023.1 made FindObjectOfType obsolete (it sorts
+        /// by instance ID); FindAnyObjectByType (no sorting) replaces it there. Both are compiled
+        /// by Unity only: the #if picks by the editor's version define.
+        /// </summary>
+        public static SteadyhandTracker FindInScene()
+        {
+#if UNITY_2023_1_OR_NEWER
+            return FindAnyObjectByType<SteadyhandTracker>();
+#else
+            return FindObjectOfType<SteadyhandTracker>();
+#endif
         }
 
         /// <summary>Flat-hand tare now (hand flat, palm down, pointing forward = +Z in Unity).</summary>
