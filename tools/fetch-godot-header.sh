@@ -2,6 +2,9 @@
 # Fetches Godot's official GDExtension C header (gdextension_interface.h, MIT) from crates.io,
 # where the `gdextension-api` crate ships it, and copies it where CMake looks by default:
 #   <repo>/build/godot-api/<godot version>/gdextension_interface.h   (versions 4.1 ... 4.4)
+# Beside each header goes the same version's extension_api.json (the engine's class API with
+# the method bind hashes); tests/bindings/godot/check_xr_hashes.py compares the hashes the
+# extension pins (godot_plugin/src/godot_xr.hpp) with it.
 # The Godot addon (godot_plugin/) builds against the 4.3 copy; CMake only reads these files,
 # it never downloads. Usage: tools/fetch-godot-header.sh [DEST_DIR]
 # Needs cargo (rustup or Debian's cargo). Without it, the Godot part of the build is skipped.
@@ -50,6 +53,11 @@ for v in 4.1 4.2 4.3 4.4; do
     mkdir -p "$dest/$v"
     cp "$src" "$dest/$v/gdextension_interface.h"
     copied=$((copied + 1))
+  fi
+  api="$crate_dir/versions/$v/res/extension_api.json"
+  if [ -f "$api" ]; then
+    mkdir -p "$dest/$v"
+    cp "$api" "$dest/$v/extension_api.json"
   fi
 done
 if [ "$copied" -eq 0 ]; then
