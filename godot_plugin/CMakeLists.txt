@@ -43,7 +43,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${SH_GODOT_ADDON_SRC}/doc_classes/SteadyhandTracker.xml)
 configure_file(steadyhand.gdextension.in ${SH_GODOT_GEN}/steadyhand.gdextension @ONLY)
 
-add_library(steadyhand_godot SHARED src/steadyhand_tracker.cpp src/godot_glue.cpp)
+add_library(steadyhand_godot SHARED src/steadyhand_tracker.cpp src/godot_glue.cpp src/godot_xr.cpp)
 target_include_directories(steadyhand_godot PRIVATE ${SH_GODOT_GEN})
 target_include_directories(steadyhand_godot SYSTEM PRIVATE ${STEADYHAND_GODOT_HEADER_DIR})
 target_link_libraries(steadyhand_godot PRIVATE steadyhand::steadyhand)

@@ -73,6 +73,9 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   lookup(gpa, "classdb_construct_object", gd.classdb_construct_object, missing);
   lookup(gpa, "object_set_instance", gd.object_set_instance, missing);
   lookup(gpa, "global_get_singleton", gd.global_get_singleton, missing);
+  lookup(gpa, "classdb_get_method_bind", gd.classdb_get_method_bind, missing);
+  lookup(gpa, "object_method_bind_ptrcall", gd.object_method_bind_ptrcall, missing);
+  lookup(gpa, "object_destroy", gd.object_destroy, missing);
   lookup(gpa, "classdb_register_extension_class_method", gd.classdb_register_extension_class_method,
          missing);
   lookup(gpa, "classdb_register_extension_class_integer_constant",

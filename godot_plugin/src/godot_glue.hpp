@@ -59,6 +59,9 @@ struct Interface {
   GDExtensionInterfaceClassdbConstructObject classdb_construct_object = nullptr;
   GDExtensionInterfaceObjectSetInstance object_set_instance = nullptr;
   GDExtensionInterfaceGlobalGetSingleton global_get_singleton = nullptr;
+  GDExtensionInterfaceClassdbGetMethodBind classdb_get_method_bind = nullptr;
+  GDExtensionInterfaceObjectMethodBindPtrcall object_method_bind_ptrcall = nullptr;
+  GDExtensionInterfaceObjectDestroy object_destroy = nullptr;
   GDExtensionInterfaceClassdbRegisterExtensionClass2 classdb_register_extension_class2 = nullptr;
   GDExtensionInterfaceClassdbRegisterExtensionClassMethod classdb_register_extension_class_method =
       nullptr;

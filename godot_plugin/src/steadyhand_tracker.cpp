@@ -8,6 +8,10 @@
 // only conversion here is packing the quaternion and position into a Transform3D
 // (pack_transform). Events are polled once per frame (NOTIFICATION_PROCESS) and emitted as
 // signals on the main thread; the library's log callback only enqueues.
+//
+// With `publish_xr_hand_trackers` on (Godot 4.3+, a running game), each frame also hands both
+// hands to Godot's XR system as XRHandTracker objects registered with XRServer (godot_xr.cpp),
+// so XRHandModifier3D and XRNode3D can be driven by steadyhand like by an OpenXR runtime.
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -18,6 +22,7 @@
 #include <vector>
 
 #include "godot_glue.hpp"
+#include "godot_xr.hpp"
 #include "steadyhand_doc_xml.inc"  // kSteadyhandDocXml, generated from doc_classes/*.xml
 
 using namespace shgd;
@@ -64,6 +69,53 @@ void pack_transform(const sh_pose& p, float out[12]) {
   out[11] = p.position_m.z;
 }
 
+/// The same pose as an XRHandTracker joint transform. Godot's hand trackers (those its OpenXR
+/// module publishes, which XRHandModifier3D reads) use the axes of Godot's humanoid skeleton:
+/// +Y along the bone toward the fingertip, -Z out of the back of the hand (+X then follows),
+/// where steadyhand, like OpenXR, has -Z along the bone and +Y out of the back of the hand.
+/// So the basis is the pose's times a fixed rotation (180 degrees about (0, -1, 1)/sqrt 2):
+/// new X = -X, new Y = -Z, new Z = -Y (columns); the origin is unchanged.
+void pack_xr_joint_transform(const sh_pose& p, float out[12]) {
+  float m[12];
+  pack_transform(p, m);
+  for (int i = 0; i < 3; ++i) {
+    out[i * 3 + 0] = -m[i * 3 + 0];
+    out[i * 3 + 1] = -m[i * 3 + 2];
+    out[i * 3 + 2] = -m[i * 3 + 1];
+  }
+  out[9] = m[9];
+  out[10] = m[10];
+  out[11] = m[11];
+}
+
+/// steadyhand pose flags to XRHandTracker.HandJointFlags. VALID carries over; TRACKED only
+/// while the input is fresh (a STALE pose holds its last value: still valid, no longer
+/// tracked). steadyhand has no joint velocities, so the velocity flags are never set.
+uint32_t xr_joint_flags(uint32_t f) {
+  const bool fresh = (f & SH_POSE_STALE) == 0;
+  uint32_t out = 0;
+  if (f & SH_POSE_ORIENTATION_VALID) out |= kJointOrientationValid;
+  if (f & SH_POSE_POSITION_VALID) out |= kJointPositionValid;
+  if (fresh && (f & SH_POSE_ORIENTATION_TRACKED)) out |= kJointOrientationTracked;
+  if (fresh && (f & SH_POSE_POSITION_TRACKED)) out |= kJointPositionTracked;
+  return out;
+}
+
+/// One hand snapshot in XRHandTracker's terms. It has tracking data while a channel is bound
+/// to the hand and the palm's orientation is valid and fresh; the "default" pose (the palm)
+/// is of high confidence when the palm's orientation and position are both tracked.
+void xr_frame(const sh_hand_pose& h, XrHandFrame& f) {
+  for (int j = 0; j < kHandJointCount; ++j) {
+    pack_xr_joint_transform(h.segments[j], f.joints[j]);
+    f.flags[j] = xr_joint_flags(h.segments[j].flags);
+  }
+  const uint32_t palm = h.segments[SH_SEGMENT_PALM].flags;
+  f.has_tracking_data =
+      (h.flags & SH_HAND_ACTIVE) && (palm & SH_POSE_ORIENTATION_VALID) && !(palm & SH_POSE_STALE);
+  const uint32_t both = kJointOrientationTracked | kJointPositionTracked;
+  f.confidence = (f.flags[SH_SEGMENT_PALM] & both) == both ? kConfidenceHigh : kConfidenceLow;
+}
+
 // ---------------------------------------------------------------------------------------------
 // The instance
 // ---------------------------------------------------------------------------------------------
@@ -95,6 +147,20 @@ struct Tracker {
   std::vector<sh_source_id> property_sources;  // opened from `sources`
   std::vector<sh_source_id> sources;           // every open source, in order
   std::unique_ptr<LogQueue> log = std::make_unique<LogQueue>();
+  bool in_game_tree = false;  // inside the tree of a running game (not the editor)
+  bool processing = false;    // set_process(true) was asked for while in the tree
+
+  // XR hand trackers, indexed by sh_hand.
+  struct XrHand {
+    std::string name;                       // the property
+    GDExtensionObjectPtr object = nullptr;  // our registered XRHandTracker (one reference)
+    std::string registered_as;              // the name it was registered under
+    std::string refused_name;               // a name found taken (reported once, not retried)
+  };
+  bool publish_xr = false;
+  bool xr_unavailable_reported = false;
+  XrHand xr[2] = {{"/user/steadyhand/left", nullptr, "", ""},
+                  {"/user/steadyhand/right", nullptr, "", ""}};
 
   ~Tracker() { sh_tracker_destroy(tracker); }  // stops and joins every thread
 };
@@ -304,6 +370,75 @@ int64_t poll_events(Tracker& t) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// XR hand trackers
+// ---------------------------------------------------------------------------------------------
+
+void withdraw_xr(Tracker& t) {
+  for (auto& x : t.xr) {
+    xr_unregister_hand_tracker(x.object);
+    x.registered_as.clear();
+    x.refused_name.clear();
+  }
+}
+
+/// Once per frame: registers, updates or removes the two hand trackers as the properties and
+/// the node's place say. Each hand is written from one sh_tracker_get_hand_pose snapshot.
+void sync_xr(Tracker& t) {
+  if (!t.publish_xr || !t.in_game_tree) {
+    withdraw_xr(t);
+    return;
+  }
+  std::string why;
+  if (!xr_hand_trackers_available(why)) {
+    if (!t.xr_unavailable_reported)
+      report_error("publish_xr_hand_trackers",
+                   ("XR hand trackers are unavailable: " + why + "; nothing is published").c_str());
+    t.xr_unavailable_reported = true;
+    return;
+  }
+  for (int hand = 0; hand < 2; ++hand) {
+    Tracker::XrHand& x = t.xr[hand];
+    if (x.object && x.registered_as != x.name) {  // renamed: leave the old name
+      xr_unregister_hand_tracker(x.object);
+      x.registered_as.clear();
+    }
+    if (!x.object) {
+      if (x.name.empty() || x.name == x.refused_name) continue;
+      const int64_t godot_hand = hand == SH_HAND_LEFT ? kTrackerHandLeft : kTrackerHandRight;
+      XrRegister r = xr_register_hand_tracker(x.name, godot_hand, x.object);
+      if (r == XrRegister::NAME_TAKEN) {
+        report_error("publish_xr_hand_trackers",
+                     ("XRServer already has a tracker named \"" + x.name +
+                      "\"; it is left alone and the " + (hand == SH_HAND_LEFT ? "left" : "right") +
+                      " hand is not published (choose another name)")
+                         .c_str());
+        x.refused_name = x.name;
+        continue;
+      }
+      if (r != XrRegister::OK) continue;
+      x.registered_as = x.name;
+      x.refused_name.clear();
+    }
+    sh_hand_pose h;
+    std::memset(&h, 0, sizeof h);
+    if (t.tracker && SH_FAILED(sh_tracker_get_hand_pose(t.tracker, static_cast<sh_hand>(hand), &h)))
+      std::memset(&h, 0, sizeof h);
+    XrHandFrame f;
+    xr_frame(h, f);
+    xr_update_hand_tracker(x.object, f);
+  }
+}
+
+void enable_processing(Tracker& t) {
+  if (t.processing) return;
+  Variant on;
+  Variant::make_bool(on, true);
+  const Variant* args[] = {&on};
+  call_object(t.object, "set_process", args, 1, nullptr);
+  t.processing = true;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Methods: a table of plain C++ functions, exposed through one generic call and ptrcall path.
 // ---------------------------------------------------------------------------------------------
 
@@ -442,6 +577,43 @@ const std::vector<MethodDef>& methods() {
        {},
        true,
        [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(t.autostart); }},
+      {"set_publish_xr_hand_trackers",
+       RetType::NONE,
+       {{"enabled", ArgType::BOOL}},
+       false,
+       [](Tracker& t, const Args& a, Value&, Dictionary*) {
+         t.publish_xr = a.b[0];
+         if (t.publish_xr && t.in_game_tree) enable_processing(t);
+       }},
+      {"get_publish_xr_hand_trackers",
+       RetType::BOOL,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(t.publish_xr); }},
+      {"set_xr_left_hand_tracker_name",
+       RetType::NONE,
+       {{"name", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value&, Dictionary*) { t.xr[SH_HAND_LEFT].name = a.s[0]; }},
+      {"get_xr_left_hand_tracker_name",
+       RetType::STRING,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+         r = string_value(t.xr[SH_HAND_LEFT].name.c_str());
+       }},
+      {"set_xr_right_hand_tracker_name",
+       RetType::NONE,
+       {{"name", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value&, Dictionary*) { t.xr[SH_HAND_RIGHT].name = a.s[0]; }},
+      {"get_xr_right_hand_tracker_name",
+       RetType::STRING,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+         r = string_value(t.xr[SH_HAND_RIGHT].name.c_str());
+       }},
       {"add_source",
        RetType::INT,
        {{"uri", ArgType::STRING}},
@@ -774,7 +946,9 @@ GDExtensionObjectPtr create_instance(void*) {
 }
 
 void free_instance(void*, GDExtensionClassInstancePtr instance) {
-  delete reinterpret_cast<Tracker*>(instance);  // destroys the sh_tracker (joins its threads)
+  auto* t = reinterpret_cast<Tracker*>(instance);
+  withdraw_xr(*t);  // nothing left registered (the tree exit has normally done it)
+  delete t;         // destroys the sh_tracker (joins its threads)
 }
 
 void notification(GDExtensionClassInstancePtr instance, int32_t what, GDExtensionBool) {
@@ -782,22 +956,28 @@ void notification(GDExtensionClassInstancePtr instance, int32_t what, GDExtensio
   Tracker& t = *reinterpret_cast<Tracker*>(instance);
   switch (what) {
     case kNotificationEnterTree: {
-      if (!t.autostart || editor_hint()) return;  // the editor's scene never opens devices
-      Variant on;
-      Variant::make_bool(on, true);
-      const Variant* args[] = {&on};
-      call_object(t.object, "set_process", args, 1, nullptr);
-      t.started_by_tree = start(t);
+      if (!t.autostart && !t.publish_xr) return;
+      if (editor_hint()) return;  // the editor's scene never opens devices nor publishes
+      t.in_game_tree = true;
+      t.processing = false;
+      enable_processing(t);
+      if (t.autostart) t.started_by_tree = start(t);
       break;
     }
     case kNotificationExitTree:
+      withdraw_xr(t);
+      t.in_game_tree = false;
+      t.processing = false;
       if (t.started_by_tree) {
         stop(t);
         poll_events(t);
         t.started_by_tree = false;
       }
       break;
-    case kNotificationProcess: poll_events(t); break;
+    case kNotificationProcess:
+      poll_events(t);
+      sync_xr(t);
+      break;
     default: break;
   }
 }
@@ -894,6 +1074,12 @@ void register_class() {
                     "get_sources");
   register_property("autostart", GDEXTENSION_VARIANT_TYPE_BOOL, kHintNone, "set_autostart",
                     "get_autostart");
+  register_property("publish_xr_hand_trackers", GDEXTENSION_VARIANT_TYPE_BOOL, kHintNone,
+                    "set_publish_xr_hand_trackers", "get_publish_xr_hand_trackers");
+  register_property("xr_left_hand_tracker_name", GDEXTENSION_VARIANT_TYPE_STRING, kHintNone,
+                    "set_xr_left_hand_tracker_name", "get_xr_left_hand_tracker_name");
+  register_property("xr_right_hand_tracker_name", GDEXTENSION_VARIANT_TYPE_STRING, kHintNone,
+                    "set_xr_right_hand_tracker_name", "get_xr_right_hand_tracker_name");
   register_constant("Hand", "HAND_LEFT", SH_HAND_LEFT);
   register_constant("Hand", "HAND_RIGHT", SH_HAND_RIGHT);
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s)
@@ -943,7 +1129,10 @@ void initialize(void*, GDExtensionInitializationLevel level) {
 }
 
 void deinitialize(void*, GDExtensionInitializationLevel level) {
-  if (level == GDEXTENSION_INITIALIZATION_SCENE) unregister_class();
+  if (level == GDEXTENSION_INITIALIZATION_SCENE) {
+    unregister_class();
+    xr_reset();
+  }
 }
 
 }  // namespace

@@ -30,6 +30,16 @@ if(Python3_FOUND)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_addon.py
             ${SH_GODOT_PROJECT}/addons/steadyhand ${PROJECT_VERSION})
   set_tests_properties(godot_addon_files PROPERTIES FIXTURES_REQUIRED godot_addon LABELS godot)
+  # The pinned method bind hashes against Godot's extension_api.json (4.3, 4.4; 4.2 has no
+  # XRHandTracker), beside the headers that tools/fetch-godot-header.sh fetched.
+  add_test(NAME godot_xr_method_hashes
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_xr_hashes.py
+            ${PROJECT_SOURCE_DIR}/godot_plugin/src/godot_xr.hpp
+            ${CMAKE_CURRENT_SOURCE_DIR}/fake_godot.cpp
+            ${STEADYHAND_GODOT_HEADER_DIR}/../4.2/extension_api.json
+            ${STEADYHAND_GODOT_HEADER_DIR}/extension_api.json
+            ${STEADYHAND_GODOT_HEADER_DIR}/../4.4/extension_api.json)
+  set_tests_properties(godot_xr_method_hashes PROPERTIES LABELS godot)
   add_test(NAME godot_gdscript_lint
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gdlint.sh ${CMAKE_CURRENT_BINARY_DIR}/gdtoolkit-venv
             ${PROJECT_SOURCE_DIR}/godot_plugin/addons/steadyhand)

@@ -16,6 +16,24 @@ void Engine::reset() {
   editor_hint = e;
 }
 
+Object* Engine::add_foreign_tracker(const std::string& name) {
+  xr_objects.push_back(std::make_unique<Object>());
+  Object* o = xr_objects.back().get();
+  o->class_name = "XRHandTracker";
+  o->tracker_name = name;
+  o->refcount = 1;  // XRServer's reference
+  o->ref_initialized = true;
+  xr_trackers[name] = o;
+  return o;
+}
+
+std::vector<const XrCall*> Engine::calls(const std::string& method, const Object* self) const {
+  std::vector<const XrCall*> out;
+  for (const XrCall& c : xr_calls)
+    if (c.method == method && (!self || c.self == self)) out.push_back(&c);
+  return out;
+}
+
 namespace {
 
 using T = GDExtensionVariantType;
@@ -254,10 +272,209 @@ GDExtensionVariantPtr dictionary_operator_index(GDExtensionTypePtr self,
   return static_cast<GDExtensionVariantPtr>(static_cast<void*>(&d->entries.back().second));
 }
 
+bool xr_hand_tracker_exists() { return engine.minor >= 3 && engine.xr_hand_tracker_class; }
+
 GDExtensionObjectPtr classdb_construct_object(GDExtensionConstStringNamePtr cls) {
+  const std::string name = *str_slot(cls);
+  if (name == "XRHandTracker") {
+    if (!xr_hand_tracker_exists()) {
+      engine.errors.push_back("fake: construct of an unknown class XRHandTracker");
+      return nullptr;
+    }
+    engine.xr_objects.push_back(std::make_unique<Object>());
+    engine.xr_objects.back()->class_name = name;
+    return static_cast<GDExtensionObjectPtr>(static_cast<void*>(engine.xr_objects.back().get()));
+  }
   auto* o = new Object;
-  o->class_name = *str_slot(cls);
+  o->class_name = name;
   return static_cast<GDExtensionObjectPtr>(static_cast<void*>(o));
+}
+
+// --- XR classes (4.3 API) -------------------------------------------------------------------
+
+using K = XrValue::Kind;
+enum class Ret { NONE, BOOL, REF };
+
+struct FakeBind {
+  const char* cls;
+  const char* method;
+  int64_t hash;
+  std::vector<K> args;
+  Ret ret;
+};
+
+// The engine's methods, hashes as extension_api.json of Godot 4.3 (and 4.4) gives them.
+const std::vector<FakeBind>& xr_class_db() {
+  static const std::vector<FakeBind> db = {
+      {"XRServer", "add_tracker", 684804553, {K::OBJECT}, Ret::NONE},
+      {"XRServer", "remove_tracker", 684804553, {K::OBJECT}, Ret::NONE},
+      {"XRServer", "get_tracker", 147382240, {K::STRING_NAME}, Ret::REF},
+      {"XRTracker", "set_tracker_name", 3304788590, {K::STRING_NAME}, Ret::NONE},
+      {"XRPositionalTracker", "set_tracker_hand", 3904108980, {K::INT}, Ret::NONE},
+      {"XRPositionalTracker",
+       "set_pose",
+       3451230163,
+       {K::STRING_NAME, K::TRANSFORM3D, K::VECTOR3, K::VECTOR3, K::INT},
+       Ret::NONE},
+      {"XRPositionalTracker", "invalidate_pose", 3304788590, {K::STRING_NAME}, Ret::NONE},
+      {"XRHandTracker", "set_has_tracking_data", 2586408642, {K::BOOL}, Ret::NONE},
+      {"XRHandTracker", "set_hand_tracking_source", 2958308861, {K::INT}, Ret::NONE},
+      {"XRHandTracker", "set_hand_joint_flags", 3028437365, {K::INT, K::INT}, Ret::NONE},
+      {"XRHandTracker",
+       "set_hand_joint_transform",
+       2529959613,
+       {K::INT, K::TRANSFORM3D},
+       Ret::NONE},
+      {"RefCounted", "init_ref", 2240911060, {}, Ret::BOOL},
+      {"RefCounted", "reference", 2240911060, {}, Ret::BOOL},
+      {"RefCounted", "unreference", 2240911060, {}, Ret::BOOL},
+  };
+  return db;
+}
+
+bool is_xr_43_class(const std::string& cls) { return cls == "XRHandTracker" || cls == "XRTracker"; }
+
+GDExtensionMethodBindPtr classdb_get_method_bind(GDExtensionConstStringNamePtr cls,
+                                                 GDExtensionConstStringNamePtr method,
+                                                 GDExtensionInt hash) {
+  BindLookup l{*str_slot(cls), *str_slot(method), hash, false};
+  const FakeBind* found = nullptr;
+  bool exists = xr_hand_tracker_exists() || !is_xr_43_class(l.cls);
+  for (const FakeBind& b : xr_class_db())
+    if (exists && l.cls == b.cls && l.method == b.method) {
+      if (b.hash == hash)
+        found = &b;
+      else  // what the engine prints for a stale hash
+        engine.errors.push_back("fake: hash mismatch for method " + l.cls + "." + l.method +
+                                ": asked " + std::to_string(hash) + ", the engine has " +
+                                std::to_string(b.hash));
+    }
+  l.found = found != nullptr;
+  engine.bind_lookups.push_back(l);
+  return found ? static_cast<GDExtensionMethodBindPtr>(
+                     const_cast<void*>(static_cast<const void*>(found)))
+               : nullptr;
+}
+
+Object* xr_object(const void* p) {
+  auto* o = static_cast<Object*>(const_cast<void*>(p));
+  for (auto& x : engine.xr_objects)
+    if (x.get() == o) return o;
+  return nullptr;
+}
+
+bool unreference(Object* o) {
+  if (o->refcount <= 0) {
+    engine.errors.push_back("fake: unreference of an object with no reference");
+    return false;
+  }
+  return --o->refcount == 0;
+}
+
+void object_method_bind_ptrcall(GDExtensionMethodBindPtr mb, GDExtensionObjectPtr self,
+                                const GDExtensionConstTypePtr* args, GDExtensionTypePtr ret) {
+  const auto& b = *static_cast<const FakeBind*>(static_cast<const void*>(mb));
+  XrCall c{b.cls, b.method, b.hash, static_cast<Object*>(static_cast<void*>(self)), {}};
+  const std::string where = c.cls + "." + c.method;
+  const bool on_server = c.cls == "XRServer";
+  if (on_server ? c.self != &engine.xr_server : xr_object(self) == nullptr) {
+    engine.errors.push_back("fake: " + where + " called on the wrong object");
+    return;
+  }
+  if (c.self->destroyed) {
+    engine.errors.push_back("fake: " + where + " called on a freed object");
+    return;
+  }
+  for (size_t i = 0; i < b.args.size(); ++i) {
+    const void* a = args[i];
+    XrValue v;
+    v.kind = b.args[i];
+    switch (v.kind) {
+      case K::OBJECT: v.o = xr_object(*static_cast<void* const*>(a)); break;
+      case K::STRING_NAME: v.s = *str_slot(a); break;
+      case K::INT: v.i = *static_cast<const int64_t*>(a); break;
+      case K::BOOL: v.b = *static_cast<const uint8_t*>(a) != 0; break;
+      case K::REAL: v.f = *static_cast<const double*>(a); break;
+      case K::TRANSFORM3D: std::memcpy(v.xform.data(), a, 48); break;
+      case K::VECTOR3: std::memcpy(v.v3.data(), a, 12); break;
+    }
+    c.args.push_back(v);
+  }
+  engine.xr_calls.push_back(c);
+  Object* o = c.self;
+  const std::vector<XrValue>& v = c.args;
+  const std::string& m = c.method;
+  auto joint_ok = [&](int64_t j) {
+    if (j >= 0 && j < 26) return true;
+    engine.errors.push_back("fake: " + where + " joint " + std::to_string(j) + " out of range");
+    return false;
+  };
+  if (m == "add_tracker" || m == "remove_tracker") {
+    Object* t = v[0].o;
+    if (!t || t->class_name != "XRHandTracker") {
+      engine.errors.push_back("fake: " + where + " of a non-tracker");
+      return;
+    }
+    auto it = engine.xr_trackers.find(t->tracker_name);
+    if (m == "add_tracker") {
+      if (it != engine.xr_trackers.end() && it->second == t) return;
+      if (it != engine.xr_trackers.end()) {  // the engine replaces a tracker of the same name
+        ++engine.xr_replaced;
+        unreference(it->second);
+      }
+      engine.xr_trackers[t->tracker_name] = t;
+      t->refcount++;
+    } else if (it != engine.xr_trackers.end() && it->second == t) {
+      engine.xr_trackers.erase(it);
+      if (unreference(t)) engine.errors.push_back("fake: XRServer dropped the last reference");
+    }
+  } else if (m == "get_tracker") {
+    auto* slot = static_cast<Object**>(static_cast<void*>(ret));
+    if (*slot) engine.errors.push_back("fake: get_tracker into a Ref slot that is not empty");
+    auto it = engine.xr_trackers.find(v[0].s);
+    *slot = it == engine.xr_trackers.end() ? nullptr : it->second;
+    if (*slot) (*slot)->refcount++;
+  } else if (m == "init_ref") {
+    if (o->ref_initialized) engine.errors.push_back("fake: init_ref twice");
+    o->ref_initialized = true;
+    o->refcount++;
+    *static_cast<uint8_t*>(static_cast<void*>(ret)) = 1;
+  } else if (m == "reference") {
+    o->refcount++;
+    *static_cast<uint8_t*>(static_cast<void*>(ret)) = 1;
+  } else if (m == "unreference") {
+    *static_cast<uint8_t*>(static_cast<void*>(ret)) = unreference(o) ? 1 : 0;
+  } else if (m == "set_tracker_name") {
+    o->tracker_name = v[0].s;
+  } else if (m == "set_tracker_hand") {
+    o->tracker_hand = v[0].i;
+  } else if (m == "set_hand_tracking_source") {
+    o->hand_tracking_source = v[0].i;
+  } else if (m == "set_has_tracking_data") {
+    o->has_tracking_data = v[0].b;
+  } else if (m == "set_hand_joint_flags") {
+    if (joint_ok(v[0].i)) o->joint_flags[static_cast<size_t>(v[0].i)] = v[1].i;
+  } else if (m == "set_hand_joint_transform") {
+    if (joint_ok(v[0].i)) o->joint_transforms[static_cast<size_t>(v[0].i)] = v[1].xform;
+  } else if (m == "set_pose") {
+    if (v[0].s != "default") engine.errors.push_back("fake: set_pose of " + v[0].s);
+    o->has_default_pose = true;
+    o->default_pose = v[1].xform;
+    o->default_pose_confidence = v[4].i;
+  } else if (m == "invalidate_pose") {
+    o->has_default_pose = false;
+  }
+}
+
+void object_destroy(GDExtensionObjectPtr p) {
+  Object* o = xr_object(p);
+  if (!o || o->destroyed) {
+    engine.errors.push_back("fake: object_destroy of an unknown or freed object");
+    return;
+  }
+  if (o->refcount != 0) engine.errors.push_back("fake: object_destroy of a referenced object");
+  o->destroyed = true;
+  ++engine.xr_destroyed;
 }
 void object_set_instance(GDExtensionObjectPtr o, GDExtensionConstStringNamePtr cls,
                          GDExtensionClassInstancePtr inst) {
@@ -268,6 +485,8 @@ void object_set_instance(GDExtensionObjectPtr o, GDExtensionConstStringNamePtr c
 GDExtensionObjectPtr global_get_singleton(GDExtensionConstStringNamePtr name) {
   if (*str_slot(name) == "Engine")
     return static_cast<GDExtensionObjectPtr>(static_cast<void*>(&engine.engine_singleton));
+  if (*str_slot(name) == "XRServer")
+    return static_cast<GDExtensionObjectPtr>(static_cast<void*>(&engine.xr_server));
   return nullptr;
 }
 
@@ -374,6 +593,9 @@ const std::vector<Entry>& table() {
       {"classdb_construct_object", 1, fp(classdb_construct_object)},
       {"object_set_instance", 1, fp(object_set_instance)},
       {"global_get_singleton", 1, fp(global_get_singleton)},
+      {"classdb_get_method_bind", 1, fp(classdb_get_method_bind)},
+      {"object_method_bind_ptrcall", 1, fp(object_method_bind_ptrcall)},
+      {"object_destroy", 1, fp(object_destroy)},
       {"classdb_register_extension_class2", 2, fp(register_class2)},
       {"classdb_register_extension_class_method", 1, fp(register_method)},
       {"classdb_register_extension_class_integer_constant", 1, fp(register_constant)},

@@ -3,11 +3,20 @@
 // StringName slots hold a heap std::string; a Variant is 24 bytes, type tag first; Transform3D
 // and Dictionary are heap-boxed; Dictionaries are reference-counted like the engine's), and
 // records what the extension registers, prints and emits.
+//
+// It also plays Godot 4.3's XR classes as far as the extension uses them: an XRServer
+// singleton holding trackers by name, XRHandTracker objects (reference-counted), and a class
+// database that hands out a method bind only for the right (class, method, hash) triple. The
+// hashes are the engine's, written here from extension_api.json independently of the
+// extension's pinned ones (check_xr_hashes.py checks both against the file). Every ptrcall on
+// those binds is recorded with its decoded arguments.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,6 +47,50 @@ struct Object {
   std::string instance_class;
   GDExtensionClassInstancePtr instance = nullptr;
   std::vector<bool> set_process_calls;
+  // RefCounted and XRHandTracker state (XR objects only).
+  int refcount = 0;
+  bool ref_initialized = false;
+  bool destroyed = false;
+  std::string tracker_name;
+  int64_t tracker_hand = 0;
+  int64_t hand_tracking_source = 0;
+  bool has_tracking_data = false;
+  std::array<std::array<float, 12>, 26> joint_transforms{};
+  std::array<int64_t, 26> joint_flags{};
+  bool has_default_pose = false;
+  std::array<float, 12> default_pose{};
+  int64_t default_pose_confidence = 0;
+
+  static Object named(const char* cls) {
+    Object o;
+    o.class_name = cls;
+    return o;
+  }
+};
+
+/// A decoded ptrcall argument of an XR method.
+struct XrValue {
+  enum Kind { OBJECT, STRING_NAME, INT, BOOL, REAL, TRANSFORM3D, VECTOR3 } kind = INT;
+  Object* o = nullptr;
+  std::string s;
+  int64_t i = 0;
+  bool b = false;
+  double f = 0.0;
+  std::array<float, 12> xform{};
+  std::array<float, 3> v3{};
+};
+
+struct XrCall {
+  std::string cls, method;  // the class that declares the method
+  int64_t hash = 0;
+  Object* self = nullptr;
+  std::vector<XrValue> args;
+};
+
+struct BindLookup {
+  std::string cls, method;
+  int64_t hash = 0;
+  bool found = false;
 };
 
 struct Method {
@@ -80,9 +133,22 @@ struct Engine {
   std::map<std::string, std::vector<std::pair<std::string, GDExtensionVariantType>>> signals;
   std::string doc_xml;
   std::vector<Emitted> emitted;
-  Object engine_singleton{"Engine", "", nullptr, {}};
+  Object engine_singleton = Object::named("Engine");
+  // XR (4.3+)
+  bool xr_hand_tracker_class = true;  // false: an engine without XRHandTracker
+  Object xr_server = Object::named("XRServer");
+  std::map<std::string, Object*> xr_trackers;       // XRServer's trackers by name
+  std::vector<std::unique_ptr<Object>> xr_objects;  // every XR object made, freed ones too
+  std::vector<XrCall> xr_calls;
+  std::vector<BindLookup> bind_lookups;
+  int xr_replaced = 0;   // add_tracker calls that replaced another object of the same name
+  int xr_destroyed = 0;  // object_destroy calls on XR objects
 
   void reset();
+  /// A tracker someone else (an OpenXR runtime, another node) registered under `name`.
+  Object* add_foreign_tracker(const std::string& name);
+  /// The recorded calls of one method, optionally on one object only.
+  std::vector<const XrCall*> calls(const std::string& method, const Object* self = nullptr) const;
 };
 
 extern Engine engine;

@@ -281,6 +281,12 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
                             {"get_sources", S, {}, true},
                             {"set_autostart", N, {B}, false},
                             {"get_autostart", B, {}, true},
+                            {"set_publish_xr_hand_trackers", N, {B}, false},
+                            {"get_publish_xr_hand_trackers", B, {}, true},
+                            {"set_xr_left_hand_tracker_name", N, {S}, false},
+                            {"get_xr_left_hand_tracker_name", S, {}, true},
+                            {"set_xr_right_hand_tracker_name", N, {S}, false},
+                            {"get_xr_right_hand_tracker_name", S, {}, true},
                             {"get_version", S, {}, true}};
   for (const Want& w : want) {
     SCOPED_TRACE(w.name);
@@ -298,6 +304,10 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   EXPECT_EQ(engine.properties["sources"].setter, "set_sources");
   EXPECT_EQ(engine.properties["sources"].getter, "get_sources");
   EXPECT_EQ(engine.properties["autostart"].getter, "get_autostart");
+  EXPECT_EQ(engine.properties["publish_xr_hand_trackers"].type, GDEXTENSION_VARIANT_TYPE_BOOL);
+  EXPECT_EQ(engine.properties["xr_left_hand_tracker_name"].type, GDEXTENSION_VARIANT_TYPE_STRING);
+  EXPECT_EQ(engine.properties["xr_right_hand_tracker_name"].setter,
+            "set_xr_right_hand_tracker_name");
   for (auto& [name, p] : engine.properties) {
     EXPECT_EQ(engine.methods.count(p.setter), 1u) << name;
     EXPECT_EQ(engine.methods.count(p.getter), 1u) << name;
@@ -554,6 +564,327 @@ TEST_F(GodotHost, ErrorsReachGodotWithTheNativeMessage) {
   EXPECT_EQ(*static_cast<std::string*>(r.p), sh_get_version_string());
   fakegd::var_free(&r);
   destroy(i);
+}
+
+// --- XR hand trackers ---------------------------------------------------------------------
+
+void ptr_set_bool(Instance& i, const std::string& m, bool b) {
+  uint8_t x = b ? 1 : 0;
+  GDExtensionConstTypePtr a[1] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&x))};
+  method(m).info.ptrcall_func(method(m).info.method_userdata, i.inst, a, nullptr);
+}
+void set_string(Instance& i, const std::string& m, const std::string& s) {
+  unsigned char unused[8];
+  ptr_string_arg(i, m, s, unused);
+}
+void frame(Instance& i) { notify(i, 17); }  // NOTIFICATION_PROCESS
+
+/// Runs frames until the instance's first source has finished (simulated time: fast).
+void run_until_finished(Instance& i) {
+  int64_t id = ptr_int(i, "get_source_id", {0});
+  int64_t state = -1;
+  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
+    frame(i);
+    Var r = call(i, "get_source_status", {vint(id)});
+    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
+    state = st ? st->i : -1;
+    fakegd::var_free(&r);
+    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+}
+
+/// The registered tracker of `name`, which must be one the extension made.
+fakegd::Object* registered(const std::string& name) {
+  auto it = engine.xr_trackers.find(name);
+  return it == engine.xr_trackers.end() ? nullptr : it->second;
+}
+
+/// steadyhand flags -> XRHandTracker.HandJointFlags, written out from the two tables.
+int64_t expected_godot_flags(int64_t f) {
+  const bool stale = f & SH_POSE_STALE;
+  return ((f & SH_POSE_ORIENTATION_VALID) ? 1 : 0) |              // ORIENTATION_VALID
+         ((f & SH_POSE_ORIENTATION_TRACKED) && !stale ? 2 : 0) |  // ORIENTATION_TRACKED
+         ((f & SH_POSE_POSITION_VALID) ? 4 : 0) |                 // POSITION_VALID
+         ((f & SH_POSE_POSITION_TRACKED) && !stale ? 8 : 0);      // POSITION_TRACKED
+}
+
+/// The node's get_hand_pose Dictionary, as the test's own value (caller frees the slot).
+fakegd::Dict* hand_pose(Instance& i, int64_t hand, unsigned char* slot) {
+  *reinterpret_cast<fakegd::Dict**>(slot) = new fakegd::Dict;
+  GDExtensionConstTypePtr a[1] = {static_cast<GDExtensionConstTypePtr>(static_cast<void*>(&hand))};
+  const auto& m = method("get_hand_pose");
+  m.info.ptrcall_func(m.info.method_userdata, i.inst, a,
+                      static_cast<GDExtensionTypePtr>(static_cast<void*>(slot)));
+  return fakegd::dict_of(slot);
+}
+
+const std::string kBothHands = "sim:?hands=both&motion=demo&realtime=0&duration_s=2&seed=3";
+
+TEST_F(GodotHost, XrHandTrackersAreOffByDefault) {
+  Instance i = create();
+  EXPECT_FALSE(ptr_bool(i, "get_publish_xr_hand_trackers"));
+  EXPECT_EQ(ptr_string_ret(i, "get_xr_left_hand_tracker_name"), "/user/steadyhand/left");
+  EXPECT_EQ(ptr_string_ret(i, "get_xr_right_hand_tracker_name"), "/user/steadyhand/right");
+  set_string(i, "set_sources", kBothHands);
+  notify(i, 10);
+  run_until_finished(i);
+  frame(i);
+  EXPECT_TRUE(engine.xr_calls.empty());
+  EXPECT_TRUE(engine.bind_lookups.empty());
+  EXPECT_TRUE(engine.xr_objects.empty());
+  notify(i, 11);
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, XrHandTrackersPublishBothHandsEveryFrameFromOneSnapshot) {
+  Instance i = create();
+  set_string(i, "set_sources", kBothHands);
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
+  EXPECT_TRUE(ptr_bool(i, "get_publish_xr_hand_trackers"));
+  EXPECT_TRUE(engine.xr_calls.empty());  // nothing before a frame in the tree
+  notify(i, 10);
+  ASSERT_EQ(i.obj->set_process_calls, std::vector<bool>{true});
+  run_until_finished(i);
+  ASSERT_TRUE(engine.errors.empty()) << engine.errors[0];
+
+  // Every pinned bind was found (a wrong hash would have been refused).
+  ASSERT_FALSE(engine.bind_lookups.empty());
+  for (auto& l : engine.bind_lookups) EXPECT_TRUE(l.found) << l.cls << "." << l.method;
+
+  fakegd::Object* left = registered("/user/steadyhand/left");
+  fakegd::Object* right = registered("/user/steadyhand/right");
+  ASSERT_NE(left, nullptr);
+  ASSERT_NE(right, nullptr);
+  EXPECT_EQ(engine.xr_trackers.size(), 2u);
+  EXPECT_EQ(engine.calls("add_tracker").size(), 2u);  // once, not per frame
+  EXPECT_EQ(engine.calls("get_tracker").size(), 2u);  // the name checks
+  for (const auto& [o, hand] : {std::pair<fakegd::Object*, int64_t>{left, 1}, {right, 2}}) {
+    EXPECT_EQ(o->class_name, "XRHandTracker");
+    EXPECT_EQ(o->tracker_hand, hand);       // TRACKER_HAND_LEFT / RIGHT
+    EXPECT_EQ(o->hand_tracking_source, 1);  // HAND_TRACKING_SOURCE_UNOBSTRUCTED
+    EXPECT_EQ(o->refcount, 2);              // ours and XRServer's
+    auto names = engine.calls("set_tracker_name", o);
+    ASSERT_EQ(names.size(), 1u);
+    EXPECT_EQ(names[0]->args[0].kind, fakegd::XrValue::STRING_NAME);
+    EXPECT_EQ(engine.calls("init_ref", o).size(), 1u);
+  }
+  EXPECT_EQ(engine.calls("add_tracker")[0]->args[0].o, left);
+
+  // One frame on the finished (frozen) source: what it writes, per hand.
+  engine.xr_calls.clear();
+  frame(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+  EXPECT_TRUE(engine.calls("add_tracker").empty());
+  for (int64_t hand : {SH_HAND_LEFT, SH_HAND_RIGHT}) {
+    SCOPED_TRACE(hand == SH_HAND_LEFT ? "left" : "right");
+    fakegd::Object* o = hand == SH_HAND_LEFT ? left : right;
+    auto xforms = engine.calls("set_hand_joint_transform", o);
+    auto flags = engine.calls("set_hand_joint_flags", o);
+    auto has_data = engine.calls("set_has_tracking_data", o);
+    auto pose = engine.calls("set_pose", o);
+    ASSERT_EQ(xforms.size(), 26u);
+    ASSERT_EQ(flags.size(), 26u);
+    ASSERT_EQ(has_data.size(), 1u);
+    EXPECT_TRUE(has_data[0]->args[0].b);
+    ASSERT_EQ(pose.size(), 1u);
+    EXPECT_EQ(pose[0]->args[0].s, "default");
+
+    alignas(8) unsigned char slot[8];
+    fakegd::Dict* d = hand_pose(i, hand, slot);
+    for (int j = 0; j < 26; ++j) {
+      std::string what = sh_segment_name(static_cast<sh_segment>(j));
+      EXPECT_EQ(xforms[static_cast<size_t>(j)]->args[0].i, j) << what;
+      EXPECT_EQ(flags[static_cast<size_t>(j)]->args[0].i, j) << what;
+      const Var* hv = fakegd::dict_find(d, static_cast<int64_t>(j));
+      ASSERT_NE(hv, nullptr);
+      const auto& t = *static_cast<std::array<float, 12>*>(hv->p);  // the node's own read
+      const auto& x = xforms[static_cast<size_t>(j)]->args[1].xform;
+      // XRHandTracker axes (Godot's humanoid bones): X = -X, Y = -Z (along the bone toward
+      // the tip), Z = -Y (out of the palm); the same origin.
+      for (int r = 0; r < 3; ++r) {
+        EXPECT_NEAR(x[r * 3 + 0], -t[r * 3 + 0], 1e-5) << what;
+        EXPECT_NEAR(x[r * 3 + 1], -t[r * 3 + 2], 1e-5) << what;
+        EXPECT_NEAR(x[r * 3 + 2], -t[r * 3 + 1], 1e-5) << what;
+        EXPECT_NEAR(x[9 + r], t[9 + r], 1e-5) << what;
+      }
+      EXPECT_EQ(o->joint_transforms[static_cast<size_t>(j)], x);
+      int64_t ours = ptr_int(i, "get_segment_flags", {hand, j});
+      EXPECT_EQ(flags[static_cast<size_t>(j)]->args[1].i, expected_godot_flags(ours)) << what;
+      EXPECT_NE(ours & SH_POSE_ORIENTATION_VALID, 0) << what;
+    }
+    EXPECT_EQ(pose[0]->args[1].xform, xforms[0]->args[1].xform);  // the palm
+    fakegd::dict_free(slot);
+    EXPECT_TRUE(o->has_tracking_data);
+  }
+  // The hands are apart (the comparison was not trivially true).
+  EXPECT_GT(std::fabs(left->joint_transforms[0][9] - right->joint_transforms[0][9]), 0.1f);
+
+  // Every frame writes again, only writes.
+  engine.xr_calls.clear();
+  frame(i);
+  EXPECT_EQ(engine.calls("set_hand_joint_transform").size(), 52u);
+  EXPECT_EQ(engine.calls("set_hand_joint_flags").size(), 52u);
+  EXPECT_EQ(engine.calls("set_has_tracking_data").size(), 2u);
+  EXPECT_EQ(engine.calls("add_tracker").size() + engine.calls("remove_tracker").size(), 0u);
+
+  // (3) Leaving the tree removes both and releases them.
+  engine.xr_calls.clear();
+  notify(i, 11);
+  EXPECT_EQ(engine.calls("remove_tracker").size(), 2u);
+  EXPECT_TRUE(engine.xr_trackers.empty());
+  EXPECT_EQ(engine.xr_destroyed, 2);
+  EXPECT_TRUE(left->destroyed && right->destroyed);
+  EXPECT_EQ(left->refcount, 0);
+  frame(i);  // a late frame publishes nothing
+  EXPECT_EQ(engine.calls("add_tracker").size(), 0u);
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, XrHandTrackerWithoutDataSaysSo) {
+  // Publishing with no source running: trackers exist, have no tracking data, no pose.
+  Instance i = create();
+  ptr_set_bool(i, "set_autostart", false);
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
+  notify(i, 10);
+  ASSERT_EQ(i.obj->set_process_calls, std::vector<bool>{true});
+  frame(i);
+  fakegd::Object* left = registered("/user/steadyhand/left");
+  ASSERT_NE(left, nullptr);
+  EXPECT_FALSE(left->has_tracking_data);
+  EXPECT_EQ(engine.calls("invalidate_pose", left).size(), 1u);
+  EXPECT_EQ(engine.calls("set_pose", left).size(), 0u);
+  for (int64_t f : left->joint_flags) EXPECT_EQ(f, 0);
+  notify(i, 11);
+  EXPECT_TRUE(engine.xr_trackers.empty());
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, XrHandTrackerNameTakenIsReportedNotReplaced) {
+  fakegd::Object* foreign = engine.add_foreign_tracker("/user/steadyhand/left");
+  Instance i = create();
+  set_string(i, "set_sources", kBothHands);
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
+  notify(i, 10);
+  for (int n = 0; n < 3; ++n) frame(i);
+  ASSERT_EQ(engine.errors.size(), 1u);  // once, not per frame
+  EXPECT_TRUE(contains(engine.errors, "already has a tracker named \"/user/steadyhand/left\""))
+      << engine.errors[0];
+  EXPECT_EQ(registered("/user/steadyhand/left"), foreign);
+  EXPECT_EQ(engine.xr_replaced, 0);
+  EXPECT_EQ(foreign->refcount, 1);  // get_tracker's reference was given back
+  EXPECT_EQ(engine.xr_destroyed, 0);
+  // Only the reference get_tracker handed out was dropped again; nothing was written to it.
+  for (auto& c : engine.xr_calls)
+    if (c.self == foreign && c.method != "unreference")
+      ADD_FAILURE() << "the foreign tracker got " << c.method;
+  EXPECT_EQ(engine.calls("unreference", foreign).size(), 1u);  // one name check, not per frame
+  ASSERT_NE(registered("/user/steadyhand/right"), nullptr);    // the other hand is published
+  EXPECT_EQ(engine.calls("add_tracker").size(), 1u);
+
+  // Another name for the left hand: published at the next frame.
+  set_string(i, "set_xr_left_hand_tracker_name", "/user/steadyhand/left2");
+  frame(i);
+  ASSERT_NE(registered("/user/steadyhand/left2"), nullptr);
+  EXPECT_EQ(registered("/user/steadyhand/left"), foreign);
+  notify(i, 11);
+  EXPECT_EQ(engine.xr_trackers.size(), 1u);  // only the foreign one is left
+  EXPECT_EQ(registered("/user/steadyhand/left"), foreign);
+  EXPECT_EQ(foreign->refcount, 1);
+  destroy(i);
+  EXPECT_EQ(engine.errors.size(), 1u);
+}
+
+TEST_F(GodotHost, XrHandTrackersCustomNames) {
+  Instance i = create();
+  set_string(i, "set_sources", kBothHands);
+  // Through the call path, with a StringName as GDScript may pass it.
+  Var n;
+  fakegd::var_string(&n, "/user/glove/left");
+  n.type = GDEXTENSION_VARIANT_TYPE_STRING_NAME;
+  Var r = call(i, "set_xr_left_hand_tracker_name", {n});
+  fakegd::var_free(&r);
+  set_string(i, "set_xr_right_hand_tracker_name", "/user/glove/right");
+  EXPECT_EQ(ptr_string_ret(i, "get_xr_left_hand_tracker_name"), "/user/glove/left");
+  Var on;
+  fakegd::var_bool(&on, true);
+  r = call(i, "set_publish_xr_hand_trackers", {on});
+  fakegd::var_free(&r);
+  notify(i, 10);
+  frame(i);
+  fakegd::Object* left = registered("/user/glove/left");
+  fakegd::Object* right = registered("/user/glove/right");
+  ASSERT_NE(left, nullptr);
+  ASSERT_NE(right, nullptr);
+  EXPECT_EQ(engine.xr_trackers.size(), 2u);
+  EXPECT_EQ(left->tracker_hand, 1);
+  EXPECT_EQ(right->tracker_hand, 2);
+
+  // Renamed while published: the old one is removed and freed, the new one added.
+  set_string(i, "set_xr_right_hand_tracker_name", "/user/glove/right2");
+  frame(i);
+  EXPECT_EQ(registered("/user/glove/right"), nullptr);
+  EXPECT_TRUE(right->destroyed);
+  ASSERT_NE(registered("/user/glove/right2"), nullptr);
+  EXPECT_EQ(registered("/user/glove/left"), left);
+
+  // Turned off while in the tree: both withdrawn at the next frame.
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", false);
+  frame(i);
+  EXPECT_TRUE(engine.xr_trackers.empty());
+  EXPECT_TRUE(left->destroyed);
+  notify(i, 11);
+  destroy(i);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+TEST_F(GodotHost, XrHandTrackerClassMissingIsReportedOnce) {
+  engine.xr_hand_tracker_class = false;  // an engine without XRHandTracker
+  Instance i = create();
+  set_string(i, "set_sources", kBothHands);
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
+  notify(i, 10);
+  run_until_finished(i);
+  for (int n = 0; n < 3; ++n) frame(i);
+  ASSERT_EQ(engine.errors.size(), 1u) << engine.errors[0];
+  EXPECT_TRUE(contains(engine.errors, "XR hand trackers are unavailable"));
+  EXPECT_TRUE(contains(engine.errors, "XRHandTracker.set_hand_joint_transform"));
+  EXPECT_TRUE(engine.xr_calls.empty());
+  EXPECT_TRUE(engine.xr_trackers.empty());
+  // The node still works.
+  EXPECT_TRUE(ptr_bool(i, "is_running") || ptr_int(i, "get_source_count") == 1);
+  EXPECT_NE(
+      ptr_int(i, "get_segment_flags", {SH_HAND_LEFT, SH_SEGMENT_PALM}) & SH_POSE_ORIENTATION_VALID,
+      0);
+  notify(i, 11);
+  destroy(i);
+  EXPECT_EQ(engine.errors.size(), 1u);
+}
+
+TEST(GodotVersions, Godot42ReportsXrHandTrackersUnavailableOnce) {
+  Loaded l = load(2);
+  ASSERT_TRUE(l.ok);
+  init_levels(l, 2);
+  Instance i = create();
+  set_string(i, "set_sources", kBothHands);
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
+  notify(i, 10);
+  run_until_finished(i);
+  for (int n = 0; n < 3; ++n) frame(i);
+  ASSERT_EQ(engine.errors.size(), 1u) << engine.errors[0];
+  EXPECT_TRUE(contains(engine.errors, "from Godot 4.3 on")) << engine.errors[0];
+  EXPECT_TRUE(engine.bind_lookups.empty());  // nothing of the 4.3 API asked for
+  EXPECT_TRUE(engine.xr_calls.empty());
+  EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
+  EXPECT_NE(
+      ptr_int(i, "get_segment_flags", {SH_HAND_RIGHT, SH_SEGMENT_PALM}) & SH_POSE_ORIENTATION_VALID,
+      0);
+  notify(i, 11);
+  destroy(i);
+  deinit_levels(l, 2);
 }
 
 TEST(GodotVersions, Godot42GetsNothingNewerAndNoEditorHelp) {

@@ -135,8 +135,17 @@
 		<member name="autostart" type="bool" setter="set_autostart" getter="get_autostart" default="true">
 			Start when the node enters the tree in a running game (never in the editor), and stop when it leaves.
 		</member>
+		<member name="publish_xr_hand_trackers" type="bool" setter="set_publish_xr_hand_trackers" getter="get_publish_xr_hand_trackers" default="false">
+			Godot 4.3+: in a running game (never in the editor), register one [XRHandTracker] per hand with [XRServer], named [member xr_left_hand_tracker_name] and [member xr_right_hand_tracker_name], and write both hands to them every frame (each hand from one snapshot): the 26 joint transforms and flags, [member XRHandTracker.has_tracking_data], and the palm as the tracker's [code]"default"[/code] pose. An [XRHandModifier3D] whose [member XRHandModifier3D.hand_tracker] is that name, under an [XRNode3D] whose [member XRNode3D.tracker] is that name, then shows the hand. Joint bases use the axes of Godot's hand trackers (+Y along the bone toward the fingertip, -Z out of the back of the hand), not those of [method get_segment_pose]. The trackers are removed when the node leaves the tree. If [XRServer] already has a tracker of that name (an OpenXR runtime's, another node's), it is not replaced: an error is printed once and that hand is not published until its name changes. On Godot 4.2 an error says once that XR hand trackers are unavailable, and nothing else changes.
+		</member>
 		<member name="sources" type="String" setter="set_sources" getter="get_sources" default="&quot;&quot;">
 			Source URIs, separated by whitespace (one per line in the inspector). URIs percent-encode spaces. Applied at the next [method start].
+		</member>
+		<member name="xr_left_hand_tracker_name" type="String" setter="set_xr_left_hand_tracker_name" getter="get_xr_left_hand_tracker_name" default="&quot;/user/steadyhand/left&quot;">
+			The [XRServer] name of the left hand's [XRHandTracker] (see [member publish_xr_hand_trackers]). The default does not collide with an OpenXR runtime's [code]/user/hand_tracker/left[/code]. A change takes effect at the next frame. Empty: the left hand is not published.
+		</member>
+		<member name="xr_right_hand_tracker_name" type="String" setter="set_xr_right_hand_tracker_name" getter="get_xr_right_hand_tracker_name" default="&quot;/user/steadyhand/right&quot;">
+			The [XRServer] name of the right hand's [XRHandTracker] (see [member publish_xr_hand_trackers]). The default does not collide with an OpenXR runtime's [code]/user/hand_tracker/right[/code]. A change takes effect at the next frame. Empty: the right hand is not published.
 		</member>
 	</members>
 	<signals>
