@@ -956,11 +956,10 @@ void notification(GDExtensionClassInstancePtr instance, int32_t what, GDExtensio
   Tracker& t = *reinterpret_cast<Tracker*>(instance);
   switch (what) {
     case kNotificationEnterTree: {
-      if (!t.autostart && !t.publish_xr) return;
       if (editor_hint()) return;  // the editor's scene never opens devices nor publishes
-      t.in_game_tree = true;
+      t.in_game_tree = true;      // publish_xr_hand_trackers may still be set from _ready()
       t.processing = false;
-      enable_processing(t);
+      if (t.autostart || t.publish_xr) enable_processing(t);
       if (t.autostart) t.started_by_tree = start(t);
       break;
     }

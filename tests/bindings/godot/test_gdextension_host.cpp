@@ -744,11 +744,13 @@ TEST_F(GodotHost, XrHandTrackersPublishBothHandsEveryFrameFromOneSnapshot) {
 }
 
 TEST_F(GodotHost, XrHandTrackerWithoutDataSaysSo) {
-  // Publishing with no source running: trackers exist, have no tracking data, no pose.
+  // Publishing with no source running: trackers exist, have no tracking data, no pose. The
+  // property is set after entering the tree (as a script's _ready() would).
   Instance i = create();
   ptr_set_bool(i, "set_autostart", false);
-  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
   notify(i, 10);
+  EXPECT_TRUE(i.obj->set_process_calls.empty());
+  ptr_set_bool(i, "set_publish_xr_hand_trackers", true);
   ASSERT_EQ(i.obj->set_process_calls, std::vector<bool>{true});
   frame(i);
   fakegd::Object* left = registered("/user/steadyhand/left");
