@@ -95,6 +95,13 @@ steadyhand_layer(steadyhand_core
   USES steadyhand_base steadyhand_filter steadyhand_skeleton steadyhand_drivers)
 target_link_libraries(steadyhand_core PRIVATE nlohmann_json::nlohmann_json)
 
+# output: the pose outputs (vmc://, osc://): the OSC codec, the VMC mapping, the sender thread.
+# It reads hands through a function the API layer hands it, so it needs no core.
+steadyhand_layer(steadyhand_output
+  SOURCES src/output/osc.cpp src/output/vmc_mapping.cpp src/output/output_config.cpp
+          src/output/frame_encoder.cpp src/output/pose_output.cpp src/output/output_set.cpp
+  USES steadyhand_base steadyhand_filter steadyhand_skeleton)
+
 # Each layer's link edges, for tests/layers (the same picture as the includes): one line per
 # layer, "target: the libraries it links".
 get_property(layer_targets GLOBAL PROPERTY STEADYHAND_LAYER_TARGETS)
@@ -113,7 +120,7 @@ add_library(steadyhand_api_obj OBJECT
   src/api/api_filter.cpp
   src/api/api_misc.cpp
 )
-target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record)
+target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record steadyhand_output)
 target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)
 set_target_properties(steadyhand_api_obj PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -126,7 +133,7 @@ target_include_directories(steadyhand PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(steadyhand PRIVATE steadyhand_core)
+target_link_libraries(steadyhand PRIVATE steadyhand_core steadyhand_output)
 # Only the C API leaves the shared library (exports.map): the static parts linked into it (the
 # core, the drivers, their C++ and template symbols) stay inside. A Windows DLL exports only
 # SH_API anyway.
@@ -140,7 +147,7 @@ set_target_properties(steadyhand PROPERTIES
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
-target_link_libraries(steadyhand_static PUBLIC steadyhand_core)
+target_link_libraries(steadyhand_static PUBLIC steadyhand_core steadyhand_output)
 
 # The SDK: the shared library, its header and a CMake package (find_package(steadyhand CONFIG))
 # and a pkg-config file, all in the install component `sdk` (tests/package builds a consumer

@@ -518,6 +518,22 @@ void latency_entries(const char* stage, const sh_latency_stats& l, Dictionary& d
   d.set((s + "_max_ns").c_str(), int_value(l.max_ns));
 }
 
+void output_status_dictionary(const sh_output_status& s, Dictionary& d) {
+  d.set("id", int_value(s.id));
+  d.set("uri", string_value(s.uri));
+  d.set("rate_hz", float_value(s.rate_hz));
+  d.set("ticks", int_value(static_cast<int64_t>(s.ticks)));
+  d.set("missed_ticks", int_value(static_cast<int64_t>(s.missed_ticks)));
+  d.set("messages", int_value(static_cast<int64_t>(s.messages)));
+  d.set("datagrams", int_value(static_cast<int64_t>(s.datagrams)));
+  d.set("bytes", int_value(static_cast<int64_t>(s.bytes)));
+  d.set("send_errors", int_value(static_cast<int64_t>(s.send_errors)));
+  d.set("started_ns", int_value(s.started_ns));
+  d.set("last_send_ns", int_value(s.last_send_ns));
+  d.set("last_result", int_value(s.last_result));
+  d.set("last_error", string_value(s.last_error));
+}
+
 void statistics_dictionary(const sh_channel_info& c, const sh_channel_statistics& s,
                            Dictionary& d) {
   d.set("id", int_value(c.id));
@@ -793,6 +809,43 @@ const std::vector<MethodDef>& methods() {
          sh_result res = sh_tracker_get_channel_statistics(t.tracker, c.id, &s);
          if (SH_FAILED(res)) return fail("sh_tracker_get_channel_statistics", res);
          statistics_dictionary(c, s, *d);
+       }},
+      {"add_output",
+       RetType::INT,
+       {{"uri", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+         r = int_value(-1);
+         if (!ensure(t)) return;
+         sh_output_id id = SH_INVALID_ID;
+         sh_result res = sh_tracker_add_output(t.tracker, a.s[0].c_str(), &id);
+         if (SH_FAILED(res))
+           return fail(("sh_tracker_add_output(\"" + a.s[0] + "\")").c_str(), res);
+         r = int_value(id);
+       }},
+      {"remove_output",
+       RetType::BOOL,
+       {{"output_id", ArgType::INT}},
+       false,
+       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+         r = bool_value(false);
+         if (!ensure(t)) return;
+         sh_result res = sh_tracker_remove_output(t.tracker, static_cast<sh_output_id>(a.i[0]));
+         if (SH_FAILED(res)) return fail("sh_tracker_remove_output", res);
+         r = bool_value(true);
+       }},
+      {"get_output_status",
+       RetType::DICTIONARY,
+       {{"output_id", ArgType::INT}},
+       true,
+       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+         if (!ensure(t)) return;
+         sh_output_status s{};
+         s.struct_size = sizeof s;
+         sh_result res =
+             sh_tracker_get_output_status(t.tracker, static_cast<sh_output_id>(a.i[0]), &s);
+         if (SH_FAILED(res)) return fail("sh_tracker_get_output_status", res);
+         output_status_dictionary(s, *d);
        }},
       {"poll_events",
        RetType::INT,

@@ -4,6 +4,7 @@ add_executable(steadyhand_cli
   main.cpp
   cli_args.cpp
   cmd_stream.cpp
+  cmd_serve.cpp
 )
 set_target_properties(steadyhand_cli PROPERTIES OUTPUT_NAME steadyhand)
 target_include_directories(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

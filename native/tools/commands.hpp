@@ -13,6 +13,7 @@ struct Command {
 };
 
 int cmd_stream(int argc, char** argv);
+int cmd_serve(int argc, char** argv);    // the pose outputs: vmc, osc
 int cmd_emulate(int argc, char** argv);  // dispatches "yost" / "natnet" (emulate.cpp)
 
 // Issue 3 (Yost): defined in tools/yost/.

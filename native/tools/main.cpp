@@ -13,6 +13,8 @@ int cmd_help(int, char**);
 
 const Command kCommands[] = {
     {"stream", "stream URI...            live poses of every segment", &cmd_stream},
+    {"serve", "serve vmc|osc URI... --to HOST:PORT   stream the hands to VMC/OSC receivers",
+     &cmd_serve},
 #ifdef SH_CLI_WITH_YOST
     {"list", "list                     serial ports, Yost 3-Space sensors marked", &cmd_list},
     {"probe", "probe PORT               print a 3-Space sensor's identity", &cmd_probe},

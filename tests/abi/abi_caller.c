@@ -44,6 +44,8 @@ static struct {
   sh_result (*source_status)(const sh_tracker*, sh_source_id, sh_source_status*);
   sh_result (*recording_status)(const sh_tracker*, sh_recording_status*);
   sh_result (*channel_statistics)(const sh_tracker*, sh_channel_id, sh_channel_statistics*);
+  sh_result (*add_output)(sh_tracker*, const char*, sh_output_id*);
+  sh_result (*output_status)(const sh_tracker*, sh_output_id, sh_output_status*);
   sh_result (*t_set_params)(sh_tracker*, const sh_filter_params*);
   sh_result (*t_get_params)(const sh_tracker*, sh_filter_params*);
   sh_result (*params_init_sized)(sh_filter_params*, uint32_t);
@@ -84,6 +86,8 @@ static int load(const char* path) {
   SYM(source_status, "sh_tracker_get_source_status");
   SYM(recording_status, "sh_tracker_get_recording_status");
   SYM(channel_statistics, "sh_tracker_get_channel_statistics");
+  SYM(add_output, "sh_tracker_add_output");
+  SYM(output_status, "sh_tracker_get_output_status");
   SYM(t_set_params, "sh_tracker_set_filter_params");
   SYM(t_get_params, "sh_tracker_get_filter_params");
   SYM(params_init_sized, "sh_filter_params_init_sized");
@@ -120,7 +124,8 @@ enum {
   MIN_FILTER_PARAMS = 96,
   MIN_FILTER_STATE = 128,
   MIN_RECORDING_STATUS = 568,
-  MIN_CHANNEL_STATISTICS = 280
+  MIN_CHANNEL_STATISTICS = 280,
+  MIN_OUTPUT_STATUS = 600
 };
 
 /* An output struct of the caller's size in a canary-filled buffer; after `call`, the library
@@ -298,6 +303,13 @@ static void test_tracker(void) {
                "get_source_status");
   CHECK_OUTPUT(sh_recording_status, SH_STRUCT_RECORDING_STATUS, api.recording_status(t, out),
                "get_recording_status");
+  {
+    /* An OSC output to a loopback port nobody listens on (UDP: nothing is refused). */
+    sh_output_id o = SH_INVALID_ID;
+    check(api.add_output(t, "osc://127.0.0.1:9?rate_hz=100", &o) == SH_OK, "add_output");
+    CHECK_OUTPUT(sh_output_status, SH_STRUCT_OUTPUT_STATUS, api.output_status(t, o, out),
+                 "get_output_status");
+  }
   api.stop(t);
   {
     sh_filter_params p;

@@ -9,7 +9,8 @@ set(STEADYHAND_FUZZ_SECONDS 45 CACHE STRING "Seconds each fuzz target runs in CT
 set(fuzz_targets
   "yost_decoder|steadyhand_yost_codec|50000"
   "uri|steadyhand_core|20000"
-  "recording_reader|steadyhand_core|5000")
+  "recording_reader|steadyhand_core|5000"
+  "osc_decoder|steadyhand_output|50000")
 if(STEADYHAND_WITH_NATNET)
   list(APPEND fuzz_targets "natnet_parser|steadyhand_natnet_proto|100000")
 endif()

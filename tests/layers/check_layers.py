@@ -28,7 +28,8 @@ ALLOWED = {
     "record": {"base", "filter"},
     "drivers": {"base", "record"},
     "core": {"base", "filter", "skeleton", "drivers"},
-    "api": {"base", "filter", "skeleton", "record", "drivers", "core"},
+    "output": {"base", "filter", "skeleton"},
+    "api": {"base", "filter", "skeleton", "record", "drivers", "core", "output"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 SOURCES = (".h", ".hpp", ".c", ".cpp")

@@ -1126,6 +1126,71 @@ SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker,
                                                       sh_filter_params* out_params);
 
 /* ---------------------------------------------------------------------------------------------
+ * Pose outputs: the hands streamed to other programs over the network (docs/vmc.md)
+ * ------------------------------------------------------------------------------------------- */
+
+typedef uint32_t sh_output_id;
+/** Pose outputs of one tracker at once. */
+#define SH_MAX_OUTPUTS 16
+
+/** A pose output's health. Strings are NUL-terminated and truncated to fit. 600 bytes;
+ *  growable (struct_size rules, docs/abi.md). @since 0.2 */
+typedef struct sh_output_status {
+  uint32_t struct_size;
+  sh_output_id id;
+  sh_result last_result;     /**< SH_OK, or the code of the last send failure */
+  uint32_t reserved;         /**< zero */
+  double rate_hz;            /**< the configured rate */
+  uint64_t ticks;            /**< ticks run (each reads both hands once and sends them) */
+  uint64_t missed_ticks;     /**< ticks skipped because the thread woke a period late */
+  uint64_t messages;         /**< OSC messages sent */
+  uint64_t datagrams;        /**< UDP datagrams sent (one OSC bundle each) */
+  uint64_t bytes;            /**< UDP payload bytes sent */
+  uint64_t send_errors;      /**< datagrams the OS refused (buffer full, no route) */
+  int64_t started_ns;        /**< tracker clock (sh_get_time_ns) when the output started */
+  int64_t last_send_ns;      /**< tracker clock of the last datagram sent, 0 before */
+  char uri[256];             /**< the output's URI */
+  char last_error[256];      /**< the last send failure, "" if none */
+} sh_output_status;
+
+/**
+ * Starts streaming both hands to another program: its own thread reads the hands (the same
+ * snapshots as sh_tracker_get_hand_pose) at a fixed rate and sends them as UDP datagrams.
+ * It never blocks the driver threads or the readers. It runs until removed or until the
+ * tracker is destroyed, whether or not the tracker is started (hands with no channel bound
+ * are not sent).
+ * @param uri  "vmc://HOST[:PORT][?rate_hz=R&hands=both|left|right&trackers=0|1]": the VMC
+ *             protocol (OSC; port 39539 by default): the 16 humanoid bones of each hand,
+ *             local rotations in Unity's frame against a T-pose, the wrists as trackers,
+ *             /VMC/Ext/OK and /VMC/Ext/T. "osc://HOST:PORT[?rate_hz=R&hands=...&prefix=/P]":
+ *             our own OSC address space, one message per segment in the tracker's convention.
+ *             rate_hz 1 - 1000, default 60. Grammar: docs/uris.md; mapping: docs/vmc.md.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_URI (malformed,
+ *         unknown key, bad value: the message names it), SH_ERROR_UNKNOWN_SCHEME (not vmc or
+ *         osc), SH_ERROR_DEVICE (the host cannot be resolved, no socket), SH_ERROR_LIMIT
+ *         (SH_MAX_OUTPUTS outputs already). Send failures later are counted in the status.
+ * @thread_safety configuration. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_add_output(sh_tracker* tracker, const char* uri,
+                                               sh_output_id* out_output);
+
+/**
+ * Stops an output (within one tick: joins its thread). sh_tracker_destroy() stops them all.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_NOT_FOUND. @thread_safety configuration.
+ * @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_remove_output(sh_tracker* tracker, sh_output_id output);
+
+/**
+ * Reads an output's status. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT,
+ * SH_ERROR_STRUCT_SIZE, SH_ERROR_NOT_FOUND.
+ * @thread_safety any thread (locks the tracker's output list briefly). @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_get_output_status(const sh_tracker* tracker,
+                                                      sh_output_id output,
+                                                      sh_output_status* out_status);
+
+/* ---------------------------------------------------------------------------------------------
  * ABI self-description (for bindings' layout checks)
  * ------------------------------------------------------------------------------------------- */
 
@@ -1141,7 +1206,8 @@ typedef enum sh_struct_type {
   SH_STRUCT_FILTER_STATE = 8,
   SH_STRUCT_RECORDING_STATUS = 9,
   SH_STRUCT_CHANNEL_STATISTICS = 10,
-  SH_STRUCT_TYPE_COUNT = 11,
+  SH_STRUCT_OUTPUT_STATUS = 11,
+  SH_STRUCT_TYPE_COUNT = 12,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

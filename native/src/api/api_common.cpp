@@ -4,12 +4,16 @@
 #include "core/events.hpp"
 
 sh_tracker::sh_tracker(const sh_tracker_desc& d)
-    : impl(d), recording([this](sh_result code, const std::string& message) {
+    : impl(d),
+      recording([this](sh_result code, const std::string& message) {
         sh_event e = steadyhand::make_event(SH_EVENT_RECORDING_ERROR, steadyhand::monotonic_ns());
         e.result = code;
         impl.post_event(e);
         impl.logger().log(SH_LOG_ERROR, message);
-      }) {
+      }),
+      outputs(
+          impl.convention(), [this](sh_hand hand, sh_hand_pose& out) { impl.hand_pose(hand, out); },
+          impl.logger()) {
   impl.attach_tap(recording);
 }
 

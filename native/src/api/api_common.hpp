@@ -15,17 +15,20 @@
 #include "core/tracker.hpp"
 #include "filter/filter_params_map.hpp"
 #include "filter/orientation_filter.hpp"
+#include "output/output_set.hpp"
 #include "record/recording_tap.hpp"
 #include "steadyhand/steadyhand.h"
 
-/// A tracker and its recording, a tap attached for the tracker's lifetime. The recording is
-/// closed after every source has stopped (so every sample pushed is in it) and before the
-/// tracker it reports errors to is gone.
+/// A tracker, its recording (a tap attached for the tracker's lifetime) and its pose outputs.
+/// The recording is closed after every source has stopped (so every sample pushed is in it)
+/// and before the tracker it reports errors to is gone; the outputs, which read the tracker,
+/// stop first (members are destroyed in reverse order).
 struct sh_tracker {
   static constexpr uint64_t kMagic = 0x5348545241434B52ull;  // "SHTRACKR"
   uint64_t magic = kMagic;
   steadyhand::Tracker impl;
   steadyhand::record::RecordingTap recording;
+  steadyhand::output::OutputSet outputs;
   explicit sh_tracker(const sh_tracker_desc& d);
   ~sh_tracker();
   sh_tracker(const sh_tracker&) = delete;

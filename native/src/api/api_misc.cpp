@@ -73,6 +73,7 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_FILTER_STATE: return sizeof(sh_filter_state);
     case SH_STRUCT_RECORDING_STATUS: return sizeof(sh_recording_status);
     case SH_STRUCT_CHANNEL_STATISTICS: return sizeof(sh_channel_statistics);
+    case SH_STRUCT_OUTPUT_STATUS: return sizeof(sh_output_status);
     default: return 0;
   }
 }

@@ -276,6 +276,39 @@ SH_API sh_result SH_CALL sh_tracker_reset_channel_statistics(sh_tracker* tracker
   });
 }
 
+SH_API sh_result SH_CALL sh_tracker_add_output(sh_tracker* tracker, const char* uri,
+                                               sh_output_id* out) {
+  if (out) *out = SH_INVALID_ID;
+  return guard([&] {
+    tracker_of(tracker);
+    require(uri, "uri");
+    require(out, "out_output");
+    *out = tracker->outputs.add(uri);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_remove_output(sh_tracker* tracker, sh_output_id output) {
+  return guard([&] {
+    tracker_of(tracker);
+    tracker->outputs.remove(output);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_output_status(const sh_tracker* tracker,
+                                                      sh_output_id output, sh_output_status* out) {
+  return guard([&] {
+    tracker_of(tracker);
+    require(out, "out_status");
+    check_struct_size(*out, "out_status");
+    sh_output_status st{};
+    tracker->outputs.status(output, st);
+    write_versioned(out, st, "out_status");
+    return SH_OK;
+  });
+}
+
 SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
                                                       sh_source_id source, sh_source_status* out) {
   return guard([&] {

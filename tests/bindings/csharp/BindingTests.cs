@@ -238,6 +238,7 @@ public static partial class BindingTests
             { "sh_recording_status", typeof(RecordingStatus) },
             { "sh_latency_stats", typeof(LatencyStats) },
             { "sh_channel_statistics", typeof(ChannelStatistics) },
+            { "sh_output_status", typeof(OutputStatus) },
         };
         var runtime = new Dictionary<string, StructType>
         {
@@ -248,6 +249,7 @@ public static partial class BindingTests
             { "sh_filter_state", StructType.FilterState },
             { "sh_recording_status", StructType.RecordingStatus },
             { "sh_channel_statistics", StructType.ChannelStatistics },
+            { "sh_output_status", StructType.OutputStatus },
         };
         int sizes = 0, fields = 0;
         var fieldsSeen = new Dictionary<string, int>();
@@ -390,6 +392,20 @@ public static partial class BindingTests
                        "the total latency holds the solve");
             Check.Equal(0UL, stats.SequenceGaps, "no sequence gaps");
             t.ResetChannelStatistics(uint.MaxValue);
+            // A pose output to a loopback port nobody listens on: its counters and its end.
+            uint output = t.AddOutput("osc://127.0.0.1:9?rate_hz=200");
+            System.Threading.Thread.Sleep(100);
+            var os = t.GetOutputStatus(output);
+            Check.Equal(output, os.Id, "output status id");
+            Check.Equal("osc://127.0.0.1:9?rate_hz=200", os.GetUri(), "output status uri");
+            // A bundle of 27 messages a tick (the status may be read in the middle of a send).
+            Check.True(os.Ticks > 0 && os.Datagrams > 0 &&
+                       (os.Messages == os.Datagrams * 27 || os.Messages == (os.Datagrams + 1) * 27),
+                       "the output sends a bundle of 27 messages a tick");
+            t.RemoveOutput(output);
+            Check.Throws<SteadyhandException>(() => t.GetOutputStatus(output), "removed output");
+            Check.Throws<SteadyhandException>(() => t.AddOutput("vmc://127.0.0.1:9?colour=red"),
+                                              "bad output URI");
             Console.WriteLine("  {0} frames, {1} segment reads, {2} distinct hand timestamps, {3:F0} Hz",
                               frames, reads, distinct.Count, status.SampleRateHz);
         }

@@ -276,6 +276,9 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
                             {"get_source_id", I, {I}, true},
                             {"get_channel_count", I, {}, true},
                             {"get_channel_statistics", D, {I}, true},
+                            {"add_output", I, {S}, false},
+                            {"remove_output", B, {I}, false},
+                            {"get_output_status", D, {I}, true},
                             {"poll_events", I, {}, false},
                             {"set_sources", N, {S}, false},
                             {"get_sources", S, {}, true},
@@ -464,6 +467,40 @@ TEST_F(GodotHost, PosesMatchTheCApiThroughPtrcallAndCall) {
   EXPECT_FALSE(ptr_bool(i, "is_running"));
   destroy(i);
   EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+}
+
+// A pose output through the node: started, counted, removed; a bad URI is reported.
+TEST_F(GodotHost, PoseOutputsThroughTheNode) {
+  Instance i = create();
+  int64_t src = -1;
+  ptr_string_arg(i, "add_source", "sim:?rate_hz=200", &src);
+  ASSERT_GE(src, 0);
+  ASSERT_TRUE(ptr_bool(i, "start"));
+  int64_t out = -1;
+  ptr_string_arg(i, "add_output", "osc://127.0.0.1:9?rate_hz=200", &out);
+  ASSERT_GE(out, 1) << (engine.errors.empty() ? "" : engine.errors.back());
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  Var r = call(i, "get_output_status", {vint(out)});
+  ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  auto* d = static_cast<fakegd::Dict*>(r.p);
+  const Var* ticks = fakegd::dict_find(d, std::string("ticks"));
+  const Var* uri = fakegd::dict_find(d, std::string("uri"));
+  ASSERT_NE(ticks, nullptr);
+  ASSERT_NE(uri, nullptr);
+  EXPECT_GT(ticks->i, 0);
+  EXPECT_EQ(*static_cast<std::string*>(uri->p), "osc://127.0.0.1:9?rate_hz=200");
+  fakegd::var_free(&r);
+  Var removed = call(i, "remove_output", {vint(out)});
+  EXPECT_EQ(removed.type, GDEXTENSION_VARIANT_TYPE_BOOL);
+  EXPECT_TRUE(removed.b);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+  int64_t bad = 0;
+  ptr_string_arg(i, "add_output", "vmc://127.0.0.1:9?colour=red", &bad);
+  EXPECT_EQ(bad, -1);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("colour"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+  destroy(i);
 }
 
 TEST_F(GodotHost, EventsBecomeSignalsOncePerFrame) {

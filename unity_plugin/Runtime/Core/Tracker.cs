@@ -616,6 +616,32 @@ namespace Steadyhand
             Library.Check(NativeMethods.sh_tracker_stop_recording(H), "sh_tracker_stop_recording");
         }
 
+        /// <summary>Starts streaming both hands to another program over UDP from a thread of
+        /// the library's ("vmc://HOST[:PORT]" for VMC receivers, "osc://HOST:PORT" for our own
+        /// OSC address space; docs/uris.md, docs/vmc.md). Returns the output's id.</summary>
+        public uint AddOutput(string uri)
+        {
+            uint id;
+            Library.Check(NativeMethods.sh_tracker_add_output(H, Utf8.ToNative(uri), out id),
+                          "sh_tracker_add_output");
+            return id;
+        }
+
+        public void RemoveOutput(uint output)
+        {
+            Library.Check(NativeMethods.sh_tracker_remove_output(H, output), "sh_tracker_remove_output");
+        }
+
+        /// <summary>An output's counters: ticks, datagrams, bytes, send errors and the last one.</summary>
+        public OutputStatus GetOutputStatus(uint output)
+        {
+            var s = new OutputStatus();
+            s.StructSize = (uint)Marshal.SizeOf(typeof(OutputStatus));
+            Library.Check(NativeMethods.sh_tracker_get_output_status(H, output, ref s),
+                          "sh_tracker_get_output_status");
+            return s;
+        }
+
         public RecordingStatus GetRecordingStatus()
         {
             var s = new RecordingStatus();

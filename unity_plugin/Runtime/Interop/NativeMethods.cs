@@ -205,6 +205,17 @@ namespace Steadyhand.Interop
         internal static extern Result sh_tracker_reset_channel_statistics(TrackerHandle tracker,
                                                                           uint channel);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_add_output")]
+        internal static extern Result sh_tracker_add_output(TrackerHandle tracker, byte[] uri,
+                                                            out uint output);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_remove_output")]
+        internal static extern Result sh_tracker_remove_output(TrackerHandle tracker, uint output);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_output_status")]
+        internal static extern Result sh_tracker_get_output_status(TrackerHandle tracker, uint output,
+                                                                   ref OutputStatus status);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_recording_status")]
         internal static extern Result sh_tracker_get_recording_status(TrackerHandle tracker,
                                                                       ref RecordingStatus status);

@@ -199,6 +199,7 @@ namespace Steadyhand
         FilterState = 8,
         RecordingStatus = 9,
         ChannelStatistics = 10,
+        OutputStatus = 11,
     }
 
     public enum RecordingState : int
@@ -533,6 +534,37 @@ namespace Steadyhand
         public string GetPath()
         {
             fixed (byte* p = Path) return Utf8.FromFixed(p, 256);
+        }
+
+        public string GetLastError()
+        {
+            fixed (byte* p = LastError) return Utf8.FromFixed(p, 256);
+        }
+    }
+
+    /// <summary>sh_output_status, 600 bytes: a pose output's counters (docs/vmc.md).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct OutputStatus
+    {
+        public uint StructSize;
+        public uint Id;
+        public Result LastResult;
+        public uint Reserved;
+        public double RateHz;
+        public ulong Ticks;
+        public ulong MissedTicks;
+        public ulong Messages;
+        public ulong Datagrams;
+        public ulong Bytes;
+        public ulong SendErrors;
+        public long StartedNs;
+        public long LastSendNs;
+        public fixed byte Uri[256];
+        public fixed byte LastError[256];
+
+        public string GetUri()
+        {
+            fixed (byte* p = Uri) return Utf8.FromFixed(p, 256);
         }
 
         public string GetLastError()

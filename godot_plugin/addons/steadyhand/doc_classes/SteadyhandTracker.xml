@@ -9,6 +9,13 @@
 	<tutorials>
 	</tutorials>
 	<methods>
+		<method name="add_output">
+			<return type="int" />
+			<param index="0" name="uri" type="String" />
+			<description>
+				Starts streaming both hands to another program over UDP, from a thread of the library: [code]vmc://HOST[:PORT][/code] for VMC receivers (the 16 humanoid bones of each hand in Unity's frame, the wrists as trackers), [code]osc://HOST:PORT[/code] for steadyhand's own OSC address space (one message per segment). Keys such as [code]rate_hz[/code] (default 60): docs/uris.md; what is sent: docs/vmc.md. Returns the output's id, or -1 after printing an error.
+			</description>
+		</method>
 		<method name="add_source">
 			<return type="int" />
 			<param index="0" name="uri" type="String" />
@@ -35,6 +42,13 @@
 			<param index="0" name="hand" type="int" />
 			<description>
 				Keys [code]active[/code] (a channel is bound to the hand), [code]index_flexed[/code], [code]index_flexion_rad[/code] and [code]timestamp_ns[/code].
+			</description>
+		</method>
+		<method name="get_output_status" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="output_id" type="int" />
+			<description>
+				An output's counters: [code]id[/code], [code]uri[/code], [code]rate_hz[/code], [code]ticks[/code], [code]missed_ticks[/code], [code]messages[/code], [code]datagrams[/code], [code]bytes[/code], [code]send_errors[/code], [code]started_ns[/code], [code]last_send_ns[/code], [code]last_result[/code], [code]last_error[/code]. Empty after printing an error if there is no such output.
 			</description>
 		</method>
 		<method name="get_segment_flags" qualifiers="const">
@@ -102,6 +116,13 @@
 			<return type="int" />
 			<description>
 				Takes every pending event from the library and emits the signals. Called automatically each frame while the node is in the tree and running; call it yourself for a tracker that is not in the tree. Returns the number of events.
+			</description>
+		</method>
+		<method name="remove_output">
+			<return type="bool" />
+			<param index="0" name="output_id" type="int" />
+			<description>
+				Stops an output. Returns [code]false[/code] after printing an error if there is no such output.
 			</description>
 		</method>
 		<method name="remove_source">
