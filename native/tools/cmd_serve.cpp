@@ -34,22 +34,22 @@ void print_status(sh_tracker* t, sh_output_id id, double elapsed) {
   sh_output_status s;
   s.struct_size = sizeof s;
   if (SH_FAILED(sh_tracker_get_output_status(t, id, &s))) return;
-  std::printf("%.1f s: %llu ticks, %llu datagrams, %llu messages, %llu bytes, %llu send errors, "
-              "%llu missed ticks%s%s\n",
-              elapsed, static_cast<unsigned long long>(s.ticks),
-              static_cast<unsigned long long>(s.datagrams),
-              static_cast<unsigned long long>(s.messages),
-              static_cast<unsigned long long>(s.bytes),
-              static_cast<unsigned long long>(s.send_errors),
-              static_cast<unsigned long long>(s.missed_ticks), s.last_error[0] ? ", last: " : "",
-              s.last_error);
+  std::printf(
+      "%.1f s: %llu ticks, %llu datagrams, %llu messages, %llu bytes, %llu send errors, "
+      "%llu missed ticks%s%s\n",
+      elapsed, static_cast<unsigned long long>(s.ticks),
+      static_cast<unsigned long long>(s.datagrams), static_cast<unsigned long long>(s.messages),
+      static_cast<unsigned long long>(s.bytes), static_cast<unsigned long long>(s.send_errors),
+      static_cast<unsigned long long>(s.missed_ticks), s.last_error[0] ? ", last: " : "",
+      s.last_error);
   std::fflush(stdout);
 }
 }  // namespace
 
 int cmd_serve(int argc, char** argv) {
-  Args a = parse_args(argc, argv, {"to", "rate", "hands", "duration", "convention", "prefix", "mode"},
-                      {"no-trackers", "help"});
+  Args a =
+      parse_args(argc, argv, {"to", "rate", "hands", "duration", "convention", "prefix", "mode"},
+                 {"no-trackers", "help"});
   if (a.has("help")) {
     std::fputs(kUsage, stdout);
     return 0;
@@ -69,7 +69,8 @@ int cmd_serve(int argc, char** argv) {
   if (protocol == "vmc" && a.has("no-trackers")) query.push_back("trackers=0");
   if (protocol == "osc" && a.has("prefix")) query.push_back("prefix=" + a.get("prefix", ""));
   if (protocol == "vmc" && (a.has("prefix") || a.has("convention"))) {
-    std::fprintf(stderr, "steadyhand: --prefix and --convention are for osc (VMC is Unity's frame)\n");
+    std::fprintf(stderr,
+                 "steadyhand: --prefix and --convention are for osc (VMC is Unity's frame)\n");
     return 2;
   }
   if (protocol == "osc" && a.has("no-trackers")) {

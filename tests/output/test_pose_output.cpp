@@ -102,8 +102,8 @@ TEST(PoseOutput, VmcSendsTheRightHandsBonesThenTheStatusEveryTick) {
       EXPECT_EQ(m[15].args[0].s, "RightLittleDistal");
       for (const auto& b : m) {
         const auto& a = b.args;
-        const double norm = std::sqrt(a[4].f * a[4].f + a[5].f * a[5].f + a[6].f * a[6].f +
-                                      a[7].f * a[7].f);
+        const double norm =
+            std::sqrt(a[4].f * a[4].f + a[5].f * a[5].f + a[6].f * a[6].f + a[7].f * a[7].f);
         EXPECT_NEAR(norm, 1.0, 1e-5) << b.args[0].s;
       }
     } else {
@@ -307,8 +307,9 @@ TEST(PoseOutput, RefusedDatagramsAreCountedAndNamed) {
   line.expected = "each counted in send_errors, named in last_error, logged once; ticks go on";
   sh_output_status s{};
   {
-    output::PoseOutput out(1, c, SH_CONVENTION_RIGHT_HANDED_Y_UP,
-                           [](sh_hand, sh_hand_pose& p) { p = sh_hand_pose{}; }, logger);
+    output::PoseOutput out(
+        1, c, SH_CONVENTION_RIGHT_HANDED_Y_UP, [](sh_hand, sh_hand_pose& p) { p = sh_hand_pose{}; },
+        logger);
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     out.status(s);
   }

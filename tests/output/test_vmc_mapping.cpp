@@ -165,8 +165,8 @@ TEST(VmcMapping, ATickIsOneBundlePerActiveHandThenTheStatusBundle) {
   ASSERT_EQ(status.size(), 3u);
   EXPECT_EQ(status[0].address, "/VMC/Ext/Tra/Pos");
   EXPECT_EQ(status[0].args[0].s, "steadyhand_right_wrist");
-  EXPECT_NEAR(status[0].args[1].f, 0.4f, 1e-6);   // Unity x = x
-  EXPECT_NEAR(status[0].args[3].f, 0.2f, 1e-6);   // Unity z = -z
+  EXPECT_NEAR(status[0].args[1].f, 0.4f, 1e-6);  // Unity x = x
+  EXPECT_NEAR(status[0].args[3].f, 0.2f, 1e-6);  // Unity z = -z
   EXPECT_EQ(status[1].address, "/VMC/Ext/OK");
   EXPECT_EQ(status[1].args[0].i, 1);
   EXPECT_EQ(status[1].args[3].i, 1);  // the wrist orientation is tracked and fresh

@@ -48,8 +48,7 @@ FrameEncoder::FrameEncoder(const OutputConfig& config) : config_(config) {
   }
 }
 
-int FrameEncoder::encode(const OutputFrame& frame,
-                         std::array<osc::Writer, kMaxPackets>& packets) {
+int FrameEncoder::encode(const OutputFrame& frame, std::array<osc::Writer, kMaxPackets>& packets) {
   return config_.protocol == Protocol::kVmc ? encode_vmc(frame, packets)
                                             : encode_osc(frame, packets);
 }

@@ -136,8 +136,9 @@ void decode_element(Cursor c, uint64_t timetag, int depth, std::vector<Message>&
       int32_t size = static_cast<int32_t>(get_u32(c.p + c.pos));
       c.pos += 4;
       if (size <= 0 || size % 4 != 0) {
-        malformed("bundle element size " + std::to_string(size) + " is not a positive multiple of 4",
-                  c.at());
+        malformed(
+            "bundle element size " + std::to_string(size) + " is not a positive multiple of 4",
+            c.at());
       }
       c.need(static_cast<size_t>(size), "bundle element");
       decode_element(Cursor{c.base, c.p + c.pos, static_cast<size_t>(size)}, tag, depth + 1, out);

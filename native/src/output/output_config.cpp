@@ -18,8 +18,8 @@ OutputConfig parse(const std::string& text) {
   } else if (u.scheme == "osc") {
     c.protocol = Protocol::kOsc;
   } else {
-    throw Error(SH_ERROR_UNKNOWN_SCHEME, "unknown output scheme '" + u.scheme + "' in '" + text +
-                                             "' (known: vmc, osc)");
+    throw Error(SH_ERROR_UNKNOWN_SCHEME,
+                "unknown output scheme '" + u.scheme + "' in '" + text + "' (known: vmc, osc)");
   }
   if (!u.has_authority || u.host.empty()) throw_bad_uri(text, "no host (expected //HOST:PORT)");
   if (!u.path.empty() && u.path != "/") throw_bad_uri(text, "unexpected path '" + u.path + "'");
@@ -44,8 +44,8 @@ OutputConfig parse(const std::string& text) {
       throw_bad_uri(text, "prefix '" + c.prefix + "' must start with '/' and not end with one");
     }
     for (char ch : c.prefix) {
-      if (ch == ' ' || ch == '#' || ch == '*' || ch == ',' || ch == '?' || ch == '[' ||
-          ch == ']' || ch == '{' || ch == '}') {
+      if (ch == ' ' || ch == '#' || ch == '*' || ch == ',' || ch == '?' || ch == '[' || ch == ']' ||
+          ch == '{' || ch == '}') {
         throw_bad_uri(text, std::string("prefix holds '") + ch + "', not allowed in OSC addresses");
       }
     }

@@ -17,8 +17,8 @@ struct OutputConfig {
   uint32_t addr_be = 0;  ///< the resolved IPv4 address, network byte order
   uint16_t port = 0;
   double rate_hz = 60;
-  bool hands[2] = {true, true};  ///< indexed by sh_hand
-  bool trackers = true;          ///< vmc: the wrists as /VMC/Ext/Tra/Pos trackers
+  bool hands[2] = {true, true};        ///< indexed by sh_hand
+  bool trackers = true;                ///< vmc: the wrists as /VMC/Ext/Tra/Pos trackers
   std::string prefix = "/steadyhand";  ///< osc: the address prefix
 };
 

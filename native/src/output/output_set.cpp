@@ -26,7 +26,8 @@ sh_output_id OutputSet::add(const std::string& uri) {
                 "too many pose outputs (at most " + std::to_string(SH_MAX_OUTPUTS) + ")");
   }
   const sh_output_id id = next_id_;
-  outputs_.push_back(std::make_unique<PoseOutput>(id, std::move(config), convention_, read_, logger_));
+  outputs_.push_back(
+      std::make_unique<PoseOutput>(id, std::move(config), convention_, read_, logger_));
   ++next_id_;
   logger_.log(SH_LOG_INFO, "output " + std::to_string(id) + ": sending to '" + uri + "'");
   return id;

@@ -46,7 +46,8 @@ PoseOutput::PoseOutput(sh_output_id id, OutputConfig config, sh_convention conve
   start_unix_ns_ = unix_now_ns();
   thread_ = std::thread([this] { run(); });
   // Every thread of the library is named "sh-..." (tests count them; debuggers show them).
-  pthread_setname_np(thread_.native_handle(), ("sh-output-" + std::to_string(id_)).substr(0, 15).c_str());
+  pthread_setname_np(thread_.native_handle(),
+                     ("sh-output-" + std::to_string(id_)).substr(0, 15).c_str());
 }
 
 PoseOutput::~PoseOutput() {
