@@ -10,7 +10,7 @@ export DEBIAN_FRONTEND=noninteractive
 apt-get update -q
 apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   ca-certificates g++ cmake ninja-build pkg-config make \
-  libgtest-dev googletest libbenchmark-dev \
+  libgtest-dev googletest libbenchmark-dev liblo-dev \
   libeigen3-dev nlohmann-json3-dev libserialport-dev zlib1g-dev \
   socat iproute2 util-linux procps binutils abigail-tools \
   clang-14 libclang-rt-14-dev clang-format-14 \
