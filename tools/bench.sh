@@ -24,7 +24,7 @@ echo "=== build (release, benchmarks on) ==="
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEADYHAND_BUILD_TESTS=OFF \
   -DSTEADYHAND_BUILD_BENCH=ON -DSTEADYHAND_BROAD_DIR="$data" >"$work/configure.log"
 cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost \
-  steadyhand_bench_stress steadyhand_bench_scale bench_yost natnet_bench
+  steadyhand_bench_stress steadyhand_bench_scale bench_yost natnet_bench steadyhand_bench_output
 
 echo "=== anchors: virtual environment (PyPI: numpy scipy vqf imufusion) ==="
 venv="$build/venv"
@@ -76,9 +76,12 @@ echo "=== through the Yost emulator's pseudo-terminals, up to 32 sensors at 1 kH
 echo "=== through the NatNet emulator: 1 rigid body at 120 Hz, 2 at 240 Hz ==="
 "$build/bench/natnet/natnet_bench" 10 --markdown "$work/natnet.md"
 
+echo "=== pose outputs: encode beside liblo, rate and latency at 60, 240, 1000 Hz ==="
+"$build/bench/output/steadyhand_bench_output" --markdown "$work/output.md"
+
 echo "=== scoring every filter with one metric; writing bench/RESULTS.md and README.md ==="
 "$venv/bin/python" "$root/bench/accuracy/broad_bench.py" --data "$data" --native "$work/native" \
   --cost "$work/cost_steadyhand.json,$work/cost_anchors.json" \
   --heldout "$work/native_A,$work/native_B" --folds "$folds" --stress "$work/stress.json,$work/stress" \
-  --scale "$work/scale.md,$work/yost.md,$work/natnet.md" \
+  --scale "$work/scale.md,$work/yost.md,$work/natnet.md,$work/output.md" \
   --results "$root/bench/RESULTS.md" --readme "$root/README.md"

@@ -271,7 +271,7 @@ def main():
                                       "separated; folds and parameters in --folds)")
     ap.add_argument("--folds", help="folds.json of bench/accuracy/tune.py")
     ap.add_argument("--stress", help="steadyhand_bench_stress's JSON and its --export folder (comma separated)")
-    ap.add_argument("--scale", help="markdown of bench_scale and bench_yost (comma separated), appended")
+    ap.add_argument("--scale", help="markdown sections of the plain benchmarks (bench_scale, bench_yost, natnet_bench, bench_output; comma separated), appended")
     a = ap.parse_args()
     trials = json.load(open(os.path.join(a.data, "trials.json")))["trials"]
     names = sorted(f[:-4] for f in os.listdir(a.data) if f.endswith(".mat"))
