@@ -119,6 +119,7 @@ add_library(steadyhand_api_obj OBJECT
   src/api/api_tracker.cpp
   src/api/api_filter.cpp
   src/api/api_misc.cpp
+  src/api/api_recording.cpp
 )
 target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record steadyhand_output)
 target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)

@@ -7,6 +7,9 @@ steadyhand_gtest(record_replay_tests SOURCES test_record_replay.cpp record_helpe
 steadyhand_gtest(record_cli_tests SOURCES test_record_cli.cpp record_helpers.cpp
                  LIBS steadyhand_static nlohmann_json::nlohmann_json LABELS record robustness TIMEOUT 120)
 add_dependencies(record_cli_tests steadyhand_cli)
+# The reader of the C API (sh_recording_*): what the Python package and analysis tools read.
+steadyhand_gtest(record_reader_api_tests SOURCES test_recording_reader_api.cpp record_helpers.cpp
+                 LIBS steadyhand_static nlohmann_json::nlohmann_json LABELS record robustness TIMEOUT 120)
 # Recording faults on real file systems (full, read-only) in a private mount namespace.
 steadyhand_gtest(record_faults_tests SOURCES test_record_faults.cpp record_helpers.cpp
                  LIBS steadyhand_static nlohmann_json::nlohmann_json LABELS record robustness TIMEOUT 120)

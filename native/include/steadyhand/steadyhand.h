@@ -25,16 +25,16 @@
  *     newer caller) ignored; it writes at most struct_size bytes of an output struct and sets
  *     struct_size to the bytes written. Below the minimum: SH_ERROR_STRUCT_SIZE, no effect.
  *     Layouts are pinned by docs/abi.md and tests.
- *   - Handles (sh_tracker*, sh_filter*) are checked by every call, where detectable. Detected:
- *     NULL, a pointer that sh_tracker_create / sh_filter_create did not return (or a handle of
- *     the other kind), and a destroyed handle: SH_ERROR_INVALID_HANDLE, the message saying
- *     "NULL" or "not a live ... handle"; sh_tracker_is_running returns 0 and the destroy
- *     functions do nothing. The library keeps a registry of live handles and looks a handle up
- *     there before it reads the memory behind it, so a destroyed handle is never dereferenced.
- *     Not detectable: a destroyed handle whose address the allocator has since given to a new
- *     handle of the same kind (it then names the new object), and a call on a handle that
- *     runs concurrently with its destroy on another thread (undefined behaviour: destroy must
- *     be the last call). At most SH_MAX_HANDLES trackers and filters are live at once.
+ *   - Handles (sh_tracker*, sh_filter*, sh_recording*) are checked by every call, where
+ *     detectable. Detected: NULL, a pointer that sh_tracker_create / sh_filter_create /
+ *     sh_recording_open did not return (or a handle of another kind), and a destroyed handle:
+ * SH_ERROR_INVALID_HANDLE, the message saying "NULL" or "not a live ... handle";
+ * sh_tracker_is_running returns 0 and the destroy functions do nothing. The library keeps a
+ * registry of live handles and looks a handle up there before it reads the memory behind it, so a
+ * destroyed handle is never dereferenced. Not detectable: a destroyed handle whose address the
+ * allocator has since given to a new handle of the same kind (it then names the new object), and a
+ * call on a handle that runs concurrently with its destroy on another thread (undefined behaviour:
+ * destroy must be the last call). At most SH_MAX_HANDLES trackers and filters are live at once.
  *
  * Tracker states and what may be called in each:
  *
@@ -1126,6 +1126,143 @@ SH_API sh_result SH_CALL sh_tracker_get_filter_params(const sh_tracker* tracker,
                                                       sh_filter_params* out_params);
 
 /* ---------------------------------------------------------------------------------------------
+ * Reading recordings: a file's channels, raw samples and damage, for analysis (docs/recording.md
+ * "Reading a recording"). Poses from a recording: a tracker with "replay:FILE?speed=step".
+ * ------------------------------------------------------------------------------------------- */
+
+/** A recording read into memory (sh_recording_open). Its own handle kind (see "Handles"). */
+typedef struct sh_recording sh_recording;
+
+/** What a recording holds. 64 bytes; growable (struct_size rules, docs/abi.md). @since 0.2 */
+typedef struct sh_recording_info {
+  uint32_t struct_size;
+  uint32_t format_version;   /**< the file's format version */
+  uint32_t channel_count;    /**< channels described (sh_recording_enumerate_channels) */
+  uint32_t damage_count;     /**< damaged regions skipped (sh_recording_get_damage) */
+  uint64_t records;          /**< intact records */
+  uint64_t imu_samples;      /**< IMU samples, every channel */
+  uint64_t position_samples; /**< optical frames, every channel */
+  uint64_t damaged_bytes;    /**< bytes skipped as damaged */
+  uint64_t malformed_samples; /**< intact sample records whose payload does not decode */
+  uint32_t complete;         /**< 1: the file ends with its end record (a clean stop) */
+  uint32_t reserved;         /**< zero */
+} sh_recording_info;
+
+typedef enum sh_recorded_sample_flags {
+  SH_RECORDED_HAS_MAG = 1u << 0,         /**< IMU: the magnetometer was read */
+  SH_RECORDED_HAS_TRUTH = 1u << 1,       /**< simulator ground truth is filled in */
+  SH_RECORDED_TRACKED = 1u << 2,         /**< optical: the marker was seen in this frame */
+  SH_RECORDED_HAS_ORIENTATION = 1u << 3, /**< optical: a rigid body's orientation is filled in */
+  SH_RECORDED_SAMPLE_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_recorded_sample_flags;
+
+/** One raw IMU sample as it was recorded. A fixed 104-byte record (it will not grow: a later
+ *  version adds a function of its own). Times on the recording tracker's clock. */
+typedef struct sh_recorded_imu_sample {
+  int64_t time_ns;           /**< sample time */
+  int64_t device_time_ns;    /**< the device's own time stamp (0 if none) */
+  int64_t arrival_ns;        /**< host time its bytes were read (0 if unknown) */
+  uint64_t device_sequence;  /**< the device's sample number (0 if none) */
+  sh_vec3 gyro_rad_s;        /**< sensor frame */
+  sh_vec3 accel_m_s2;        /**< specific force (+g up at rest) */
+  sh_vec3 mag_uT;            /**< zeros without SH_RECORDED_HAS_MAG */
+  uint32_t flags;            /**< sh_recorded_sample_flags */
+  sh_quat truth;             /**< sensor -> ENU, with SH_RECORDED_HAS_TRUTH */
+  sh_vec3 bias_truth_rad_s;  /**< the simulated gyro bias, with SH_RECORDED_HAS_TRUTH */
+  uint32_t reserved;         /**< zero */
+} sh_recorded_imu_sample;
+
+/** One optical frame of a position or rigid-body channel as recorded (right-handed, Y up,
+ *  metres). A fixed 80-byte record. */
+typedef struct sh_recorded_position_sample {
+  int64_t time_ns;
+  int64_t device_time_ns;
+  int64_t arrival_ns;
+  uint64_t device_sequence;  /**< the server's frame number (0 if none) */
+  sh_vec3 position_m;
+  uint32_t flags;            /**< sh_recorded_sample_flags */
+  sh_quat orientation;       /**< with SH_RECORDED_HAS_ORIENTATION */
+  sh_vec3 position_truth_m;  /**< with SH_RECORDED_HAS_TRUTH */
+  uint32_t reserved;         /**< zero */
+} sh_recorded_position_sample;
+
+/** A damaged region the reader skipped (bad CRC, bad framing, a record cut off by a crash). A
+ *  fixed 24-byte record. */
+typedef struct sh_recording_damage {
+  uint64_t offset;  /**< byte offset in the file where the damage starts */
+  uint64_t length;  /**< bytes skipped */
+  uint32_t at_end;  /**< 1: the file ends inside it (an interrupted recording) */
+  uint32_t reserved;
+} sh_recording_damage;
+
+/**
+ * Reads a whole recording into memory: every intact record, by channel in file order. Damage
+ * is skipped, as by the replay source, and listed (sh_recording_get_damage); it is not an
+ * error. The file is closed when the call returns.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_IO (cannot be read: the message names the
+ *         path and the OS error), SH_ERROR_FORMAT (not a recording, a newer format version, a
+ *         malformed channel record: the message names the byte), SH_ERROR_OUT_OF_MEMORY,
+ *         SH_ERROR_LIMIT (SH_MAX_HANDLES handles are live).
+ * @thread_safety any thread; a recording may then be read by several threads at once (it never
+ *         changes). @since 0.2
+ */
+SH_API sh_result SH_CALL sh_recording_open(const char* path, sh_recording** out_recording);
+
+/** Frees a recording; NULL and a handle that is not live are no-ops. @since 0.2 */
+SH_API void SH_CALL sh_recording_close(sh_recording* recording);
+
+/** @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE.
+ *  @thread_safety any thread. @since 0.2 */
+SH_API sh_result SH_CALL sh_recording_get_info(const sh_recording* recording,
+                                               sh_recording_info* out_info);
+
+/**
+ * The session record's JSON (library, settings, filter parameters, the caller's metadata
+ * under "metadata"; docs/recording.md), NUL-terminated. Two-call idiom: *out_size receives the
+ * bytes needed with the NUL; a smaller capacity writes nothing and returns
+ * SH_ERROR_SIZE_INSUFFICIENT. "" when the file has no session record.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL out_size, NULL buffer with
+ *         capacity > 0), SH_ERROR_SIZE_INSUFFICIENT. @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_recording_get_metadata(const sh_recording* recording, char* buffer,
+                                                   uint32_t capacity, uint32_t* out_size);
+
+/**
+ * Lists the recorded channels in the order they first appear, with their recorded id, source,
+ * kind, binding, name and serial; the two-call idiom and stride rules of
+ * sh_tracker_enumerate_channels.
+ * @errors as sh_tracker_enumerate_channels. @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_recording_enumerate_channels(const sh_recording* recording,
+                                                         uint32_t capacity, uint32_t* out_count,
+                                                         sh_channel_info* out_channels);
+
+/**
+ * Copies a channel's samples [first, first + capacity) in file order; *out_count receives how
+ * many were copied (0 past the end). *out_total, if not NULL, receives the channel's count.
+ * Use the function of the channel's kind (IMU, or position and rigid body).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL out_count, NULL array with
+ *         capacity > 0), SH_ERROR_NOT_FOUND (no such channel, or one of the other kind).
+ * @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_recording_get_imu_samples(const sh_recording* recording,
+                                                      sh_channel_id channel, uint64_t first,
+                                                      uint32_t capacity, uint32_t* out_count,
+                                                      uint64_t* out_total,
+                                                      sh_recorded_imu_sample* out_samples);
+SH_API sh_result SH_CALL sh_recording_get_position_samples(
+    const sh_recording* recording, sh_channel_id channel, uint64_t first, uint32_t capacity,
+    uint32_t* out_count, uint64_t* out_total, sh_recorded_position_sample* out_samples);
+
+/**
+ * Damaged region `index` (0 .. damage_count - 1), in file order.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_NOT_FOUND (index past
+ *         the last). @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_recording_get_damage(const sh_recording* recording, uint32_t index,
+                                                 sh_recording_damage* out_damage);
+
+/* ---------------------------------------------------------------------------------------------
  * Pose outputs: the hands streamed to other programs over the network (docs/vmc.md)
  * ------------------------------------------------------------------------------------------- */
 
@@ -1207,7 +1344,11 @@ typedef enum sh_struct_type {
   SH_STRUCT_RECORDING_STATUS = 9,
   SH_STRUCT_CHANNEL_STATISTICS = 10,
   SH_STRUCT_OUTPUT_STATUS = 11,
-  SH_STRUCT_TYPE_COUNT = 12,
+  SH_STRUCT_RECORDING_INFO = 12,
+  SH_STRUCT_RECORDED_IMU_SAMPLE = 13,
+  SH_STRUCT_RECORDED_POSITION_SAMPLE = 14,
+  SH_STRUCT_RECORDING_DAMAGE = 15,
+  SH_STRUCT_TYPE_COUNT = 16,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "api/handle_registry.hpp"
 #include "api/struct_versions.hpp"
@@ -77,6 +78,11 @@ steadyhand::Tracker& tracker_of(sh_tracker* t);
 const steadyhand::Tracker& tracker_of(const sh_tracker* t);
 steadyhand::OrientationFilter& filter_of(sh_filter* f);
 const steadyhand::OrientationFilter& filter_of(const sh_filter* f);
+
+/// Writes a channel list with the two-call idiom and the caller's stride
+/// (sh_tracker_enumerate_channels' rules); throws Error as that function documents.
+void write_channel_infos(const std::vector<sh_channel_info>& list, uint32_t capacity,
+                         uint32_t* out_count, sh_channel_info* out);
 
 /// Whether the handle is live (registry and magic), without throwing.
 bool is_live(const sh_tracker* t) noexcept;

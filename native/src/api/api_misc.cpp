@@ -74,6 +74,10 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_RECORDING_STATUS: return sizeof(sh_recording_status);
     case SH_STRUCT_CHANNEL_STATISTICS: return sizeof(sh_channel_statistics);
     case SH_STRUCT_OUTPUT_STATUS: return sizeof(sh_output_status);
+    case SH_STRUCT_RECORDING_INFO: return sizeof(sh_recording_info);
+    case SH_STRUCT_RECORDED_IMU_SAMPLE: return sizeof(sh_recorded_imu_sample);
+    case SH_STRUCT_RECORDED_POSITION_SAMPLE: return sizeof(sh_recorded_position_sample);
+    case SH_STRUCT_RECORDING_DAMAGE: return sizeof(sh_recording_damage);
     default: return 0;
   }
 }

@@ -19,7 +19,7 @@
 
 namespace steadyhand::api {
 
-enum class HandleKind : uintptr_t { kTracker = 2, kFilter = 4 };
+enum class HandleKind : uintptr_t { kTracker = 2, kFilter = 4, kRecording = 6 };
 
 class HandleRegistry {
  public:

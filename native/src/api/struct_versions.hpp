@@ -33,6 +33,7 @@ SH_STRUCT_VERSION(sh_filter_state, 128);
 SH_STRUCT_VERSION(sh_recording_status, 568);
 SH_STRUCT_VERSION(sh_channel_statistics, 280);
 SH_STRUCT_VERSION(sh_output_status, 600);
+SH_STRUCT_VERSION(sh_recording_info, 64);
 #undef SH_STRUCT_VERSION
 
 template <typename T>

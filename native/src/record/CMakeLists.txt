@@ -5,6 +5,7 @@ target_sources(steadyhand_record PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/format.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/meta.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/reader.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/recording_index.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/recorder.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/recording_tap.cpp
 )

@@ -239,6 +239,10 @@ public static partial class BindingTests
             { "sh_latency_stats", typeof(LatencyStats) },
             { "sh_channel_statistics", typeof(ChannelStatistics) },
             { "sh_output_status", typeof(OutputStatus) },
+            { "sh_recording_info", typeof(RecordingInfo) },
+            { "sh_recorded_imu_sample", typeof(RecordedImuSample) },
+            { "sh_recorded_position_sample", typeof(RecordedPositionSample) },
+            { "sh_recording_damage", typeof(RecordingDamage) },
         };
         var runtime = new Dictionary<string, StructType>
         {
@@ -250,6 +254,10 @@ public static partial class BindingTests
             { "sh_recording_status", StructType.RecordingStatus },
             { "sh_channel_statistics", StructType.ChannelStatistics },
             { "sh_output_status", StructType.OutputStatus },
+            { "sh_recording_info", StructType.RecordingInfo },
+            { "sh_recorded_imu_sample", StructType.RecordedImuSample },
+            { "sh_recorded_position_sample", StructType.RecordedPositionSample },
+            { "sh_recording_damage", StructType.RecordingDamage },
         };
         int sizes = 0, fields = 0;
         var fieldsSeen = new Dictionary<string, int>();
@@ -408,6 +416,49 @@ public static partial class BindingTests
                                               "bad output URI");
             Console.WriteLine("  {0} frames, {1} segment reads, {2} distinct hand timestamps, {3:F0} Hz",
                               frames, reads, distinct.Count, status.SampleRateHz);
+        }
+    }
+
+    public static void TestARecordingReadsBackItsChannelsAndSamples()
+    {
+        string path = Path.Combine(Path.GetTempPath(), "sh-cs-" + Guid.NewGuid().ToString("N") + ".shrec");
+        try
+        {
+            using (var t = new Tracker())
+            {
+                uint src = t.AddSource("sim:?realtime=0&duration_s=1&rate_hz=100");
+                t.StartRecording(path, "{\"subject\":\"C#\"}");
+                t.Start();
+                var deadline = DateTime.UtcNow.AddSeconds(20);
+                while (t.GetSourceStatus(src).State != SourceState.Finished && DateTime.UtcNow < deadline)
+                    System.Threading.Thread.Sleep(10);
+                t.StopRecording();
+            }
+            using (var r = new Recording(path))
+            {
+                var info = r.GetInfo();
+                Check.Equal(4u, info.ChannelCount, "channels recorded");
+                Check.Equal(1u, info.Complete, "a clean stop");
+                Check.Equal(0u, info.DamageCount, "no damage");
+                var channels = r.GetChannels();
+                Check.Equal(ChannelKind.Imu, channels[0].Kind, "channel 0 is an IMU");
+                var imu = r.GetImuSamples(channels[0].Id);
+                Check.True(imu.Length >= 99 && (ulong)imu.Length * 3 == info.ImuSamples,
+                           "every IMU sample, " + imu.Length + " on channel 0");
+                Check.True(imu[1].TimeNs > imu[0].TimeNs, "samples in file order");
+                var a = imu[0].AccelMS2;
+                Check.True(Math.Sqrt(a.X * a.X + a.Y * a.Y + a.Z * a.Z) > 5.0, "a sample holds its data");
+                var marker = r.GetPositionSamples(channels[3].Id);
+                Check.Equal((ulong)marker.Length, info.PositionSamples, "every optical frame");
+                Check.True(r.GetMetadataJson().Contains("\"subject\":\"C#\""), "the metadata");
+                Check.Throws<SteadyhandException>(() => r.GetImuSamples(channels[3].Id), "the wrong kind");
+                Check.Throws<SteadyhandException>(() => r.GetDamage(0), "no damage 0");
+            }
+            Check.Throws<SteadyhandException>(() => new Recording(path + ".missing"), "a missing file");
+        }
+        finally
+        {
+            File.Delete(path);
         }
     }
 

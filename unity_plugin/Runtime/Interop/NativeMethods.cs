@@ -216,6 +216,40 @@ namespace Steadyhand.Interop
         internal static extern Result sh_tracker_get_output_status(TrackerHandle tracker, uint output,
                                                                    ref OutputStatus status);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_open")]
+        internal static extern Result sh_recording_open(byte[] path, out IntPtr recording);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_close")]
+        internal static extern void sh_recording_close(IntPtr recording);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_get_info")]
+        internal static extern Result sh_recording_get_info(IntPtr recording, ref RecordingInfo info);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_get_metadata")]
+        internal static extern Result sh_recording_get_metadata(IntPtr recording, byte[] buffer,
+                                                                uint capacity, out uint size);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_enumerate_channels")]
+        internal static extern Result sh_recording_enumerate_channels(IntPtr recording, uint capacity,
+                                                                      out uint count,
+                                                                      [In, Out] ChannelInfo[] channels);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_get_imu_samples")]
+        internal static extern Result sh_recording_get_imu_samples(IntPtr recording, uint channel,
+                                                                   ulong first, uint capacity,
+                                                                   out uint count, out ulong total,
+                                                                   [Out] RecordedImuSample[] samples);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_get_position_samples")]
+        internal static extern Result sh_recording_get_position_samples(IntPtr recording, uint channel,
+                                                                        ulong first, uint capacity,
+                                                                        out uint count, out ulong total,
+                                                                        [Out] RecordedPositionSample[] samples);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_recording_get_damage")]
+        internal static extern Result sh_recording_get_damage(IntPtr recording, uint index,
+                                                              out RecordingDamage damage);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_recording_status")]
         internal static extern Result sh_tracker_get_recording_status(TrackerHandle tracker,
                                                                       ref RecordingStatus status);

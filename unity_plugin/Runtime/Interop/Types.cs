@@ -200,6 +200,10 @@ namespace Steadyhand
         RecordingStatus = 9,
         ChannelStatistics = 10,
         OutputStatus = 11,
+        RecordingInfo = 12,
+        RecordedImuSample = 13,
+        RecordedPositionSample = 14,
+        RecordingDamage = 15,
     }
 
     public enum RecordingState : int
@@ -571,6 +575,65 @@ namespace Steadyhand
         {
             fixed (byte* p = LastError) return Utf8.FromFixed(p, 256);
         }
+    }
+
+    /// <summary>sh_recording_info, 64 bytes: what a recording holds.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct RecordingInfo
+    {
+        public uint StructSize;
+        public uint FormatVersion;
+        public uint ChannelCount;
+        public uint DamageCount;
+        public ulong Records;
+        public ulong ImuSamples;
+        public ulong PositionSamples;
+        public ulong DamagedBytes;
+        public ulong MalformedSamples;
+        public uint Complete;
+        public uint Reserved;
+    }
+
+    /// <summary>sh_recorded_imu_sample, 104 bytes: one raw IMU sample as recorded.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct RecordedImuSample
+    {
+        public long TimeNs;
+        public long DeviceTimeNs;
+        public long ArrivalNs;
+        public ulong DeviceSequence;
+        public Vec3 GyroRadS;
+        public Vec3 AccelMS2;
+        public Vec3 MagUT;
+        public uint Flags;
+        public Quat Truth;
+        public Vec3 BiasTruthRadS;
+        public uint Reserved;
+    }
+
+    /// <summary>sh_recorded_position_sample, 80 bytes: one optical frame as recorded.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct RecordedPositionSample
+    {
+        public long TimeNs;
+        public long DeviceTimeNs;
+        public long ArrivalNs;
+        public ulong DeviceSequence;
+        public Vec3 PositionM;
+        public uint Flags;
+        public Quat Orientation;
+        public Vec3 PositionTruthM;
+        public uint Reserved;
+    }
+
+    /// <summary>sh_recording_damage, 24 bytes: a damaged region the reader skipped.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct RecordingDamage
+    {
+        public ulong Offset;
+        public ulong Length;
+        public uint AtEnd;
+        public uint Reserved;
     }
 
     /// <summary>UTF-8 helpers for the C strings that cross the ABI.</summary>

@@ -15,6 +15,7 @@
 #include "base/unit_quaternion.hpp"
 #include "record/meta.hpp"
 #include "record/reader.hpp"
+#include "record/recording_index.hpp"
 
 namespace steadyhand::replay {
 namespace {
@@ -33,33 +34,14 @@ struct Options {
 /// A recorded channel declaration (a CHANNEL record).
 ChannelDesc channel_from_json(const json& j, const Options& o, uint32_t& id) {
   auto bad = [](const std::string& why) { throw Error(SH_ERROR_FORMAT, "channel record: " + why); };
-  if (!j.is_object() || !j.contains("id") || !j["id"].is_number_unsigned()) bad("missing \"id\"");
-  id = j["id"].get<uint32_t>();
+  const record::ChannelIdentity c = record::channel_identity_from_json(j);
+  id = c.id;
   ChannelDesc d;
-  int kind =
-      j.contains("kind") && j["kind"].is_string() ? record::channel_kind_from_name(j["kind"]) : -1;
-  if (kind < 0) bad("missing or unknown \"kind\"");
-  d.kind = static_cast<sh_channel_kind>(kind);
-  if (j.contains("name") && j["name"].is_string()) d.name = j["name"].get<std::string>();
-  if (j.contains("serial") && j["serial"].is_string()) d.serial = j["serial"].get<std::string>();
-  if (j.contains("hand") && j["hand"].is_string()) {
-    std::string h = j["hand"];
-    if (h == "left")
-      d.hand = SH_HAND_LEFT;
-    else if (h == "right")
-      d.hand = SH_HAND_RIGHT;
-    else
-      bad("unknown \"hand\" '" + h + "'");
-  }
-  if (j.contains("segment") && j["segment"].is_string()) {
-    int s = segment_from_name(j["segment"].get<std::string>().c_str());
-    if (s < 0) bad("unknown \"segment\"");
-    d.segment = static_cast<sh_segment>(s);
-  }
-  if (d.hand == SH_HAND_COUNT || d.segment == SH_SEGMENT_NONE) {
-    d.hand = SH_HAND_COUNT;
-    d.segment = SH_SEGMENT_NONE;
-  }
+  d.kind = c.kind;
+  d.name = c.name;
+  d.serial = c.serial;
+  d.hand = c.hand;
+  d.segment = c.segment;
   if (j.contains("marker_to_wrist_m")) {
     const json& m = j["marker_to_wrist_m"];
     if (!m.is_array() || m.size() != 3) bad("\"marker_to_wrist_m\" needs 3 numbers");
