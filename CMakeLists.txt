@@ -21,6 +21,10 @@ if(DEFINED STEADYHAND_WITH_SERIAL)  # the 0.1 name
   unset(STEADYHAND_WITH_SERIAL CACHE)
 endif()
 option(STEADYHAND_WARNINGS_AS_ERRORS "Treat warnings as errors" OFF)
+# The build scikit-build-core runs for the Python package (python/pyproject.toml): the library
+# is installed (component `python`) into the package as libsteadyhand.so, without a soname
+# version (a wheel holds files, not symlinks).
+option(STEADYHAND_PYTHON_PACKAGE "Build the native library for the Python package" OFF)
 set(STEADYHAND_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' or 'thread'")
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

@@ -143,8 +143,14 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
   set_property(TARGET steadyhand APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 endif()
 set_target_properties(steadyhand PROPERTIES
-  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+if(STEADYHAND_PYTHON_PACKAGE)
+  # One file inside the Python package (python/src/steadyhand), found there by the glue.
+  install(TARGETS steadyhand LIBRARY DESTINATION steadyhand COMPONENT python)
+else()
+  set_target_properties(steadyhand PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+endif()
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)

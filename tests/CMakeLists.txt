@@ -46,7 +46,7 @@ endif()
 # One folder per module, as in native/src (and the bindings, the demo, the experiments), and the
 # checks that span them (abi, layers, package, robustness). Test files are test_<what>.cpp.
 foreach(part base filter skeleton record drivers/sim drivers/yost core output api abi layers
-             package bindings fuzz demo experiments robustness)
+             package bindings python fuzz demo experiments robustness)
   add_subdirectory(${part})
 endforeach()
 if(STEADYHAND_WITH_NATNET)
