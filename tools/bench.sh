@@ -23,7 +23,7 @@ jobs=${STEADYHAND_BENCH_JOBS:-2}
 echo "=== build (release, benchmarks on) ==="
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEADYHAND_BUILD_TESTS=OFF \
   -DSTEADYHAND_BUILD_BENCH=ON -DSTEADYHAND_BROAD_DIR="$data" >"$work/configure.log"
-cmake --build "$build" -j "$jobs" --target steadyhand_bench_accuracy steadyhand_bench_cost \
+cmake --build "$build" -j "$jobs" --target steadyhand steadyhand_bench_accuracy steadyhand_bench_cost \
   steadyhand_bench_stress steadyhand_bench_scale bench_yost natnet_bench steadyhand_bench_output
 
 echo "=== anchors: virtual environment (PyPI: numpy scipy vqf imufusion) ==="
@@ -31,6 +31,9 @@ venv="$build/venv"
 [ -x "$venv/bin/python" ] || python3 -m venv "$venv"
 "$venv/bin/pip" install -q --upgrade pip setuptools wheel
 "$venv/bin/pip" install -q numpy scipy vqf imufusion
+# broad_bench.py filters through the Python package (python/), over this build's library.
+export PYTHONPATH="$root/python/src${PYTHONPATH:+:$PYTHONPATH}"
+export STEADYHAND_LIBRARY="$build/native/libsteadyhand.so.0"
 # Sources for native timing: VQF's wheel ships its C++ core; Fusion's sdist its C sources.
 vqf_src=$("$venv/bin/python" -c 'import vqf, os; print(os.path.join(os.path.dirname(vqf.__file__), "cpp"))')
 rm -rf "$work/fusion" && mkdir -p "$work/fusion"

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Issue 9's benchmark, second half (tools/bench.sh runs the native half first).
 
-Scores steadyhand PAPER / IMPROVED (quaternions written by steadyhand_bench_accuracy through
-the public C API), VQF 9D (PyPI vqf) and x-io Fusion 9D (PyPI imufusion) on the BROAD trials
+Scores steadyhand PAPER / IMPROVED (from the Python package, steadyhand.filter_orientation;
+checked against the RMSE of the C++ path, steadyhand_bench_accuracy through the public C API,
+on every trial), VQF 9D (PyPI vqf) and x-io Fusion 9D (PyPI imufusion) on the BROAD trials
 with one metric (BROAD's: q_err = q_est * conj(q_ref); total angle, heading about the vertical,
 inclination = the remaining tilt; RMSE over movement samples with valid truth; group figures
 are means of per-trial RMSEs). Also runs an independent double-precision implementation of the
@@ -16,6 +17,8 @@ import numpy as np
 import scipy.io
 import imufusion
 import vqf
+
+import steadyhand  # the package (python/); tools/bench.sh points it at this build's library
 
 
 def qmul(a, b):
@@ -284,6 +287,7 @@ def main():
     filters = ["steadyhand PAPER", "steadyhand IMPROVED", "VQF 9D", "Fusion 9D"]
     res = {}
     paper_check = {}
+    package_check = []
     for name in names:
         m = scipy.io.loadmat(os.path.join(a.data, name + ".mat"))
         gyr = np.ascontiguousarray(m["imu_gyr"], float); acc = np.ascontiguousarray(m["imu_acc"], float)
@@ -292,12 +296,17 @@ def main():
         valid = mv & np.all(np.isfinite(ref), axis=1) & (np.linalg.norm(np.nan_to_num(ref), axis=1) > 0.7)
         est = {}
         for mode, label in (("paper", filters[0]), ("improved", filters[1])):
-            q = np.fromfile(os.path.join(a.native, f"{name}.{mode}.f64"), dtype="<f8").reshape(-1, 4)
+            q = steadyhand.filter_orientation(gyr, acc, mag, rate_hz=rate, mode=mode, earth_frame="enu",
+                                              invalid="skip")
+            q = q[:, [3, 0, 1, 2]].astype(float)  # w x y z, as BROAD's truth
+            q[np.all(q == 0, axis=1)] = (1.0, 0.0, 0.0, 0.0)  # the C++ path reads identity before init
             est[label] = q
             nat = native["trials"][name][mode]["total_deg"]
             mine = errors(q[valid], ref[valid])[0]
+            package_check.append(abs(nat - mine))
             if abs(nat - mine) > 1e-3:
-                print(f"metric mismatch on {name} {mode}: native {nat:.4f} vs {mine:.4f}", file=sys.stderr)
+                print(f"package vs C++ path on {name} {mode}: C++ {nat:.4f} vs package {mine:.4f} deg",
+                      file=sys.stderr)
                 return 1
         est[filters[2]] = vqf.VQF(1.0 / rate).updateBatch(gyr, acc, mag)["quat9D"]
         est[filters[3]] = run_fusion(gyr, acc, mag, rate)
@@ -380,6 +389,11 @@ def main():
             "## Simulator (exact truth, 100 Hz, RMSE after 3 s, total / heading / inclination)", "",
             md_table(["scenario", "segment", "steadyhand PAPER", "steadyhand IMPROVED"], sim_rows), ""]
     text += heldout_text + stress_text
+    text += ["## The Python package against the C++ path", "",
+             f"steadyhand's figures above come from the Python package (`steadyhand.filter_orientation`, "
+             f"the native batch path through ctypes). On each of the {len(package_check)} trial × mode runs "
+             f"its total RMSE equals the C++ path's (`steadyhand_bench_accuracy`, one `sh_filter_update` "
+             f"per sample): largest difference {max(package_check):.2e}°.", ""]
     if paper_check:
         worst = max(v[2] for v in paper_check.values())
         text += ["## Independent paper implementation", "",
