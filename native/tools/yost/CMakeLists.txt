@@ -11,5 +11,5 @@ target_link_libraries(steadyhand_yost_emulator PUBLIC steadyhand_core Threads::T
 steadyhand_warnings(steadyhand_yost_emulator)
 
 target_sources(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_yost.cpp)
-target_link_libraries(steadyhand_cli PRIVATE steadyhand_yost_emulator PkgConfig::SERIALPORT)
+target_link_libraries(steadyhand_cli PRIVATE steadyhand_yost_emulator)  # libserialport: dlopen
 target_compile_definitions(steadyhand_cli PRIVATE SH_CLI_WITH_YOST=1)

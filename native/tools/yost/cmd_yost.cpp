@@ -1,5 +1,4 @@
 // `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3).
-#include <libserialport.h>
 #include <sys/stat.h>
 
 #include <chrono>
@@ -11,6 +10,7 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "drivers/yost/device.hpp"
+#include "drivers/yost/serialport_api.hpp"
 #include "yost_emulator.hpp"
 
 namespace steadyhand::cli {
@@ -20,24 +20,30 @@ int cmd_list(int argc, char** argv) {
   if (!a.ok || a.has("help") || !a.positional.empty()) {
     std::fprintf(a.has("help") ? stdout : stderr,
                  "usage: steadyhand list\n"
-                 "Lists serial ports (libserialport). Ports with Yost Labs' USB vendor id 0x2476 "
+                 "Lists serial ports (libserialport; exit code 3 if it is not found). Ports with "
+                 "Yost Labs' USB vendor id 0x2476 "
                  "are marked,\nwith the generation told by the product id. Pseudo-terminals "
                  "(the emulator) are never listed.\n");
     return a.has("help") ? 0 : 2;
   }
+  const yost::SerialPortApi* sp = yost::serialport_api();
+  if (sp == nullptr) {
+    std::fprintf(stderr, "steadyhand list: %s\n", yost::serialport_load_error().c_str());
+    return 3;
+  }
   sp_port** ports = nullptr;
-  if (sp_list_ports(&ports) != SP_OK) {
+  if (sp->list_ports(&ports) != SP_OK) {
     std::fprintf(stderr, "steadyhand list: cannot enumerate serial ports\n");
     return 1;
   }
   int n = 0, yost_count = 0;
   for (sp_port** p = ports; *p; ++p, ++n) {
-    const char* name = sp_get_port_name(*p);
-    const char* desc = sp_get_port_description(*p);
+    const char* name = sp->get_port_name(*p);
+    const char* desc = sp->get_port_description(*p);
     std::string line = std::string(name ? name : "?") + "  " + (desc ? desc : "");
-    if (sp_get_port_transport(*p) == SP_TRANSPORT_USB) {
+    if (sp->get_port_transport(*p) == SP_TRANSPORT_USB) {
       int vid = 0, pid = 0;
-      if (sp_get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
+      if (sp->get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
         char ids[64];
         std::snprintf(ids, sizeof ids, "  usb %04x:%04x", vid, pid);
         line += ids;
@@ -47,13 +53,14 @@ int cmd_list(int argc, char** argv) {
                                                : "  [Yost 3-Space 2.x]";
         }
       }
-      const char* serial = sp_get_port_usb_serial(*p);
+      const char* serial = sp->get_port_usb_serial(*p);
       if (serial && *serial) line += std::string("  serial ") + serial;
     }
     std::printf("%s\n", line.c_str());
   }
-  sp_free_port_list(ports);
+  sp->free_port_list(ports);
   std::printf("%d port(s), %d Yost sensor(s)\n", n, yost_count);
+  std::printf("libserialport: %s\n", yost::serialport_loaded_from().c_str());
   return 0;
 }
 

@@ -18,6 +18,11 @@ if(STEADYHAND_WITH_YOST)
     LIBS steadyhand_static steadyhand_yost_emulator ${CMAKE_DL_LIBS}
     LABELS yost robustness
     TIMEOUT 90)
+  # libserialport is dlopen()ed: the shim's ioctl must be in the executables' dynamic symbol
+  # table to interpose for it (nothing at link time references it any more).
+  foreach(t yost_e2e_tests yost_fault_tests)
+    target_link_options(${t} PRIVATE "LINKER:--export-dynamic-symbol=ioctl")
+  endforeach()
   add_test(NAME yost_cli_probe_emulated
     COMMAND sh -c "d=$(mktemp -d) && ( \"$0\" emulate yost --sensors 1 --link-dir \"$d\" --duration 3 >/dev/null & ) && sleep 0.5 && \"$0\" probe \"$d/imu0\"; r=$?; sleep 3; rmdir \"$d\" 2>/dev/null; exit $r"
             $<TARGET_FILE:steadyhand_cli>)

@@ -16,10 +16,14 @@ endif()
 
 # Transports, the command conversation and the driver live in the core library.
 target_sources(steadyhand_drivers PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR}/serialport_api.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_serialport.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_termios.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/device.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/yost_driver.cpp
 )
-target_link_libraries(steadyhand_drivers PUBLIC steadyhand_yost_codec PkgConfig::SERIALPORT)
+# libserialport is never linked: serialport_api.cpp loads it with dlopen when a port is listed
+# or opened (only its header is needed to build), so the library runs without it.
+target_include_directories(steadyhand_drivers SYSTEM PUBLIC ${SERIALPORT_INCLUDE_DIRS})
+target_link_libraries(steadyhand_drivers PUBLIC steadyhand_yost_codec ${CMAKE_DL_LIBS})
 target_compile_definitions(steadyhand_drivers PRIVATE SH_WITH_YOST=1)

@@ -31,7 +31,9 @@ std::unique_ptr<Transport> open_transport(const std::string& port, TransportKind
   if (resolved_out) *resolved_out = resolved;
   if (resolved.empty()) throw TransportError("no such port " + port, true);
   if (kind == TransportKind::Auto) {
-    kind = is_pty_path(resolved) ? TransportKind::Pty : TransportKind::SerialPort;
+    // Without libserialport a real port still opens through termios (no USB ids then).
+    kind = is_pty_path(resolved) || !serialport_available() ? TransportKind::Pty
+                                                            : TransportKind::SerialPort;
   }
   std::unique_ptr<Transport> t =
       kind == TransportKind::Pty ? make_termios_transport() : make_serialport_transport();

@@ -86,7 +86,8 @@ class Device {
   uint64_t received_ = 0;  ///< reply bytes read by query_plain and answers_v3_text
 };
 
-/// Opens a port the way the driver does (kind Auto: termios for /dev/pts, else libserialport).
+/// Opens a port the way the driver does (kind Auto: termios for /dev/pts, else libserialport,
+/// or termios when libserialport is not there).
 std::unique_ptr<Transport> open_transport(const std::string& port, TransportKind kind, int baud,
                                           std::string* resolved_out = nullptr);
 

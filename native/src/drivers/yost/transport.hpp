@@ -54,7 +54,10 @@ class Transport {
   virtual const char* name() const noexcept = 0;
 };
 
+/// Throws TransportError (not gone) if libserialport could not be loaded (serialport_api.hpp).
 std::unique_ptr<Transport> make_serialport_transport();
+/// True if libserialport was found (loads it on the first call).
+bool serialport_available() noexcept;
 std::unique_ptr<Transport> make_termios_transport();
 
 /// realpath() of a user-given port name ("" if it does not exist).

@@ -1,24 +1,24 @@
 // libserialport transport for real serial ports (USB CDC ttyACM, UARTs, Bluetooth SPP).
 // Reads poll() the port's file descriptor ourselves: sp_wait and sp_blocking_read spin on a
 // hung-up port (PLATFORM.md §2), poll() reports POLLHUP instead.
-#include <libserialport.h>
 #include <poll.h>
 
 #include <cerrno>
 #include <cstring>
 
+#include "drivers/yost/serialport_api.hpp"
 #include "drivers/yost/transport.hpp"
 
 namespace steadyhand::yost {
 namespace {
 
-std::string sp_message(const char* what, sp_return r) {
+std::string sp_message(const SerialPortApi& sp, const char* what, sp_return r) {
   std::string m = what;
   if (r == SP_ERR_FAIL) {
-    char* msg = sp_last_error_message();
+    char* msg = sp.last_error_message();
     m += ": ";
     m += msg ? msg : "failed";
-    sp_free_error_message(msg);
+    sp.free_error_message(msg);
   } else if (r == SP_ERR_ARG) {
     m += ": invalid argument / no such port";
   } else if (r == SP_ERR_MEM) {
@@ -31,6 +31,7 @@ std::string sp_message(const char* what, sp_return r) {
 
 class SerialPortTransport final : public Transport {
  public:
+  explicit SerialPortTransport(const SerialPortApi& sp) : sp_(sp) {}
   ~SerialPortTransport() override { close(); }
 
   void open(const std::string& path, int baud) override {
@@ -40,37 +41,37 @@ class SerialPortTransport final : public Transport {
     std::string resolved = resolve_port_path(path);
     if (resolved.empty()) throw TransportError("no such port " + path, true);
     sp_port* port = nullptr;
-    sp_return r = sp_get_port_by_name(resolved.c_str(), &port);
-    if (r != SP_OK && resolved != path) r = sp_get_port_by_name(path.c_str(), &port);
+    sp_return r = sp_.get_port_by_name(resolved.c_str(), &port);
+    if (r != SP_OK && resolved != path) r = sp_.get_port_by_name(path.c_str(), &port);
     if (r != SP_OK)
-      throw TransportError(sp_message(("cannot find port " + path).c_str(), r), false);
-    r = sp_open(port, SP_MODE_READ_WRITE);
+      throw TransportError(sp_message(sp_, ("cannot find port " + path).c_str(), r), false);
+    r = sp_.open(port, SP_MODE_READ_WRITE);
     if (r != SP_OK) {
-      std::string m = sp_message(("cannot open " + path).c_str(), r);
-      sp_free_port(port);
+      std::string m = sp_message(sp_, ("cannot open " + path).c_str(), r);
+      sp_.free_port(port);
       throw TransportError(m, false);
     }
     port_ = port;
     auto check = [&](sp_return rr, const char* what) {
       if (rr != SP_OK) {
-        std::string m = sp_message(what, rr);
+        std::string m = sp_message(sp_, what, rr);
         close();
         throw TransportError(m, false);
       }
     };
-    check(sp_set_baudrate(port_, baud), "set baud rate");
-    check(sp_set_bits(port_, 8), "set data bits");
-    check(sp_set_parity(port_, SP_PARITY_NONE), "set parity");
-    check(sp_set_stopbits(port_, 1), "set stop bits");
-    check(sp_set_flowcontrol(port_, SP_FLOWCONTROL_NONE), "set flow control");
+    check(sp_.set_baudrate(port_, baud), "set baud rate");
+    check(sp_.set_bits(port_, 8), "set data bits");
+    check(sp_.set_parity(port_, SP_PARITY_NONE), "set parity");
+    check(sp_.set_stopbits(port_, 1), "set stop bits");
+    check(sp_.set_flowcontrol(port_, SP_FLOWCONTROL_NONE), "set flow control");
     // DTR on, as the vendor's Python API (pyserial) does; not fatal where unsupported.
-    (void)sp_set_dtr(port_, SP_DTR_ON);
+    (void)sp_.set_dtr(port_, SP_DTR_ON);
     int fd = -1;
-    check(sp_get_port_handle(port_, &fd), "get port handle");
+    check(sp_.get_port_handle(port_, &fd), "get port handle");
     fd_ = fd;
     int vid = 0, pid = 0;
-    if (sp_get_port_transport(port_) == SP_TRANSPORT_USB &&
-        sp_get_port_usb_vid_pid(port_, &vid, &pid) == SP_OK) {
+    if (sp_.get_port_transport(port_) == SP_TRANSPORT_USB &&
+        sp_.get_port_usb_vid_pid(port_, &vid, &pid) == SP_OK) {
       has_usb_ = true;
       vid_ = vid;
       pid_ = pid;
@@ -79,8 +80,8 @@ class SerialPortTransport final : public Transport {
 
   void close() noexcept override {
     if (port_) {
-      sp_close(port_);
-      sp_free_port(port_);
+      sp_.close(port_);
+      sp_.free_port(port_);
     }
     port_ = nullptr;
     fd_ = -1;
@@ -102,14 +103,14 @@ class SerialPortTransport final : public Transport {
       return r;
     }
     if (n == 0) return r;
-    int got = sp_nonblocking_read(port_, buf, cap);
+    int got = sp_.nonblocking_read(port_, buf, cap);
     if (got > 0) {
       r.status = ReadStatus::Data;
       r.bytes = static_cast<size_t>(got);
       return r;
     }
     // "readable but nothing to read": check whether the port is still there.
-    if (got < 0 || (p.revents & (POLLHUP | POLLERR)) || sp_input_waiting(port_) < 0) {
+    if (got < 0 || (p.revents & (POLLHUP | POLLERR)) || sp_.input_waiting(port_) < 0) {
       r.status = ReadStatus::HangUp;
     }
     return r;
@@ -118,13 +119,14 @@ class SerialPortTransport final : public Transport {
   void write_all(const uint8_t* data, size_t n, int timeout_ms) override {
     if (!port_) throw TransportError("port closed", false);
     int w =
-        sp_blocking_write(port_, data, n, static_cast<unsigned>(timeout_ms > 0 ? timeout_ms : 1));
-    if (w < 0) throw TransportError(sp_message("write failed", static_cast<sp_return>(w)), true);
+        sp_.blocking_write(port_, data, n, static_cast<unsigned>(timeout_ms > 0 ? timeout_ms : 1));
+    if (w < 0)
+      throw TransportError(sp_message(sp_, "write failed", static_cast<sp_return>(w)), true);
     if (static_cast<size_t>(w) != n) throw TransportError("write timed out", false);
   }
 
   void flush() noexcept override {
-    if (port_) sp_flush(port_, SP_BUF_BOTH);
+    if (port_) sp_.flush(port_, SP_BUF_BOTH);
   }
 
   bool usb_ids(int& vid, int& pid) const noexcept override {
@@ -137,6 +139,7 @@ class SerialPortTransport final : public Transport {
   const char* name() const noexcept override { return "serialport"; }
 
  private:
+  const SerialPortApi& sp_;
   sp_port* port_ = nullptr;
   int fd_ = -1;
   bool has_usb_ = false;
@@ -145,8 +148,12 @@ class SerialPortTransport final : public Transport {
 
 }  // namespace
 
+bool serialport_available() noexcept { return serialport_api() != nullptr; }
+
 std::unique_ptr<Transport> make_serialport_transport() {
-  return std::make_unique<SerialPortTransport>();
+  const SerialPortApi* sp = serialport_api();
+  if (sp == nullptr) throw TransportError(serialport_load_error(), false);
+  return std::make_unique<SerialPortTransport>(*sp);
 }
 
 }  // namespace steadyhand::yost

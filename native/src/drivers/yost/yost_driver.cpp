@@ -9,6 +9,7 @@
 #include "drivers/yost/clock_mapper.hpp"
 #include "drivers/yost/codec.hpp"
 #include "drivers/yost/device.hpp"
+#include "drivers/yost/serialport_api.hpp"
 
 namespace steadyhand::yost {
 namespace {
@@ -261,7 +262,11 @@ YostConfig parse_yost_uri(const Uri& uri) {
 }
 
 std::unique_ptr<Driver> make_yost_driver(const Uri& uri) {
-  return std::make_unique<YostDriver>(parse_yost_uri(uri));
+  YostConfig c = parse_yost_uri(uri);
+  if (c.transport == TransportKind::SerialPort && !serialport_available()) {
+    throw Error(SH_ERROR_UNSUPPORTED, "yost: transport=serialport: " + serialport_load_error());
+  }
+  return std::make_unique<YostDriver>(std::move(c));
 }
 
 }  // namespace steadyhand::yost
