@@ -26,6 +26,7 @@ set(STEADYHAND_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address;undefined' 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SteadyhandWarnings)
 include(SteadyhandSanitizers)
+include(SteadyhandSelfContained)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -52,6 +53,14 @@ if(NOT STEADYHAND_FUZZ)
 endif()
 if(STEADYHAND_BUILD_TESTS)
   enable_testing()
+endif()
+# Engine bindings: each folder decides what it can build here (and says so when it cannot).
+# Before the tests: tests/package checks every shipped binary they define.
+if(NOT STEADYHAND_FUZZ)
+  add_subdirectory(unity_plugin/Build~ unity_plugin)  # the package's build files live in Build~
+  add_subdirectory(godot_plugin)
+endif()
+if(STEADYHAND_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
@@ -60,9 +69,4 @@ if(STEADYHAND_BUILD_BENCH)
 endif()
 if(STEADYHAND_BUILD_DEMO)
   add_subdirectory(demo)
-endif()
-# Engine bindings: each folder decides what it can build here (and says so when it cannot).
-if(NOT STEADYHAND_FUZZ)
-  add_subdirectory(unity_plugin/Build~ unity_plugin)  # the package's build files live in Build~
-  add_subdirectory(godot_plugin)
 endif()

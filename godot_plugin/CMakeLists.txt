@@ -41,6 +41,11 @@ file(READ ${SH_GODOT_ADDON_SRC}/doc_classes/SteadyhandTracker.xml SH_DOC_XML)
 configure_file(src/doc_xml.inc.in ${SH_GODOT_GEN}/steadyhand_doc_xml.inc @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${SH_GODOT_ADDON_SRC}/doc_classes/SteadyhandTracker.xml)
+# The Linux dependencies: the core library and, with the Yost driver, libserialport.
+set(SH_GODOT_LINUX_SERIAL "")
+if(STEADYHAND_SERIALPORT_FILE)
+  set(SH_GODOT_LINUX_SERIAL ", \"bin/linux.x86_64/libserialport.so\": \"\"")
+endif()
 configure_file(steadyhand.gdextension.in ${SH_GODOT_GEN}/steadyhand.gdextension @ONLY)
 
 add_library(steadyhand_godot SHARED src/steadyhand_tracker.cpp src/godot_glue.cpp src/godot_xr.cpp)
@@ -57,6 +62,7 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
                ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
 endif()
 steadyhand_warnings(steadyhand_godot)
+steadyhand_self_contained(steadyhand_godot)
 
 # The addon, assembled by the `godot` install component (not part of a plain `cmake --install`).
 set(SH_GODOT_DEST addons/steadyhand)
@@ -68,6 +74,14 @@ install(FILES ${SH_GODOT_GEN}/steadyhand.gdextension DESTINATION ${SH_GODOT_DEST
 install(TARGETS steadyhand_godot
         LIBRARY DESTINATION ${SH_GODOT_BIN} COMPONENT godot EXCLUDE_FROM_ALL
         RUNTIME DESTINATION ${SH_GODOT_BIN} COMPONENT godot EXCLUDE_FROM_ALL)
-# The core library next to the extension (found through RPATH $ORIGIN), under its SONAME.
+# The core library next to the extension (found through RPATH $ORIGIN), under its SONAME, and
+# libserialport beside it (the core loads it with dlopen from its own folder; THIRDPARTY.md).
 install(FILES $<TARGET_FILE:steadyhand> RENAME ${SH_CORE_SONAME} DESTINATION ${SH_GODOT_BIN}
         COMPONENT godot EXCLUDE_FROM_ALL)
+steadyhand_install_serialport(${SH_GODOT_BIN} libserialport.so godot EXCLUDE_FROM_ALL)
+install(FILES ${PROJECT_SOURCE_DIR}/licenses/LGPL-3.0.txt ${PROJECT_SOURCE_DIR}/licenses/GPL-3.0.txt
+              ${PROJECT_SOURCE_DIR}/licenses/libserialport-copyright.txt
+              ${PROJECT_SOURCE_DIR}/licenses/MPL-2.0.txt ${PROJECT_SOURCE_DIR}/licenses/godot-MIT.txt
+              ${PROJECT_SOURCE_DIR}/licenses/nlohmann-json-copyright.txt
+              ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/THIRDPARTY.md
+        DESTINATION ${SH_GODOT_DEST}/licenses COMPONENT godot EXCLUDE_FROM_ALL)

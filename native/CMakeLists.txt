@@ -144,6 +144,7 @@ endif()
 set_target_properties(steadyhand PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+steadyhand_self_contained(steadyhand)  # libstdc++/libgcc inside (cmake/SteadyhandSelfContained.cmake)
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
@@ -174,6 +175,16 @@ install(FILES ${PROJECT_BINARY_DIR}/generated/steadyhandConfig.cmake
 configure_file(${PROJECT_SOURCE_DIR}/cmake/templates/steadyhand.pc.in
                ${PROJECT_BINARY_DIR}/generated/steadyhand.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/generated/steadyhand.pc DESTINATION lib/pkgconfig
+        COMPONENT sdk)
+# The SDK archive (tools/package.sh) also holds libserialport beside the library (loaded with
+# dlopen, found from the library's own folder and from bin/../lib), the documentation and the
+# licences (docs/packaging.md).
+steadyhand_install_serialport(lib libserialport.so.0 sdk)
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CHANGELOG.md
+              ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/THIRDPARTY.md
+        DESTINATION share/doc/steadyhand COMPONENT sdk)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION share/doc/steadyhand/docs COMPONENT sdk)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/licenses/ DESTINATION share/doc/steadyhand/licenses
         COMPONENT sdk)
 
 if(STEADYHAND_BUILD_TOOLS)

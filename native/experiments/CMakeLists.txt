@@ -12,8 +12,8 @@ add_library(steadyhand_experiments STATIC
 target_include_directories(steadyhand_experiments
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
          $<TARGET_PROPERTY:steadyhand,INTERFACE_INCLUDE_DIRECTORIES>)
-# stb_image_write (libstb-dev) writes the PNG plots; stb_easy_font draws their text.
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# stb_image_write (libstb-dev's header, compiled into raster.cpp: nothing links libstb.so) writes
+# the PNG plots; stb_easy_font draws their text.
+pkg_check_modules(STB REQUIRED stb)
 target_include_directories(steadyhand_experiments SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
-target_link_libraries(steadyhand_experiments PRIVATE PkgConfig::STB)
 steadyhand_warnings(steadyhand_experiments)

@@ -10,10 +10,11 @@ set_target_properties(steadyhand_cli PROPERTIES OUTPUT_NAME steadyhand)
 target_include_directories(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(steadyhand_cli PRIVATE steadyhand_static)
 steadyhand_warnings(steadyhand_cli)
+steadyhand_self_contained(steadyhand_cli)
 add_subdirectory(yost)  # its commands only with STEADYHAND_WITH_YOST
 if(STEADYHAND_WITH_NATNET)
   add_subdirectory(natnet)
 endif()
 add_subdirectory(record)
 add_subdirectory(experiments)
-install(TARGETS steadyhand_cli RUNTIME DESTINATION bin)
+install(TARGETS steadyhand_cli RUNTIME DESTINATION bin COMPONENT sdk)  # in the SDK archive

@@ -4,6 +4,9 @@
 #include <cmath>
 
 #include <stb_easy_font.h>
+// stb_image_write compiled in (static functions), so no binary needs Debian's libstb.so.
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb_image_write.h>
 
 namespace steadyhand::experiments {

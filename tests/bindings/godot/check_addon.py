@@ -2,7 +2,8 @@
 """Checks an installed steadyhand Godot addon: plugin.cfg and steadyhand.gdextension have
 the sections and keys Godot needs, every path they name exists (for this platform), the
 extension exports only its entry symbol, and resources named by scenes exist.
-Usage: check_addon.py ADDON_DIR PROJECT_VERSION"""
+Usage: check_addon.py ADDON_DIR PROJECT_VERSION [--all-platforms]
+(--all-platforms: a released addon; every library and dependency of every platform must exist)"""
 import os
 import re
 import subprocess
@@ -41,6 +42,7 @@ def unquote(v):
 
 
 addon, version = sys.argv[1], sys.argv[2]
+all_platforms = "--all-platforms" in sys.argv[3:]
 
 plugin = read_cfg(os.path.join(addon, "plugin.cfg"))
 p = plugin.get("plugin", {})
@@ -58,7 +60,7 @@ minimum = unquote(conf.get("compatibility_minimum", '""'))
 check(minimum == "4.2", f"compatibility_minimum {minimum!r} (the 4.2 registration route)")
 check(conf.get("reloadable", "false") == "false", "reloadable must stay false (no recreate_instance)")
 libs = ext.get("libraries", {})
-for tags in ("linux.single.x86_64", "windows.single.x86_64", "macos.single"):
+for tags in ("linux.single.x86_64", "windows.single.x86_64"):
     check(tags in libs, f"[libraries] lacks {tags}")
 for tags, path in libs.items():
     check("single" in tags.split("."), f"{tags}: builds are single precision, tag it 'single'")
@@ -66,9 +68,26 @@ this = "linux.single.x86_64"
 lib_path = os.path.join(addon, unquote(libs.get(this, '""')))
 check(os.path.isfile(lib_path), f"{this} library {lib_path} missing after install")
 deps = ext.get("dependencies", {})
-m = re.fullmatch(r'\{\s*"([^"]+)"\s*:\s*"([^"]*)"\s*\}', deps.get(this, ""))
-if check(m is not None, f"[dependencies] {this} is not a one-entry dictionary"):
-    check(os.path.isfile(os.path.join(addon, m.group(1))), f"dependency {m.group(1)} missing")
+ENTRY = r'\s*"([^"]+)"\s*:\s*"([^"]*)"\s*'
+
+
+def dependency_files(tags):
+    """The files of a [dependencies] entry: { "path": "", "path": "" }."""
+    text = deps.get(tags, "")
+    m = re.fullmatch(r"\{(" + ENTRY + r"(," + ENTRY + r")*)\}", text)
+    if not check(m is not None, f"[dependencies] {tags} is not a dictionary of paths: {text!r}"):
+        return []
+    return [e.split(":")[0].strip().strip('"') for e in m.group(1).split(",")]
+
+
+for tags in libs if all_platforms else [this]:
+    if tags != this:
+        check(os.path.isfile(os.path.join(addon, unquote(libs[tags]))), f"{tags} library missing")
+    files = dependency_files(tags)
+    check(any(os.path.basename(f).startswith(("libsteadyhand.so", "steadyhand.dll")) for f in files),
+          f"[dependencies] {tags} does not name the core library")
+    for f in files:
+        check(os.path.isfile(os.path.join(addon, f)), f"dependency {f} missing")
 for cls, icon in ext.get("icons", {}).items():
     icon_path = os.path.join(addon, unquote(icon))
     if check(os.path.isfile(icon_path), f"icon of {cls} missing"):
