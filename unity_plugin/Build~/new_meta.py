@@ -2,7 +2,8 @@
 """Writes a .meta (random, then stable, GUID) for every file and folder of the Unity package
 that has none. Run it after adding a file; commit the .meta with the file. Never rewrites an
 existing .meta (GUIDs are how Unity references assets: changing one breaks references).
-Native plugins get a PluginImporter for Linux x86_64 (Editor and standalone player)."""
+Native plugins are not in git: their folder Runtime/Plugins and its metas are made when the
+package is assembled (plugin_metas.py, golden copies in golden_metas/), so this skips it."""
 import os
 import sys
 import uuid
@@ -15,70 +16,6 @@ TEXT = "fileFormatVersion: 2\nguid: {guid}\nTextScriptImporter:\n  externalObjec
 ASMDEF = "fileFormatVersion: 2\nguid: {guid}\nAssemblyDefinitionImporter:\n  externalObjects: {{}}\n  userData: \n  assetBundleName: \n  assetBundleVariant: \n"
 PACKAGE = "fileFormatVersion: 2\nguid: {guid}\nPackageManifestImporter:\n  externalObjects: {{}}\n  userData: \n  assetBundleName: \n  assetBundleVariant: \n"
 SCENE = "fileFormatVersion: 2\nguid: {guid}\nDefaultImporter:\n  externalObjects: {{}}\n  userData: \n  assetBundleName: \n  assetBundleVariant: \n"
-PLUGIN = """fileFormatVersion: 2
-guid: {guid}
-PluginImporter:
-  externalObjects: {{}}
-  serializedVersion: 2
-  iconMap: {{}}
-  executionOrder: {{}}
-  defineConstraints: []
-  isPreloaded: 0
-  isOverridable: 0
-  isExplicitlyReferenced: 0
-  validateReferences: 1
-  platformData:
-  - first:
-      : Any
-    second:
-      enabled: 0
-      settings:
-        Exclude Editor: 0
-        Exclude Linux64: 0
-        Exclude OSXUniversal: 1
-        Exclude Win: 1
-        Exclude Win64: 1
-  - first:
-      Any: 
-    second:
-      enabled: 0
-      settings: {{}}
-  - first:
-      Editor: Editor
-    second:
-      enabled: 1
-      settings:
-        CPU: x86_64
-        DefaultValueInitialized: true
-        OS: Linux
-  - first:
-      Standalone: Linux64
-    second:
-      enabled: 1
-      settings:
-        CPU: x86_64
-  - first:
-      Standalone: OSXUniversal
-    second:
-      enabled: 0
-      settings:
-        CPU: None
-  - first:
-      Standalone: Win
-    second:
-      enabled: 0
-      settings:
-        CPU: None
-  - first:
-      Standalone: Win64
-    second:
-      enabled: 0
-      settings:
-        CPU: None
-  userData: 
-  assetBundleName: 
-  assetBundleVariant: 
-"""
 
 
 def hidden(name):
@@ -95,8 +32,6 @@ def template(path, is_dir):
         return ASMDEF
     if name == "package.json":
         return PACKAGE
-    if name.endswith(".so") or ".so." in name:
-        return PLUGIN
     if name.endswith(".unity"):
         return SCENE
     return TEXT
@@ -108,6 +43,8 @@ def walk(folder, within_sample):
         path = os.path.join(folder, name)
         if name.endswith(".meta"):
             continue
+        if os.path.relpath(path, ROOT).replace(os.sep, "/") == "Runtime/Plugins":
+            continue  # assembled by plugin_metas.py, never in git
         is_dir = os.path.isdir(path)
         sample_root = within_sample or (folder.endswith("Samples~"))
         if hidden(name) and not (within_sample or name == "Samples~"):

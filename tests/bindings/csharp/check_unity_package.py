@@ -14,17 +14,19 @@
 - every .asmdef parses, names are unique, references resolve, test assemblies carry the
   UNITY_INCLUDE_TESTS constraint and editor assemblies are Editor-only;
 - every file and folder Unity imports (and every file of a sample) has a .meta with
-  fileFormatVersion 2 and a well-formed GUID, GUIDs are unique, no .meta is orphaned (except the
-  committed .meta of gitignored native binaries under Runtime/Plugins), scripts referenced from
-  sample scenes exist;
+  fileFormatVersion 2 and a well-formed GUID, GUIDs are unique, no .meta is orphaned (none at
+  all: the native plugins and their metas exist only in the assembled tarball), no native binary
+  in the package folder itself, scripts referenced from sample scenes exist;
 - the plain C# layer (Runtime/Interop, Runtime/Core) never mentions UnityEngine/UnityEditor;
 - every C# file that uses UnityEngine, UnityEditor or NUnit is listed in the README's section
   "What was never compiled here" (nothing here compiles them);
 - FindObjectOfType/FindObjectsOfType (obsolete from Unity 2023.1) only in the #else branch of
   an #if UNITY_2023_1_OR_NEWER; no Shader.Find (a built-in pipeline shader is magenta in
   URP/HDRP, and a shader no scene references is stripped from players);
-- with --tarball: the tarball holds package/ with the same checks plus the native binaries,
-  and libsteadyhand.so has RPATH/RUNPATH $ORIGIN and its libserialport beside it.
+- with --tarball: the tarball holds package/ with the same checks plus the native binaries of
+  Linux x64 (and of Windows x64 with --windows), each plugin .meta equal to its golden copy
+  (--golden, unity_plugin/Build~/golden_metas), libsteadyhand.so an ELF file that does not need
+  libserialport (it loads it with dlopen) with libserialport.so beside it.
 --self-test breaks copies of the package in known ways and expects each to be caught.
 Prints every problem and exits 1 if there is any.
 """
@@ -41,8 +43,10 @@ import tempfile
 GUID = re.compile(r"^guid: ([0-9a-f]{32})\s*$", re.M)
 NAME = re.compile(r"^[a-z0-9][a-z0-9._-]*\.[a-z0-9._-]+$")
 UNITY_ASSEMBLIES = {"UnityEngine.TestRunner", "UnityEditor.TestRunner"}
-BINARIES = ("Runtime/Plugins/Linux/x86_64/libsteadyhand.so",
-            "Runtime/Plugins/Linux/x86_64/libserialport.so.0")
+BINARIES = {"linux-x86_64": ("Runtime/Plugins/Linux/x86_64/libsteadyhand.so",
+                             "Runtime/Plugins/Linux/x86_64/libserialport.so"),
+            "windows-x86_64": ("Runtime/Plugins/Windows/x86_64/steadyhand.dll",)}
+PLUGIN_PLATFORM = {".so": "Standalone: Linux64", ".dll": "Standalone: Win64"}
 NATIVE_BINARY = re.compile(r"^Runtime/Plugins/.+(\.so|\.so\.[0-9.]+|\.dll|\.dylib|\.bundle|\.a)$")
 URL_KEYS = ("documentationUrl", "changelogUrl", "licensesUrl")
 CHANGELOG_VERSION = re.compile(r"^## \[(\d+\.\d+\.\d+)\] - (\d{4})-(\d{2})-(\d{2})$")
@@ -83,7 +87,7 @@ def unity_assets(root):
     return [p.replace(os.sep, "/") for p in out]
 
 
-def check_tree(root, version, errors, need_binaries):
+def check_tree(root, version, errors, need_binaries, platforms=("linux-x86_64",)):
     def err(msg):
         errors.append(msg)
 
@@ -182,25 +186,32 @@ def check_tree(root, version, errors, need_binaries):
         if g in guids:
             err("%s.meta: guid %s also used by %s" % (a, g, guids[g]))
         guids[g] = a
-        if (a.endswith(".so") or ".so." in a) and ("PluginImporter" not in text or "Linux64" not in text):
-            err("%s.meta: not a PluginImporter for Linux64" % a)
+        if NATIVE_BINARY.match(a):
+            if not need_binaries:
+                err("%s: a native binary in the package folder (binaries are never committed; "
+                    "tools/package.sh puts them into the tarball)" % a)
+            want = PLUGIN_PLATFORM.get(os.path.splitext(a)[1])
+            block = text.split(want or "?", 1)[1] if want and want in text else ""
+            if "PluginImporter" not in text or not re.match(r"\s*second:\s*enabled: 1", block):
+                err("%s.meta: not a PluginImporter enabled for %s" % (a, want))
     for a in assets:
         if BUILD_FILE.search(a):
             err("%s: a build file where Unity imports it as an asset (put it under Build~/)" % a)
     asset_set = set(assets)
-    for dirpath, _, filenames in os.walk(root):
+    for dirpath, dirnames, filenames in os.walk(root):
+        # Unity never imports hidden folders (Build~ holds the golden plugin metas), Samples~ aside.
+        dirnames[:] = [d for d in dirnames if not hidden(d) or d == "Samples~"]
         for f in filenames:
             if not f.endswith(".meta"):
                 continue
             rel = os.path.relpath(os.path.join(dirpath, f), root).replace(os.sep, "/")[:-5]
             if rel not in asset_set:
-                if NATIVE_BINARY.match(rel) and not need_binaries:
-                    continue  # binary not built here; its committed .meta is expected
                 err("%s.meta: orphaned (no such file or folder)" % rel)
     if need_binaries:
-        for b in BINARIES[:1]:
-            if b not in asset_set:
-                err("%s: missing from the package" % b)
+        for platform in platforms:
+            for b in BINARIES[platform]:
+                if b not in asset_set:
+                    err("%s: missing from the package" % b)
     # Scenes reference scripts by GUID.
     for a in assets:
         if a.endswith(".unity") or a.endswith(".prefab"):
@@ -289,27 +300,35 @@ def check_unity_code(root, assets, err):
                 (a, NEVER_COMPILED[3:]))
 
 
-def check_binaries(root, errors):
-    lib = os.path.join(root, BINARIES[0])
-    if not os.path.exists(lib):
-        return
-    with open(lib, "rb") as f:
-        if f.read(4) != b"\x7fELF":
-            errors.append("%s: not an ELF file" % BINARIES[0])
-            return
-    readelf = shutil.which("readelf")
-    if not readelf:
-        print("note: readelf not found; RPATH not checked")
-        return
-    out = subprocess.run([readelf, "-d", lib], capture_output=True, text=True).stdout
-    if "$ORIGIN" not in out:
-        errors.append("%s: no RPATH/RUNPATH $ORIGIN" % BINARIES[0])
-    for needed in re.findall(r"\(NEEDED\).*\[(libserialport[^\]]*)\]", out):
-        if not os.path.exists(os.path.join(os.path.dirname(lib), needed)):
-            errors.append("%s needs %s, which is not beside it" % (BINARIES[0], needed))
+def check_binaries(root, errors, golden=None, platforms=("linux-x86_64",)):
+    lib = os.path.join(root, BINARIES["linux-x86_64"][0])
+    if os.path.exists(lib):
+        with open(lib, "rb") as f:
+            if f.read(4) != b"\x7fELF":
+                errors.append("%s: not an ELF file" % BINARIES["linux-x86_64"][0])
+                return
+        readelf = shutil.which("readelf")
+        if readelf:
+            out = subprocess.run([readelf, "-d", lib], capture_output=True, text=True).stdout
+            for needed in re.findall(r"\(NEEDED\).*\[([^\]]*)\]", out):
+                if needed.startswith("libserialport"):
+                    errors.append("%s needs %s: it must load it with dlopen" % (BINARIES["linux-x86_64"][0], needed))
+        else:
+            print("note: readelf not found; NEEDED not checked")
+    if golden:
+        for platform in platforms:
+            gold = os.path.join(golden, platform)
+            for dirpath, _, files in os.walk(gold):
+                for f in files:
+                    rel = os.path.relpath(os.path.join(dirpath, f), gold)
+                    mine = os.path.join(root, rel)
+                    if not os.path.exists(mine):
+                        errors.append("%s: missing (its golden copy is in %s)" % (rel, platform))
+                    elif open(mine, encoding="utf-8").read() != open(os.path.join(dirpath, f), encoding="utf-8").read():
+                        errors.append("%s: differs from its golden copy (%s)" % (rel, platform))
 
 
-def check_tarball(path, version, errors):
+def check_tarball(path, version, errors, golden=None, platforms=("linux-x86_64",)):
     with tempfile.TemporaryDirectory() as tmp:
         with tarfile.open(path, "r:gz") as tf:
             for m in tf.getmembers():
@@ -321,8 +340,8 @@ def check_tarball(path, version, errors):
                     return
             tf.extractall(tmp)
         root = os.path.join(tmp, "package")
-        check_tree(root, version, errors, need_binaries=True)
-        check_binaries(root, errors)
+        check_tree(root, version, errors, need_binaries=True, platforms=platforms)
+        check_binaries(root, errors, golden, platforms)
         if os.path.exists(os.path.join(root, "Build~")):
             errors.append("tarball: Build~ should not be shipped")
 
@@ -356,6 +375,10 @@ def self_test(package, version):
             '{"name": "Steadyhand.Tests.Editor", "references": [], "includePlatforms": ["Editor"], "autoReferenced": false}'),
         "orphan meta": lambda r: open(os.path.join(r, "Runtime/Gone.cs.meta"), "w").write(
             "fileFormatVersion: 2\nguid: 0123456789abcdef0123456789abcdef\n"),
+        "orphan plugin meta": lambda r: (
+            os.makedirs(os.path.join(r, "Runtime/Plugins/Linux/x86_64")),
+            open(os.path.join(r, "Runtime/Plugins/Linux/x86_64/libsteadyhand.so.meta"), "w").write(
+                "fileFormatVersion: 2\nguid: 0123456789abcdef0123456789abcdee\nPluginImporter:\n")),
         "UnityEngine in the plain layer": lambda r: open(
             os.path.join(r, "Runtime/Core/Library.cs"), "a").write("\nusing UnityEngine;\n"),
         "CMakeLists.txt at the root": lambda r: (
@@ -376,6 +399,7 @@ def self_test(package, version):
     # The newer rules must be the ones that catch their breakage (not a side effect).
     expect = {
         "CMakeLists.txt at the root": "a build file where Unity imports it",
+        "orphan plugin meta": "libsteadyhand.so.meta: orphaned",
         "no changelogUrl": "changelogUrl missing",
         "undated changelog": "is not '## [x.y.z] - YYYY-MM-DD'",
         "unguarded FindObjectOfType": "FindObjectOfType is obsolete",
@@ -410,6 +434,8 @@ def main():
     ap.add_argument("--package", required=True)
     ap.add_argument("--version", required=True)
     ap.add_argument("--tarball")
+    ap.add_argument("--golden", help="the golden plugin metas (unity_plugin/Build~/golden_metas)")
+    ap.add_argument("--windows", action="store_true", help="the tarball must hold Windows x64 too")
     ap.add_argument("--self-test", action="store_true")
     a = ap.parse_args()
     if a.self_test:
@@ -418,9 +444,9 @@ def main():
         return 1 if bad else 0
     errors = []
     check_tree(a.package, a.version, errors, need_binaries=False)
-    check_binaries(a.package, errors)
     if a.tarball:
-        check_tarball(a.tarball, a.version, errors)
+        platforms = ("linux-x86_64", "windows-x86_64") if a.windows else ("linux-x86_64",)
+        check_tarball(a.tarball, a.version, errors, a.golden, platforms)
     for e in errors:
         print("error:", e)
     n = len(unity_assets(a.package))
