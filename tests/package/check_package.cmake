@@ -3,6 +3,8 @@
 # asks for a version the package must refuse. Run by CTest (tests/package/CMakeLists.txt):
 #   cmake -DBUILD_DIR=... -DWORK_DIR=... -DSOURCE_DIR=... -DGENERATOR=... -DC_COMPILER=...
 #         -DVERSION=... -P check_package.cmake
+# With -DPREFIX=<folder> instead of -DBUILD_DIR, nothing is installed: the consumer builds
+# against that folder (the unpacked SDK archive of tools/package.sh).
 cmake_minimum_required(VERSION 3.25)
 
 function(run)
@@ -13,9 +15,16 @@ function(run)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 
-set(prefix ${WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WORK_DIR})
-run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component sdk)
+if(DEFINED PREFIX)
+  set(prefix ${PREFIX})
+  if(NOT IS_DIRECTORY ${prefix})
+    message(FATAL_ERROR "no unpacked SDK at ${prefix}")
+  endif()
+else()
+  set(prefix ${WORK_DIR}/prefix)
+  run(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix} --component sdk)
+endif()
 foreach(f include/steadyhand/steadyhand.h include/steadyhand/steadyhand_version.h
           lib/cmake/steadyhand/steadyhandConfig.cmake
           lib/cmake/steadyhand/steadyhandConfigVersion.cmake lib/pkgconfig/steadyhand.pc)
