@@ -26,7 +26,8 @@ import zipfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 EPOCH = 315532800  # 1980-01-01, the earliest time a zip entry can carry
-UNITY_LICENSES = ["LGPL-3.0.txt", "GPL-3.0.txt", "libserialport-copyright.txt"]
+UNITY_LICENSES = ["LGPL-3.0.txt", "GPL-3.0.txt", "libserialport-copyright.txt", "MPL-2.0.txt",
+                  "nlohmann-json-copyright.txt"]
 
 
 class Fail(Exception):
