@@ -187,6 +187,13 @@ install(FILES ${PROJECT_BINARY_DIR}/generated/steadyhand.pc DESTINATION lib/pkgc
 # dlopen, found from the library's own folder and from bin/../lib), the documentation and the
 # licences (docs/packaging.md).
 steadyhand_install_serialport(lib libserialport.so.0 sdk)
+if(STEADYHAND_PYTHON_PACKAGE)
+  # The wheel: libserialport beside the library (found there by dlopen) and the licences.
+  steadyhand_install_serialport(steadyhand libserialport.so python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/licenses/ DESTINATION steadyhand/licenses COMPONENT python)
+  install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/THIRDPARTY.md
+          DESTINATION steadyhand/licenses COMPONENT python)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/CHANGELOG.md
               ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/THIRDPARTY.md
         DESTINATION share/doc/steadyhand COMPONENT sdk)
