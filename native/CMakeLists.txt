@@ -102,6 +102,12 @@ steadyhand_layer(steadyhand_output
           src/output/frame_encoder.cpp src/output/pose_output.cpp src/output/output_set.cpp
   USES steadyhand_base steadyhand_filter steadyhand_skeleton)
 
+# tasks: the paper's experiments behind the C API (the cube task's state machine and Table 1,
+# docs/cube-task.md). It reads only what a front end feeds it (public-header poses and events).
+steadyhand_layer(steadyhand_tasks
+  SOURCES src/tasks/cube_task.cpp
+  USES steadyhand_base)
+
 # Each layer's link edges, for tests/layers (the same picture as the includes): one line per
 # layer, "target: the libraries it links".
 get_property(layer_targets GLOBAL PROPERTY STEADYHAND_LAYER_TARGETS)
@@ -119,8 +125,10 @@ add_library(steadyhand_api_obj OBJECT
   src/api/api_tracker.cpp
   src/api/api_filter.cpp
   src/api/api_misc.cpp
+  src/api/api_cube_task.cpp
 )
-target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record steadyhand_output)
+target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record steadyhand_output
+                                                 steadyhand_tasks)
 target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)
 set_target_properties(steadyhand_api_obj PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -133,7 +141,7 @@ target_include_directories(steadyhand PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(steadyhand PRIVATE steadyhand_core steadyhand_output)
+target_link_libraries(steadyhand PRIVATE steadyhand_core steadyhand_output steadyhand_tasks)
 # Only the C API leaves the shared library (exports.map): the static parts linked into it (the
 # core, the drivers, their C++ and template symbols) stay inside. A Windows DLL exports only
 # SH_API anyway.
@@ -147,7 +155,7 @@ set_target_properties(steadyhand PROPERTIES
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
-target_link_libraries(steadyhand_static PUBLIC steadyhand_core steadyhand_output)
+target_link_libraries(steadyhand_static PUBLIC steadyhand_core steadyhand_output steadyhand_tasks)
 
 # The SDK: the shared library, its header and a CMake package (find_package(steadyhand CONFIG))
 # and a pkg-config file, all in the install component `sdk` (tests/package builds a consumer

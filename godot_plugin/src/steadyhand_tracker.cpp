@@ -162,7 +162,15 @@ struct Tracker {
   XrHand xr[2] = {{"/user/steadyhand/left", nullptr, "", ""},
                   {"/user/steadyhand/right", nullptr, "", ""}};
 
-  ~Tracker() { sh_tracker_destroy(tracker); }  // stops and joins every thread
+  // The cube task (docs/cube-task.md), the library's state machine: fed by poll_events (the
+  // hand's pose, then every event), read by get_cube_task_state.
+  sh_cube_task* cube_task = nullptr;
+  sh_hand cube_hand = SH_HAND_RIGHT;
+
+  ~Tracker() {
+    sh_cube_task_destroy(cube_task);
+    sh_tracker_destroy(tracker);  // stops and joins every thread
+  }
 };
 
 void fail(const char* what, sh_result r) {
@@ -338,9 +346,15 @@ int64_t poll_events(Tracker& t) {
   if (!t.tracker) return 0;
   flush_log(t);
   int64_t n = 0;
+  if (t.cube_task) {  // the pose first, then this frame's events (docs/cube-task.md)
+    sh_hand_pose h;
+    if (sh_tracker_get_hand_pose(t.tracker, t.cube_hand, &h) == SH_OK)
+      sh_cube_task_update(t.cube_task, &h);
+  }
   sh_event e;
   while (sh_tracker_poll_event(t.tracker, &e) == SH_OK) {
     ++n;
+    if (t.cube_task) sh_cube_task_handle_event(t.cube_task, &e);
     switch (e.type) {
       case SH_EVENT_FLEX_BEGIN:
         emit(t, "flex_began", {int_value(e.hand), float_value(e.value)});
@@ -532,6 +546,56 @@ void output_status_dictionary(const sh_output_status& s, Dictionary& d) {
   d.set("last_send_ns", int_value(s.last_send_ns));
   d.set("last_result", int_value(s.last_result));
   d.set("last_error", string_value(s.last_error));
+}
+
+Value cube_transform(const sh_vec3& centre) {
+  Value v;
+  v.kind = Value::TRANSFORM3D;  // identity basis: only the centre
+  v.xform[9] = centre.x;
+  v.xform[10] = centre.y;
+  v.xform[11] = centre.z;
+  return v;
+}
+
+void cube_state_dictionary(const sh_cube_task_state& s, Dictionary& d) {
+  d.set("phase", int_value(s.phase));
+  d.set("red_cube", int_value(s.red_cube));
+  const char* name = sh_cube_name(s.red_cube);
+  d.set("cube_name", string_value(name ? name : ""));
+  d.set("trial", int_value(s.trial));
+  d.set("trials", int_value(s.trials));
+  d.set("trials_done", int_value(s.trials_done));
+  d.set("acquisitions", int_value(s.acquisitions));
+  d.set("flex_events", int_value(s.flex_events));
+  d.set("touching", bool_value(s.flags & SH_CUBE_TOUCHING));
+  d.set("flexed", bool_value(s.flags & SH_CUBE_FLEXED));
+  d.set("cube_role", int_value(s.cube_role));
+  d.set("cube_visible", bool_value(s.cube_role != SH_CUBE_ROLE_NONE));
+  d.set("cube_transform", cube_transform(s.cube_centre_m));
+  d.set("cube_edge_m", float_value(s.cube_edge_m));
+  d.set("origin_transform", cube_transform(s.origin_m));
+  d.set("last_time_s", float_value(s.last_time_s));
+  d.set("last_acquired_ns", int_value(s.last_acquired_ns));
+  d.set("prompt", string_value(s.prompt));
+}
+
+void cube_summary_dictionary(const sh_cube_summary& s, Dictionary& d) {
+  d.set("trials", int_value(s.trials));
+  for (int c = 0; c <= SH_CUBE_RED_COUNT; ++c) {
+    const sh_cube_stat& st = c < SH_CUBE_RED_COUNT ? s.cube[c] : s.total;
+    const std::string col = c < SH_CUBE_RED_COUNT ? sh_cube_name(c) : "total";
+    d.set((col + "_n").c_str(), int_value(st.n));
+    d.set((col + "_mean_s").c_str(), float_value(st.mean_s));
+    d.set((col + "_sd_s").c_str(), float_value(st.sd_s));
+    d.set((col + "_min_s").c_str(), float_value(st.min_s));
+    d.set((col + "_max_s").c_str(), float_value(st.max_s));
+  }
+}
+
+bool cube_task_of(const Tracker& t, const char* what) {
+  if (t.cube_task) return true;
+  report_error(what, "no cube task: call start_cube_task() first");
+  return false;
 }
 
 void statistics_dictionary(const sh_channel_info& c, const sh_channel_statistics& s,
@@ -846,6 +910,91 @@ const std::vector<MethodDef>& methods() {
              sh_tracker_get_output_status(t.tracker, static_cast<sh_output_id>(a.i[0]), &s);
          if (SH_FAILED(res)) return fail("sh_tracker_get_output_status", res);
          output_status_dictionary(s, *d);
+       }},
+      {"start_cube_task",
+       RetType::BOOL,
+       {{"hand", ArgType::INT}, {"trials", ArgType::INT}, {"subject_id", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+         r = bool_value(false);
+         if (!check_hand(a.i[0], "start_cube_task")) return;
+         sh_cube_task_desc d;
+         sh_cube_task_desc_init(&d);
+         d.hand = static_cast<sh_hand>(a.i[0]);
+         d.trials = a.i[1] < 0 || a.i[1] > SH_CUBE_MAX_TRIALS ? 0u : static_cast<uint32_t>(a.i[1]);
+         d.convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;  // the node's (Godot's) convention
+         std::snprintf(d.subject_id, sizeof d.subject_id, "%s", a.s[2].c_str());
+         sh_cube_task* task = nullptr;
+         sh_result res = sh_cube_task_create(&d, &task);
+         if (SH_FAILED(res)) return fail("sh_cube_task_create", res);
+         sh_cube_task_destroy(t.cube_task);  // a new task replaces the last
+         t.cube_task = task;
+         t.cube_hand = d.hand;
+         r = bool_value(true);
+       }},
+      {"stop_cube_task",
+       RetType::NONE,
+       {},
+       false,
+       [](Tracker& t, const Args&, Value&, Dictionary*) {
+         sh_cube_task_destroy(t.cube_task);
+         t.cube_task = nullptr;
+       }},
+      {"get_cube_task_state",
+       RetType::DICTIONARY,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value&, Dictionary* d) {
+         if (!cube_task_of(t, "get_cube_task_state")) return;
+         sh_cube_task_state s{};
+         s.struct_size = sizeof s;
+         sh_result res = sh_cube_task_get_state(t.cube_task, &s);
+         if (SH_FAILED(res)) return fail("sh_cube_task_get_state", res);
+         cube_state_dictionary(s, *d);
+       }},
+      {"get_cube_task_trial",
+       RetType::DICTIONARY,
+       {{"index", ArgType::INT}},
+       true,
+       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+         if (!cube_task_of(t, "get_cube_task_trial")) return;
+         sh_cube_trial tr{};
+         tr.struct_size = sizeof tr;
+         const uint32_t index =
+             a.i[0] < 0 || a.i[0] > UINT32_MAX ? UINT32_MAX : static_cast<uint32_t>(a.i[0]);
+         sh_result res = sh_cube_task_get_trial(t.cube_task, index, &tr);
+         if (SH_FAILED(res)) return fail("sh_cube_task_get_trial", res);
+         d->set("trial", int_value(tr.trial));
+         for (int c = 0; c < SH_CUBE_RED_COUNT; ++c)
+           d->set((std::string(sh_cube_name(c)) + "_s").c_str(), float_value(tr.time_s[c]));
+         d->set("total_s", float_value(tr.total_s));
+         d->set("started_ns", int_value(tr.started_ns));
+         d->set("finished_ns", int_value(tr.finished_ns));
+       }},
+      {"get_cube_task_summary",
+       RetType::DICTIONARY,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value&, Dictionary* d) {
+         if (!cube_task_of(t, "get_cube_task_summary")) return;
+         sh_cube_summary s{};
+         s.struct_size = sizeof s;
+         sh_result res = sh_cube_task_get_summary(t.cube_task, &s);
+         if (SH_FAILED(res)) return fail("sh_cube_task_get_summary", res);
+         cube_summary_dictionary(s, *d);
+       }},
+      {"write_cube_task_csv",
+       RetType::BOOL,
+       {{"results_path", ArgType::STRING}, {"table1_path", ArgType::STRING}},
+       false,
+       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+         r = bool_value(false);
+         if (!cube_task_of(t, "write_cube_task_csv")) return;
+         sh_result res =
+             sh_cube_task_write_csv(t.cube_task, a.s[0].empty() ? nullptr : a.s[0].c_str(),
+                                    a.s[1].empty() ? nullptr : a.s[1].c_str());
+         if (SH_FAILED(res)) return fail("sh_cube_task_write_csv", res);
+         r = bool_value(true);
        }},
       {"poll_events",
        RetType::INT,

@@ -46,6 +46,14 @@ static struct {
   sh_result (*channel_statistics)(const sh_tracker*, sh_channel_id, sh_channel_statistics*);
   sh_result (*add_output)(sh_tracker*, const char*, sh_output_id*);
   sh_result (*output_status)(const sh_tracker*, sh_output_id, sh_output_status*);
+  sh_result (*cube_desc_init_sized)(sh_cube_task_desc*, uint32_t);
+  sh_result (*cube_create)(const sh_cube_task_desc*, sh_cube_task**);
+  void (*cube_destroy)(sh_cube_task*);
+  sh_result (*cube_update)(sh_cube_task*, const sh_hand_pose*);
+  sh_result (*cube_handle_event)(sh_cube_task*, const sh_event*);
+  sh_result (*cube_state)(const sh_cube_task*, sh_cube_task_state*);
+  sh_result (*cube_trial)(const sh_cube_task*, uint32_t, sh_cube_trial*);
+  sh_result (*cube_summary)(const sh_cube_task*, sh_cube_summary*);
   sh_result (*t_set_params)(sh_tracker*, const sh_filter_params*);
   sh_result (*t_get_params)(const sh_tracker*, sh_filter_params*);
   sh_result (*params_init_sized)(sh_filter_params*, uint32_t);
@@ -88,6 +96,14 @@ static int load(const char* path) {
   SYM(channel_statistics, "sh_tracker_get_channel_statistics");
   SYM(add_output, "sh_tracker_add_output");
   SYM(output_status, "sh_tracker_get_output_status");
+  SYM(cube_desc_init_sized, "sh_cube_task_desc_init_sized");
+  SYM(cube_create, "sh_cube_task_create");
+  SYM(cube_destroy, "sh_cube_task_destroy");
+  SYM(cube_update, "sh_cube_task_update");
+  SYM(cube_handle_event, "sh_cube_task_handle_event");
+  SYM(cube_state, "sh_cube_task_get_state");
+  SYM(cube_trial, "sh_cube_task_get_trial");
+  SYM(cube_summary, "sh_cube_task_get_summary");
   SYM(t_set_params, "sh_tracker_set_filter_params");
   SYM(t_get_params, "sh_tracker_get_filter_params");
   SYM(params_init_sized, "sh_filter_params_init_sized");
@@ -125,7 +141,8 @@ enum {
   MIN_FILTER_STATE = 128,
   MIN_RECORDING_STATUS = 568,
   MIN_CHANNEL_STATISTICS = 280,
-  MIN_OUTPUT_STATUS = 600
+  MIN_OUTPUT_STATUS = 600,
+  MIN_CUBE_TASK_DESC = 88
 };
 
 /* An output struct of the caller's size in a canary-filled buffer; after `call`, the library
@@ -238,6 +255,72 @@ static void test_filter(void) {
   }
 }
 
+/* The cube task: its descriptor in and its three output structs out, across versions; one
+ * synthetic trial (a pose at the origin, six flexes at the cube centres the state gives). */
+static void test_cube_task(void) {
+  struct {
+    sh_cube_task_desc d;
+    unsigned char tail[TAIL];
+  } b;
+  uint32_t lib = api.struct_size(SH_STRUCT_CUBE_TASK_DESC);
+  sh_cube_task* task = NULL;
+  sh_hand_pose pose;
+  sh_event e;
+  int i;
+
+  memset(&b, CANARY, sizeof b);
+  check(api.cube_desc_init_sized(&b.d, (uint32_t)sizeof b.d) == SH_OK, "cube_desc_init_sized");
+  check(b.d.struct_size == min_u32((uint32_t)sizeof b.d, lib), "cube_desc_init_sized: size");
+  check(intact(&b, min_u32((uint32_t)sizeof b.d, lib), sizeof b), "cube_desc_init_sized: canary");
+  check(b.d.trials == 3 && b.d.cube_edge_m == 0.10f, "cube_desc_init_sized: defaults");
+  b.d.struct_size = (uint32_t)sizeof b.d;
+#ifdef SH_ABI_FUTURE
+  b.d.future_u32 = 0xDEADBEEFu; /* a newer caller's field: an older library ignores it */
+  b.d.future_f32 = 7.0f;
+#endif
+  b.d.trials = 1;
+  check(api.cube_create(&b.d, &task) == SH_OK && task, "cube_create with the caller's struct");
+  if (!task) return;
+  memset(&pose, 0, sizeof pose);
+  pose.segments[SH_SEGMENT_INDEX_PROXIMAL].flags =
+      SH_POSE_POSITION_VALID | SH_POSE_ORIENTATION_VALID;
+  pose.segments[SH_SEGMENT_INDEX_PROXIMAL].position_m.y = 1.0f;
+  memset(&e, 0, sizeof e);
+  e.type = SH_EVENT_FLEX_BEGIN;
+  e.hand = SH_HAND_RIGHT;
+  for (i = 0; i < 6; ++i) {
+    sh_cube_task_state s;
+    memset(&s, 0, sizeof s);
+    s.struct_size = (uint32_t)sizeof s;
+    check(api.cube_update(task, &pose) == SH_OK, "cube_update");
+    api.cube_state(task, &s);
+    pose.segments[SH_SEGMENT_INDEX_PROXIMAL].position_m = s.cube_centre_m;
+    pose.segments[SH_SEGMENT_INDEX_PROXIMAL].timestamp_ns += 1000000000;
+    check(api.cube_update(task, &pose) == SH_OK, "cube_update at the cube");
+    e.timestamp_ns = pose.segments[SH_SEGMENT_INDEX_PROXIMAL].timestamp_ns;
+    check(api.cube_handle_event(task, &e) == SH_OK, "cube_handle_event");
+  }
+  CHECK_OUTPUT(sh_cube_task_state, SH_STRUCT_CUBE_TASK_STATE, api.cube_state(task, out),
+               "cube_task_get_state");
+  CHECK_OUTPUT(sh_cube_trial, SH_STRUCT_CUBE_TRIAL, api.cube_trial(task, 0, out),
+               "cube_task_get_trial");
+  CHECK_OUTPUT(sh_cube_summary, SH_STRUCT_CUBE_SUMMARY, api.cube_summary(task, out),
+               "cube_task_get_summary");
+  {
+    sh_cube_summary s;
+    memset(&s, 0, sizeof s);
+    s.struct_size = (uint32_t)sizeof s;
+    check(api.cube_summary(task, &s) == SH_OK && s.trials == 1 && s.total.n == 1 &&
+              s.cube[0].mean_s > 0.99 && s.cube[0].mean_s < 1.01,
+          "cube_task_get_summary: one trial of 1 s a cube");
+  }
+  api.cube_destroy(task);
+  b.d.struct_size = MIN_CUBE_TASK_DESC - 4;
+  task = NULL;
+  check(api.cube_create(&b.d, &task) == SH_ERROR_STRUCT_SIZE && task == NULL,
+        "cube desc below the first released layout: SH_ERROR_STRUCT_SIZE");
+}
+
 static void test_tracker(void) {
   struct {
     sh_tracker_desc d;
@@ -334,6 +417,7 @@ int main(int argc, char** argv) {
          (unsigned)sizeof(sh_filter_params), api.struct_size(SH_STRUCT_FILTER_PARAMS));
   test_filter();
   test_tracker();
+  test_cube_task();
   printf("[%s] %d failure(s)\n", label, failures);
   return failures ? 1 : 0;
 }

@@ -48,11 +48,17 @@ int main(void) {
   failures += check("sh_filter_state", (unsigned)sizeof(sh_filter_state), SH_STRUCT_FILTER_STATE);
   failures += check("sh_recording_status", (unsigned)sizeof(sh_recording_status),
                     SH_STRUCT_RECORDING_STATUS);
+  failures +=
+      check("sh_cube_task_desc", (unsigned)sizeof(sh_cube_task_desc), SH_STRUCT_CUBE_TASK_DESC);
+  failures +=
+      check("sh_cube_task_state", (unsigned)sizeof(sh_cube_task_state), SH_STRUCT_CUBE_TASK_STATE);
+  failures += check("sh_cube_trial", (unsigned)sizeof(sh_cube_trial), SH_STRUCT_CUBE_TRIAL);
+  failures += check("sh_cube_summary", (unsigned)sizeof(sh_cube_summary), SH_STRUCT_CUBE_SUMMARY);
   if (sh_get_api_version() != SH_API_VERSION) {
     printf("FAIL api version: library %u, header %u\n", sh_get_api_version(),
            (unsigned)SH_API_VERSION);
     ++failures;
   }
-  printf("ABI layout: %d of 10 checks failed\n", failures);
+  printf("ABI layout: %d of 14 checks failed\n", failures);
   return failures != 0;
 }

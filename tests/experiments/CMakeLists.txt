@@ -6,6 +6,7 @@ endif()
 pkg_check_modules(STB_TESTS REQUIRED IMPORTED_TARGET stb)
 steadyhand_gtest(experiments_tests
   SOURCES test_cube_task.cpp test_cube_participant.cpp test_experiment_cli.cpp
+          test_cube_task_api.cpp
   LIBS steadyhand_experiments steadyhand::steadyhand PkgConfig::STB_TESTS
   TIMEOUT 120)
 target_include_directories(experiments_tests SYSTEM PRIVATE ${STB_TESTS_INCLUDE_DIRS})

@@ -29,7 +29,8 @@ ALLOWED = {
     "drivers": {"base", "record"},
     "core": {"base", "filter", "skeleton", "drivers"},
     "output": {"base", "filter", "skeleton"},
-    "api": {"base", "filter", "skeleton", "record", "drivers", "core", "output"},
+    "tasks": {"base"},
+    "api": {"base", "filter", "skeleton", "record", "drivers", "core", "output", "tasks"},
 }
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 SOURCES = (".h", ".hpp", ".c", ".cpp")

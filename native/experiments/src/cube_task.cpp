@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace steadyhand::experiments {
 
@@ -32,92 +33,48 @@ Vec3 red_cube_offset(int i, sh_convention convention) {
 }
 
 CubeTask::CubeTask(const CubeTaskConfig& config) : config_(config) {
-  if (config_.trials < 1) config_.trials = 1;
+  sh_cube_task_desc d;
+  sh_cube_task_desc_init(&d);
+  d.trials = static_cast<uint32_t>(std::max(config_.trials, 1));
+  d.hand = config_.hand;
+  d.convention = config_.convention;
+  std::snprintf(d.subject_id, sizeof d.subject_id, "%s", config_.subject_id.c_str());
+  sh_result r = sh_cube_task_create(&d, &task_);
+  if (SH_FAILED(r)) {
+    throw std::runtime_error(std::string("sh_cube_task_create: ") + sh_result_string(r) + " - " +
+                             sh_get_last_error_message());
+  }
+  config_.trials = static_cast<int>(d.trials);
+  refresh();
 }
 
-bool CubeTask::inside(const Vec3& p, const Vec3& c) {
-  const double h = 0.5 * kCubeEdge_m;
-  return std::fabs(p.x - c.x) <= h && std::fabs(p.y - c.y) <= h && std::fabs(p.z - c.z) <= h;
-}
-
-Vec3 CubeTask::current_cube_centre() const {
-  if (phase_ != CubePhase::Red) return origin_;
-  Vec3 o = red_cube_offset(red_, config_.convention);
-  return {origin_.x + o.x, origin_.y + o.y, origin_.z + o.z};
-}
+CubeTask::~CubeTask() { sh_cube_task_destroy(task_); }
 
 void CubeTask::on_pose(const sh_hand_pose& pose) {
-  flexed_ = (pose.flags & SH_HAND_INDEX_FLEXED) != 0;
-  const sh_pose& p = pose.segments[kTouchSegment];
-  // The knuckle's position is the wrist's plus the bones turned by the palm's orientation:
-  // both must be known (a filter that has not initialised gives no orientation).
-  const uint32_t need = SH_POSE_POSITION_VALID | SH_POSE_ORIENTATION_VALID;
-  if ((p.flags & need) != need) {
-    touching_ = false;
-    return;
-  }
-  touch_ = {p.position_m.x, p.position_m.y, p.position_m.z};
-  size_t newest = (recent_next_ + recent_.size() - 1) % recent_.size();
-  if (recent_count_ > 0 && recent_[newest].t_ns == p.timestamp_ns) {
-    recent_[newest].p = touch_;  // the same sample read again
-  } else {
-    recent_[recent_next_] = {p.timestamp_ns, touch_};
-    recent_next_ = (recent_next_ + 1) % recent_.size();
-    recent_count_ = std::min(recent_count_ + 1, recent_.size());
-  }
-  if (phase_ == CubePhase::WaitingForHand) {
-    origin_ = touch_;
-    phase_ = CubePhase::Blue;
-  }
-  touching_ = phase_ != CubePhase::Done && inside(touch_, current_cube_centre());
+  sh_cube_task_update(task_, &pose);
+  refresh();
 }
 
-bool CubeTask::touched_at(int64_t event_ns) const {
-  if (touching_) return true;
-  // The newest pose sampled at or before the flex.
-  const Sample* best = nullptr;
-  for (size_t i = 0; i < recent_count_; ++i) {
-    const Sample& s = recent_[i];
-    if (s.t_ns <= event_ns && (!best || s.t_ns > best->t_ns)) best = &s;
-  }
-  return best && inside(best->p, current_cube_centre());
+void CubeTask::on_event(const sh_event& event) {
+  sh_cube_task_handle_event(task_, &event);
+  refresh();
 }
 
-void CubeTask::on_event(const sh_event& e) {
-  if (e.type != SH_EVENT_FLEX_BEGIN || e.hand != config_.hand) return;
-  ++flex_events_;
-  if (phase_ == CubePhase::Done || phase_ == CubePhase::WaitingForHand ||
-      !touched_at(e.timestamp_ns))
-    return;
-  ++acquisitions_;
-  touching_ = false;  // the next cube is elsewhere; the next pose decides
-  recent_count_ = 0;
-  if (phase_ == CubePhase::Blue) {
-    last_acquired_ns_ = e.timestamp_ns;
-    current_.clear();
-    phase_ = CubePhase::Red;
-    red_ = 0;
-    return;
-  }
-  current_.push_back(static_cast<double>(e.timestamp_ns - last_acquired_ns_) * 1e-9);
-  last_acquired_ns_ = e.timestamp_ns;
-  if (++red_ < kRedCubes) return;
-  TrialResult r;
-  r.subject_id = config_.subject_id;
-  r.trial = trial_;
-  r.total_s = 0;
-  for (int i = 0; i < kRedCubes; ++i) {
-    r.time_s[static_cast<size_t>(i)] = current_[static_cast<size_t>(i)];
-    r.total_s += current_[static_cast<size_t>(i)];
-  }
-  results_.push_back(r);
-  current_.clear();
-  red_ = 0;
-  if (trial_ >= config_.trials) {
-    phase_ = CubePhase::Done;
-  } else {
-    ++trial_;
-    phase_ = CubePhase::Blue;
+void CubeTask::refresh() {
+  state_.struct_size = sizeof state_;
+  sh_cube_task_get_state(task_, &state_);
+  current_.assign(state_.times_s, state_.times_s + std::min<uint32_t>(state_.times_count, 5));
+  while (results_.size() < state_.trials_done) {
+    sh_cube_trial tr{};
+    tr.struct_size = sizeof tr;
+    if (SH_FAILED(sh_cube_task_get_trial(task_, static_cast<uint32_t>(results_.size()), &tr)))
+      break;
+    TrialResult r;
+    r.subject_id = config_.subject_id;
+    r.trial = static_cast<int>(tr.trial);
+    for (size_t i = 0; i < static_cast<size_t>(kRedCubes); ++i) r.time_s[i] = tr.time_s[i];
+    r.total_s = tr.total_s;
+    results_.push_back(r);
   }
 }
 

@@ -25,16 +25,18 @@
  *     newer caller) ignored; it writes at most struct_size bytes of an output struct and sets
  *     struct_size to the bytes written. Below the minimum: SH_ERROR_STRUCT_SIZE, no effect.
  *     Layouts are pinned by docs/abi.md and tests.
- *   - Handles (sh_tracker*, sh_filter*) are checked by every call, where detectable. Detected:
- *     NULL, a pointer that sh_tracker_create / sh_filter_create did not return (or a handle of
- *     the other kind), and a destroyed handle: SH_ERROR_INVALID_HANDLE, the message saying
- *     "NULL" or "not a live ... handle"; sh_tracker_is_running returns 0 and the destroy
- *     functions do nothing. The library keeps a registry of live handles and looks a handle up
- *     there before it reads the memory behind it, so a destroyed handle is never dereferenced.
+ *   - Handles (sh_tracker*, sh_filter*, sh_cube_task*) are checked by every call, where
+ *     detectable. Detected: NULL, a pointer that sh_tracker_create / sh_filter_create /
+ *     sh_cube_task_create did not return (or a handle of another kind), and a destroyed
+ *     handle: SH_ERROR_INVALID_HANDLE, the message saying "NULL" or "not a live ... handle";
+ *     sh_tracker_is_running returns 0 and the destroy functions do nothing. The library keeps
+ *     a registry of live handles and looks a handle up there before it reads the memory
+ *     behind it, so a destroyed handle is never dereferenced.
  *     Not detectable: a destroyed handle whose address the allocator has since given to a new
  *     handle of the same kind (it then names the new object), and a call on a handle that
  *     runs concurrently with its destroy on another thread (undefined behaviour: destroy must
- *     be the last call). At most SH_MAX_HANDLES trackers and filters are live at once.
+ *     be the last call). At most SH_MAX_HANDLES trackers, filters and cube tasks are live at
+ *     once.
  *
  * Tracker states and what may be called in each:
  *
@@ -338,7 +340,7 @@ typedef void(SH_CALL* sh_log_fn)(void* user, sh_log_level level, const char* mes
  * ------------------------------------------------------------------------------------------- */
 
 typedef struct sh_tracker sh_tracker;
-/** Live trackers and standalone filters together, per process (see "Handles" above). */
+/** Live trackers, standalone filters and cube tasks together, per process (see "Handles" above). */
 #define SH_MAX_HANDLES 4096
 typedef uint32_t sh_source_id;
 typedef uint32_t sh_channel_id;
@@ -1191,6 +1193,186 @@ SH_API sh_result SH_CALL sh_tracker_get_output_status(const sh_tracker* tracker,
                                                       sh_output_status* out_status);
 
 /* ---------------------------------------------------------------------------------------------
+ * Experiments: the paper's cube task (docs/cube-task.md)
+ *
+ * The state machine of the cube task (the targets, the touch test, flex acquisition, the
+ * per-cube times and Table 1), once for every front end: a front end creates a task, feeds it
+ * every frame the task hand's pose and then every event it polled, and renders what
+ * sh_cube_task_get_state says (the shown cube's centre, edge and role, the prompt). All
+ * positions are in the convention of the poses fed (the tracker's, sh_cube_task_desc::
+ * convention); the task converts, the front end does no math. A task needs no tracker: it
+ * reads only what it is fed, so it also runs on recorded or synthetic poses.
+ *
+ * Thread safety: every sh_cube_task_* call locks the task briefly and may come from any
+ * thread; feed one task from one thread in order (the pose, then that frame's events).
+ * ------------------------------------------------------------------------------------------- */
+
+typedef struct sh_cube_task sh_cube_task;
+/** Red cubes a trial: front, left, right, up, down (sh_cube_name). */
+#define SH_CUBE_RED_COUNT 5
+/** Most trials a task may be given. */
+#define SH_CUBE_MAX_TRIALS 1000
+
+typedef enum sh_cube_phase {
+  SH_CUBE_PHASE_WAITING_FOR_HAND = 0, /**< no valid touch-point pose yet; no cube shown */
+  SH_CUBE_PHASE_BLUE = 1,             /**< the blue start cube (at the origin) is shown */
+  SH_CUBE_PHASE_RED = 2,              /**< red cube red_cube is shown */
+  SH_CUBE_PHASE_DONE = 3,             /**< every trial completed; no cube shown */
+  SH_CUBE_PHASE_MAX_ENUM = 0x7FFFFFFF
+} sh_cube_phase;
+
+/** What the shown cube is, for its colour. */
+typedef enum sh_cube_role {
+  SH_CUBE_ROLE_NONE = 0,   /**< no cube is shown */
+  SH_CUBE_ROLE_START = 1,  /**< the blue start cube */
+  SH_CUBE_ROLE_TARGET = 2, /**< a red cube */
+  SH_CUBE_ROLE_MAX_ENUM = 0x7FFFFFFF
+} sh_cube_role;
+
+typedef enum sh_cube_task_flags {
+  SH_CUBE_TOUCHING = 1u << 0, /**< the touch point is inside the shown cube (newest pose) */
+  SH_CUBE_FLEXED = 1u << 1,   /**< SH_HAND_INDEX_FLEXED in the newest pose: draw the hand green */
+  SH_CUBE_TASK_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_cube_task_flags;
+
+/** Cube task descriptor. 88 bytes; growable (struct_size rules, docs/abi.md). @since 0.2 */
+typedef struct sh_cube_task_desc {
+  uint32_t struct_size;
+  uint32_t trials;          /**< trials before SH_CUBE_PHASE_DONE, 1 - SH_CUBE_MAX_TRIALS; 3 */
+  sh_hand hand;             /**< the task's hand; SH_HAND_RIGHT */
+  sh_convention convention; /**< of the poses fed and the positions out (the tracker's);
+                                 SH_CONVENTION_RIGHT_HANDED_Y_UP */
+  float cube_edge_m;        /**< edge of every cube, (0, 1]; 0.10 */
+  float cube_distance_m;    /**< red cube centres from the origin, cube_edge_m - 2; 0.25 */
+  char subject_id[64];      /**< the results CSV's subject_id (NUL-terminated); "subject" */
+} sh_cube_task_desc;
+
+/**
+ * Fills the descriptor with the defaults above for a struct of struct_size bytes. Call it
+ * through the sh_cube_task_desc_init macro (sizeof the caller's struct).
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_STRUCT_SIZE.
+ * @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_cube_task_desc_init_sized(sh_cube_task_desc* desc,
+                                                      uint32_t struct_size);
+#define sh_cube_task_desc_init(desc) \
+  sh_cube_task_desc_init_sized((desc), (uint32_t)sizeof(*(desc)))
+
+/** A cube task's state, what a front end renders. Strings are NUL-terminated. 272 bytes;
+ *  growable. @since 0.2 */
+typedef struct sh_cube_task_state {
+  uint32_t struct_size;
+  sh_cube_phase phase;
+  int32_t red_cube;        /**< 0 - 4 in SH_CUBE_PHASE_RED, else -1 */
+  uint32_t trial;          /**< the trial in progress, from 1 (the last one when DONE) */
+  uint32_t trials;         /**< the descriptor's */
+  uint32_t trials_done;    /**< completed trials (sh_cube_task_get_trial 0 .. trials_done-1) */
+  uint32_t acquisitions;   /**< blue and red cubes acquired so far */
+  uint32_t flex_events;    /**< SH_EVENT_FLEX_BEGIN events of the task's hand handled */
+  uint32_t flags;          /**< sh_cube_task_flags */
+  sh_cube_role cube_role;  /**< the shown cube: its colour; NONE: draw no cube */
+  sh_vec3 cube_centre_m;   /**< the shown cube's centre (the origin when none is shown) */
+  float cube_edge_m;       /**< its edge (the descriptor's) */
+  sh_vec3 origin_m;        /**< the touch point of the first valid pose (0 before) */
+  sh_vec3 touch_point_m;   /**< the touch point (index knuckle) of the newest valid pose */
+  uint32_t times_count;    /**< red cubes acquired in the trial in progress */
+  uint32_t reserved;       /**< zero */
+  double times_s[SH_CUBE_RED_COUNT]; /**< their times, s (the first times_count) */
+  double last_time_s;      /**< the time of the red cube acquired last, s (0 before) */
+  int64_t last_acquired_ns; /**< tracker clock of the last acquisition (0 before) */
+  char prompt[128];        /**< what to tell the participant, e.g. "Trial 1/3: red cube 2 of 5 (left)" */
+} sh_cube_task_state;
+
+/** One completed trial. 72 bytes; growable. @since 0.2 */
+typedef struct sh_cube_trial {
+  uint32_t struct_size;
+  uint32_t trial;                   /**< from 1 */
+  double time_s[SH_CUBE_RED_COUNT]; /**< each red cube's time from the previous acquisition */
+  double total_s;                   /**< their sum (the paper's total time) */
+  int64_t started_ns;               /**< tracker clock of the blue cube's acquisition */
+  int64_t finished_ns;              /**< tracker clock of the fifth red cube's */
+} sh_cube_trial;
+
+/** One column of Table 1. 40 bytes; a fixed part of sh_cube_summary. @since 0.2 */
+typedef struct sh_cube_stat {
+  uint32_t n;        /**< trials */
+  uint32_t reserved; /**< zero */
+  double mean_s;
+  double sd_s;       /**< the sample SD (n - 1); 0 when n < 2 */
+  double min_s;
+  double max_s;      /**< all four 0 when n = 0 */
+} sh_cube_stat;
+
+/** The paper's Table 1 over a task's completed trials. 248 bytes; growable. @since 0.2 */
+typedef struct sh_cube_summary {
+  uint32_t struct_size;
+  uint32_t trials;                       /**< completed trials */
+  sh_cube_stat cube[SH_CUBE_RED_COUNT];  /**< per red cube (front, left, right, up, down) */
+  sh_cube_stat total;                    /**< of the totals */
+} sh_cube_summary;
+
+/**
+ * Creates a cube task in SH_CUBE_PHASE_WAITING_FOR_HAND. desc NULL: the defaults.
+ * @errors SH_ERROR_INVALID_ARGUMENT (out_task NULL; a field out of range: the message names
+ *         it), SH_ERROR_STRUCT_SIZE, SH_ERROR_LIMIT (SH_MAX_HANDLES handles live).
+ * @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_cube_task_create(const sh_cube_task_desc* desc,
+                                             sh_cube_task** out_task);
+/** Destroys a task; NULL or a handle that is not a live task does nothing. Must be the last
+ *  call on the task. @since 0.2 */
+SH_API void SH_CALL sh_cube_task_destroy(sh_cube_task* task);
+
+/**
+ * Feeds the task hand's pose (sh_tracker_get_hand_pose), every frame before that frame's
+ * events. The first pose whose SH_SEGMENT_INDEX_PROXIMAL (the touch point) has a valid
+ * position and orientation sets the origin and shows the blue cube.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL).
+ * @thread_safety any thread (locks the task). @since 0.2
+ */
+SH_API sh_result SH_CALL sh_cube_task_update(sh_cube_task* task, const sh_hand_pose* pose);
+
+/**
+ * Feeds one polled event (any type: only SH_EVENT_FLEX_BEGIN of the task's hand acts). A flex
+ * acquires the shown cube if the touch point is inside it in the newest pose fed, or in the
+ * newest pose fed stamped at or before the event; times are the events' timestamps.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (NULL).
+ * @thread_safety any thread (locks the task). @since 0.2
+ */
+SH_API sh_result SH_CALL sh_cube_task_handle_event(sh_cube_task* task, const sh_event* event);
+
+/** Reads the state. @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT,
+ *  SH_ERROR_STRUCT_SIZE. @thread_safety any thread. @since 0.2 */
+SH_API sh_result SH_CALL sh_cube_task_get_state(const sh_cube_task* task,
+                                                sh_cube_task_state* out_state);
+
+/** Reads completed trial `index` (0 .. trials_done - 1). @errors SH_ERROR_INVALID_HANDLE,
+ *  SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE, SH_ERROR_NOT_FOUND (no such trial yet).
+ *  @thread_safety any thread. @since 0.2 */
+SH_API sh_result SH_CALL sh_cube_task_get_trial(const sh_cube_task* task, uint32_t index,
+                                                sh_cube_trial* out_trial);
+
+/** Table 1 over the completed trials (what `steadyhand cube-stats` computes from the results
+ *  CSV). @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT, SH_ERROR_STRUCT_SIZE.
+ *  @thread_safety any thread. @since 0.2 */
+SH_API sh_result SH_CALL sh_cube_task_get_summary(const sh_cube_task* task,
+                                                  sh_cube_summary* out_summary);
+
+/**
+ * Writes the completed trials as the results CSV and Table 1 as CSV (docs/cube-task.md;
+ * UTF-8 paths, either may be NULL; files are replaced).
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (both NULL), SH_ERROR_IO (the
+ *         message names the file). @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_cube_task_write_csv(const sh_cube_task* task,
+                                                const char* results_csv_path,
+                                                const char* table1_csv_path);
+
+/** "front", "left", "right", "up", "down" for red cube 0 - 4; NULL otherwise.
+ *  @thread_safety any thread. @since 0.2 */
+SH_API const char* SH_CALL sh_cube_name(int32_t red_cube);
+
+/* ---------------------------------------------------------------------------------------------
  * ABI self-description (for bindings' layout checks)
  * ------------------------------------------------------------------------------------------- */
 
@@ -1207,7 +1389,11 @@ typedef enum sh_struct_type {
   SH_STRUCT_RECORDING_STATUS = 9,
   SH_STRUCT_CHANNEL_STATISTICS = 10,
   SH_STRUCT_OUTPUT_STATUS = 11,
-  SH_STRUCT_TYPE_COUNT = 12,
+  SH_STRUCT_CUBE_TASK_DESC = 12,
+  SH_STRUCT_CUBE_TASK_STATE = 13,
+  SH_STRUCT_CUBE_TRIAL = 14,
+  SH_STRUCT_CUBE_SUMMARY = 15,
+  SH_STRUCT_TYPE_COUNT = 16,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

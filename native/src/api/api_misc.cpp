@@ -74,6 +74,10 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_RECORDING_STATUS: return sizeof(sh_recording_status);
     case SH_STRUCT_CHANNEL_STATISTICS: return sizeof(sh_channel_statistics);
     case SH_STRUCT_OUTPUT_STATUS: return sizeof(sh_output_status);
+    case SH_STRUCT_CUBE_TASK_DESC: return sizeof(sh_cube_task_desc);
+    case SH_STRUCT_CUBE_TASK_STATE: return sizeof(sh_cube_task_state);
+    case SH_STRUCT_CUBE_TRIAL: return sizeof(sh_cube_trial);
+    case SH_STRUCT_CUBE_SUMMARY: return sizeof(sh_cube_summary);
     default: return 0;
   }
 }

@@ -1,7 +1,7 @@
-// The process-wide registry of live handles: every sh_tracker and sh_filter handed out by
-// sh_*_create is in it until its sh_*_destroy. The shims ask it before they touch a handle, so
-// a NULL, never-created or destroyed handle is rejected without reading the memory it points
-// to (the magic word in the object stays as a second line, against corruption).
+// The process-wide registry of live handles: every sh_tracker, sh_filter and sh_cube_task handed
+// out by sh_*_create is in it until its sh_*_destroy. The shims ask it before they touch a handle,
+// so a NULL, never-created or destroyed handle is rejected without reading the memory it points to
+// (the magic word in the object stays as a second line, against corruption).
 //
 // An open-addressing table of kSlots atomic words (linear probing, keyed by a hash of the
 // pointer, tombstones for removed entries). Lookups are lock-free and wait-free (bounded by
@@ -19,11 +19,12 @@
 
 namespace steadyhand::api {
 
-enum class HandleKind : uintptr_t { kTracker = 2, kFilter = 4 };
+enum class HandleKind : uintptr_t { kTracker = 2, kFilter = 4, kCubeTask = 6 };
 
 class HandleRegistry {
  public:
-  /// Live trackers and filters together; sh_*_create beyond it fails with SH_ERROR_LIMIT.
+  /// Live trackers, filters and cube tasks together; sh_*_create beyond it fails with
+  /// SH_ERROR_LIMIT.
   static constexpr size_t kCapacity = 4096;
   /// Table size: a power of two, twice the capacity (load factor at most 1/2).
   static constexpr size_t kSlots = 2 * kCapacity;

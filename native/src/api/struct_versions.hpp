@@ -33,6 +33,10 @@ SH_STRUCT_VERSION(sh_filter_state, 128);
 SH_STRUCT_VERSION(sh_recording_status, 568);
 SH_STRUCT_VERSION(sh_channel_statistics, 280);
 SH_STRUCT_VERSION(sh_output_status, 600);
+SH_STRUCT_VERSION(sh_cube_task_desc, 88);
+SH_STRUCT_VERSION(sh_cube_task_state, 272);
+SH_STRUCT_VERSION(sh_cube_trial, 72);
+SH_STRUCT_VERSION(sh_cube_summary, 248);
 #undef SH_STRUCT_VERSION
 
 template <typename T>

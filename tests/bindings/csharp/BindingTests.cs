@@ -15,7 +15,6 @@ using System.Text.RegularExpressions;
 using System.Threading;
 using Steadyhand;
 using Steadyhand.Interop;
-using Steadyhand.Samples.CubeTask;
 
 internal sealed class SkipException : Exception
 {
@@ -239,6 +238,11 @@ public static partial class BindingTests
             { "sh_latency_stats", typeof(LatencyStats) },
             { "sh_channel_statistics", typeof(ChannelStatistics) },
             { "sh_output_status", typeof(OutputStatus) },
+            { "sh_cube_task_desc", typeof(CubeTaskDesc) },
+            { "sh_cube_task_state", typeof(CubeTaskState) },
+            { "sh_cube_trial", typeof(CubeTrial) },
+            { "sh_cube_stat", typeof(CubeStat) },
+            { "sh_cube_summary", typeof(CubeSummary) },
         };
         var runtime = new Dictionary<string, StructType>
         {
@@ -250,6 +254,10 @@ public static partial class BindingTests
             { "sh_recording_status", StructType.RecordingStatus },
             { "sh_channel_statistics", StructType.ChannelStatistics },
             { "sh_output_status", StructType.OutputStatus },
+            { "sh_cube_task_desc", StructType.CubeTaskDesc },
+            { "sh_cube_task_state", StructType.CubeTaskState },
+            { "sh_cube_trial", StructType.CubeTrial },
+            { "sh_cube_summary", StructType.CubeSummary },
         };
         int sizes = 0, fields = 0;
         var fieldsSeen = new Dictionary<string, int>();
@@ -742,69 +750,25 @@ public static partial class BindingTests
                 File.Delete(path);
         }
     }
-    private static int RunCubeTask(CubeTaskLogic task, bool flex, out double seconds)
+    public static void TestCubeTaskMisuseThroughTheBinding()
     {
-        // A scripted participant at 100 Hz: flex in the blue cube, then for each red cube move
-        // out for 0.8 s, hold 0.2 s (flexing once on arrival), come back for 0.8 s; a flex at the
-        // origin on the way (not touching the shown cube) must be ignored.
-        double t = 0;
-        int acquired = 0;
-        for (int trial = 0; trial < task.Trials; ++trial)
-        {
-            task.OnPose(task.Origin);
-            t += 0.5;
-            if (flex && task.OnFlexBegin(t) != -2)
-                throw new Exception("a flex in the blue cube starts the trial");
-            for (int c = 0; c < 5; ++c)
-            {
-                Vec3 target = task.CubeCenter(c);
-                for (int i = 0; i <= 180; ++i, t += 0.01)
-                {
-                    double u = i < 80 ? i / 80.0 : i < 100 ? 1.0 : 1.0 - (i - 100) / 80.0;
-                    task.OnPose(new Vec3((float)(task.Origin.X + u * (target.X - task.Origin.X)),
-                                         (float)(task.Origin.Y + u * (target.Y - task.Origin.Y)),
-                                         (float)(task.Origin.Z + u * (target.Z - task.Origin.Z))));
-                    if (flex && (i == 85 || i == 0) && task.OnFlexBegin(t) >= 0) ++acquired;
-                }
-            }
-        }
-        seconds = t;
-        return acquired;
-    }
-
-    public static void TestCubeTaskRulesOfTheSample()
-    {
-        var origin = new Vec3(0.15f, 1.0f, 0.3f);
-        var task = new CubeTaskLogic(origin) { Trials = 2 };
-        Check.Near(0.25, task.CubeCenter(0).Z - origin.Z, 1e-6, "front is +Z in Unity");
-        Check.Near(-0.25, task.CubeCenter(1).X - origin.X, 1e-6, "left is -X");
-        Check.Near(0.25, task.CubeCenter(3).Y - origin.Y, 1e-6, "up is +Y");
-        Check.True(task.Touches(new Vec3(0, 0, 0), new Vec3(0.05f, -0.05f, 0.05f)), "boundary counts as touching");
-        Check.True(!task.Touches(new Vec3(0, 0, 0), new Vec3(0.0501f, 0, 0)), "just outside does not");
-        double seconds;
-        int n = RunCubeTask(task, true, out seconds);
-        Check.Equal(10, n, "five red acquisitions per trial, two trials");
-        Check.Equal(CubeTaskPhase.Finished, task.Phase, "finished");
-        foreach (var trial in task.Results)
-        {
-            Check.Near(0.85, trial[0], 1e-6, "first cube: from the blue flex to the arrival flex");
-            for (int c = 1; c < 5; ++c)
-                Check.Near(1.81, trial[c], 1e-6, "cube " + c + ": one cycle");
-        }
-        var table = task.Table();
-        Check.Equal(2.0, table[0, 0], "n");
-        Check.Near(0.85 + 4 * 1.81, table[1, 5], 1e-6, "mean total");
-        Check.Near(0.0, table[2, 5], 1e-9, "sd of identical trials");
-        string csv = task.ResultsCsv("S,01");
-        Check.True(csv.StartsWith("subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s\n", StringComparison.Ordinal),
-                   "results header");
-        Check.True(csv.Contains("\nS_01,2,0.850,1.810,1.810,1.810,1.810,8.090\n"), "result row: " + csv);
-        Check.True(task.TableCsv().StartsWith("statistic,front_s,left_s,right_s,up_s,down_s,total_s\nn,2,2,2,2,2,2\nmean,0.850,", StringComparison.Ordinal),
-                   "table: " + task.TableCsv());
-
-        var lazy = new CubeTaskLogic(origin) { Trials = 2 };
-        Check.Equal(0, RunCubeTask(lazy, false, out seconds), "a participant who never flexes acquires nothing");
-        Check.Equal(CubeTaskPhase.WaitingForStart, lazy.Phase, "still at the blue cube");
+        // The rules are the library's; the binding passes its errors on.
+        Check.Throws<SteadyhandException>(() => new CubeTask(trials: 0), "zero trials");
+        Check.Throws<SteadyhandException>(() => new CubeTask(cubeEdgeM: -1f), "negative edge");
+        Check.Equal("front", CubeTask.CubeName(0), "cube 0");
+        Check.Equal("down", CubeTask.CubeName(4), "cube 4");
+        Check.True(CubeTask.CubeName(5) == null, "no cube 5");
+        var task = new CubeTask(trials: 2);
+        CubeTaskState s = task.GetState();
+        Check.Equal(CubePhase.WaitingForHand, s.Phase, "waits for the hand");
+        Check.Equal(CubeRole.None, s.CubeRole, "no cube shown");
+        Check.Equal(2u, s.Trials, "trials");
+        Check.True(s.GetPrompt().Length > 0, "a prompt");
+        Check.Throws<SteadyhandException>(() => task.GetTrial(0), "no trial yet");
+        Check.Equal(0u, task.GetSummary().Trials, "an empty Table 1");
+        task.Dispose();
+        Check.Throws<ObjectDisposedException>(() => task.GetState(), "disposed");
+        task.Dispose();  // twice: nothing
     }
 
     public static void TestFilterBatchEqualsSingleUpdates()
@@ -859,45 +823,68 @@ public static partial class BindingTests
 
     public static void TestCubeTaskOnTheSimulatedParticipant()
     {
-        // The sample's rules on sim:?motion=cube_task (live): one trial, driven like the sample's
-        // controller: each frame the knuckle position, then every FLEX_BEGIN with its timestamp.
+        // The library's task through the binding on sim:?motion=cube_task in simulated time,
+        // driven like the sample's controller: each frame the hand pose, then every event.
         using (var t = new Tracker(new TrackerOptions { Convention = Convention.Unity }))
+        using (var task = new CubeTask(trials: 2, convention: t.Convention, subjectId: "S,01"))
         {
-            t.AddSource("sim:?motion=cube_task&seed=3&rate_hz=200");
+            t.AddSource("sim:?motion=cube_task&realtime=0&duration_s=60&speed=10&seed=3");
             t.Start();
-            CubeTaskLogic task = null;
             var sw = System.Diagnostics.Stopwatch.StartNew();
-            int acquired = 0, ignored = 0;
-            while (sw.Elapsed.TotalSeconds < 60 && (task == null || task.Phase != CubeTaskPhase.Finished))
+            CubeTaskState s = task.GetState();
+            bool sawStart = false, sawTarget = false;
+            while (sw.Elapsed.TotalSeconds < 60 && s.Phase != CubePhase.Done)
             {
-                HandPose hp;
-                if (t.TryGetHandPose(Hand.Right, out hp))
-                {
-                    var k = hp.GetSegment(Segment.IndexProximal);
-                    if (task == null && k.IsPositionValid)
-                        task = new CubeTaskLogic(k.PositionM) { Trials = 1 };
-                    if (task != null)
-                        task.OnPose(k.PositionM);
-                }
+                task.Update(t.GetHandPose(Hand.Right));
                 TrackerEvent e;
                 while (t.TryPollEvent(out e))
-                {
-                    if (e.Type != TrackerEventType.FlexBegin || task == null)
-                        continue;
-                    int r = task.OnFlexBegin(e.TimestampNs * 1e-9);
-                    if (r >= 0) ++acquired;
-                    else if (r == -1) ++ignored;
-                }
-                Thread.Sleep(5);
+                    task.HandleEvent(e);
+                s = task.GetState();
+                sawStart |= s.CubeRole == CubeRole.Start;
+                sawTarget |= s.CubeRole == CubeRole.Target;
+                Thread.Sleep(2);
             }
-            Check.True(task != null, "a valid pose");
-            Check.Equal(CubeTaskPhase.Finished, task.Phase, "the participant finished one trial");
-            Check.Equal(5, acquired, "five red cubes acquired");
-            foreach (var x in task.Results[0])
-                Check.True(x > 1.0 && x < 6.0, "plausible cube time " + x);
-            Console.WriteLine("  times {0} s; {1} flexes touched nothing; {2:F1} s wall",
-                              string.Join(", ", task.Results[0].Select(x => x.ToString("F2", CultureInfo.InvariantCulture))),
-                              ignored, sw.Elapsed.TotalSeconds);
+            Check.Equal(CubePhase.Done, s.Phase, "the participant finished both trials: " + s.GetPrompt());
+            Check.True(sawStart && sawTarget, "the blue and the red cubes were shown");
+            Check.Equal(2u, s.TrialsDone, "two trials");
+            Check.Equal(12u, s.Acquisitions, "the blue cube and five red ones, twice");
+            double totals = 0;
+            for (int i = 0; i < 2; ++i)
+            {
+                CubeTrial trial = task.GetTrial(i);
+                Check.Equal((uint)(i + 1), trial.Trial, "trial number");
+                double sum = 0;
+                for (int c = 0; c < CubeTask.RedCubeCount; ++c)
+                {
+                    Check.True(trial.GetTime(c) > 1.0 && trial.GetTime(c) < 8.0, "plausible cube time " + trial.GetTime(c));
+                    sum += trial.GetTime(c);
+                }
+                Check.Near(sum, trial.TotalS, 1e-9, "the total is the sum");
+                totals += trial.TotalS;
+            }
+            CubeSummary table = task.GetSummary();
+            Check.Equal(2u, table.Trials, "Table 1 over two trials");
+            Check.Equal(2u, table.Total.N, "n");
+            Check.Near(totals / 2, table.Total.MeanS, 1e-9, "mean total");
+            Check.Equal(5, table.Cube.Length, "five columns");
+            string dir = Path.Combine(Path.GetTempPath(), "steadyhand-cs-cube-" + Guid.NewGuid().ToString("N"));
+            Directory.CreateDirectory(dir);
+            try
+            {
+                string results = Path.Combine(dir, "results.csv"), t1 = Path.Combine(dir, "table1.csv");
+                task.WriteCsv(results, t1);
+                string csv = File.ReadAllText(results);
+                Check.True(csv.StartsWith("subject_id,trial,front_s,left_s,right_s,up_s,down_s,total_s\n", StringComparison.Ordinal),
+                           "results header");
+                Check.True(csv.Contains("\nS_01,2,"), "the second trial's row, the comma replaced: " + csv);
+                Check.True(File.ReadAllText(t1).StartsWith("statistic,front_s,left_s,right_s,up_s,down_s,total_s\nn,2,2,2,2,2,2\n", StringComparison.Ordinal),
+                           "Table 1 CSV");
+            }
+            finally
+            {
+                Directory.Delete(dir, true);
+            }
+            Console.WriteLine("  {0}; {1:F1} s wall", s.GetPrompt(), sw.Elapsed.TotalSeconds);
         }
     }
 }

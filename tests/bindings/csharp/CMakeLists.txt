@@ -1,8 +1,8 @@
 # The Unity package outside Unity:
 #  - unity_package_check: package.json / asmdef / .meta checker (Python, standard library), and
 #    its self-test (it must catch broken copies of the package);
-#  - csharp_binding: the plain C# layer + interop (unity_plugin/Runtime/{Interop,Core}) and the
-#    sample's task rules, compiled with mcs (C# 7.2) and run with mono against the freshly built
+#  - csharp_binding: the plain C# layer + interop (unity_plugin/Runtime/{Interop,Core}, the
+#    cube task's binding among them), compiled with mcs (C# 7.2) and run with mono against the freshly built
 #    libsteadyhand.so; UnityDecisionTests.cs tests the decisions the components (which need
 #    UnityEngine and are not compiled here) leave to that layer. Needs mono-mcs + mono-runtime; skipped (with a message) without them and in
 #    sanitizer builds (mono cannot load a sanitized .so).
@@ -36,8 +36,7 @@ if(NOT STEADYHAND_MCS OR NOT STEADYHAND_MONO)
 endif()
 
 file(GLOB _plain CONFIGURE_DEPENDS ${_pkg}/Runtime/Interop/*.cs ${_pkg}/Runtime/Core/*.cs)
-set(_sources ${_plain} "${_pkg}/Samples~/CubeTask/Scripts/CubeTaskLogic.cs"
-             ${CMAKE_CURRENT_SOURCE_DIR}/BindingTests.cs
+set(_sources ${_plain} ${CMAKE_CURRENT_SOURCE_DIR}/BindingTests.cs
              ${CMAKE_CURRENT_SOURCE_DIR}/UnityDecisionTests.cs)
 set(_exe ${CMAKE_CURRENT_BINARY_DIR}/csharp_binding_tests.exe)
 add_custom_command(OUTPUT ${_exe}

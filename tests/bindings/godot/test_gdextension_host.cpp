@@ -279,6 +279,12 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
                             {"add_output", I, {S}, false},
                             {"remove_output", B, {I}, false},
                             {"get_output_status", D, {I}, true},
+                            {"start_cube_task", B, {I, I, S}, false},
+                            {"stop_cube_task", N, {}, false},
+                            {"get_cube_task_state", D, {}, true},
+                            {"get_cube_task_trial", D, {I}, true},
+                            {"get_cube_task_summary", D, {}, true},
+                            {"write_cube_task_csv", B, {S, S}, false},
                             {"poll_events", I, {}, false},
                             {"set_sources", N, {S}, false},
                             {"get_sources", S, {}, true},
@@ -500,6 +506,84 @@ TEST_F(GodotHost, PoseOutputsThroughTheNode) {
   ASSERT_EQ(engine.errors.size(), 1u);
   EXPECT_NE(engine.errors[0].find("colour"), std::string::npos) << engine.errors[0];
   engine.errors.clear();
+  destroy(i);
+}
+
+// The cube task through the node, as demo/cube_task.tscn drives it: the library's task on the
+// simulated participant (sim:?motion=cube_task, here in simulated time), fed by the node's
+// frames, read as Dictionaries until every trial is done.
+TEST_F(GodotHost, CubeTaskRunsInTheLibraryUntilEveryTrialIsDone) {
+  Instance i = create();
+  // Before a task: an error, an empty Dictionary.
+  Var none = call(i, "get_cube_task_state", {});
+  ASSERT_EQ(none.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  EXPECT_TRUE(static_cast<fakegd::Dict*>(none.p)->entries.empty());
+  fakegd::var_free(&none);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("start_cube_task"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+  // A bad trial count: false and the library's message.
+  auto start_task = [&](int64_t hand, int64_t trials) {
+    Var s;
+    fakegd::var_string(&s, "G1");
+    Var r = call(i, "start_cube_task", {vint(hand), vint(trials), s});
+    EXPECT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_BOOL);
+    bool ok = r.b != 0;
+    fakegd::var_free(&r);
+    return ok;
+  };
+  EXPECT_FALSE(start_task(SH_HAND_RIGHT, 0));
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("trials"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+
+  int64_t src = -1;
+  ptr_string_arg(i, "add_source", "sim:?motion=cube_task&realtime=0&duration_s=60&speed=10&seed=3",
+                 &src);
+  ASSERT_GE(src, 0) << (engine.errors.empty() ? "" : engine.errors.back());
+  ASSERT_TRUE(start_task(SH_HAND_RIGHT, 2));
+  ASSERT_TRUE(ptr_bool(i, "start"));
+  auto entry = [](const Var& d, const char* key) {
+    const Var* v = fakegd::dict_find(static_cast<fakegd::Dict*>(d.p), std::string(key));
+    EXPECT_NE(v, nullptr) << key;
+    return v ? *v : Var{};
+  };
+  int64_t phase = 0;
+  bool saw_blue = false, saw_red = false;
+  for (int n = 0; n < 30000 && phase != SH_CUBE_PHASE_DONE; ++n) {
+    notify(i, 17);  // a frame: the node feeds the task
+    Var st = call(i, "get_cube_task_state", {});
+    ASSERT_EQ(st.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+    phase = entry(st, "phase").i;
+    int64_t role = entry(st, "cube_role").i;
+    saw_blue |= role == SH_CUBE_ROLE_START;
+    saw_red |= role == SH_CUBE_ROLE_TARGET;
+    EXPECT_EQ(entry(st, "cube_transform").type, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
+    fakegd::var_free(&st);
+    if (phase != SH_CUBE_PHASE_DONE) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_EQ(phase, SH_CUBE_PHASE_DONE);
+  EXPECT_TRUE(saw_blue && saw_red);
+  Var st = call(i, "get_cube_task_state", {});
+  EXPECT_EQ(entry(st, "trials_done").i, 2);
+  EXPECT_EQ(entry(st, "acquisitions").i, 12);
+  Var prompt = entry(st, "prompt");
+  ASSERT_EQ(prompt.type, GDEXTENSION_VARIANT_TYPE_STRING);
+  EXPECT_EQ(static_cast<std::string*>(prompt.p)->rfind("Done: 2 trials", 0), 0u);
+  fakegd::var_free(&st);
+  Var tr = call(i, "get_cube_task_trial", {vint(1)});
+  EXPECT_EQ(entry(tr, "trial").i, 2);
+  double total = entry(tr, "total_s").f;
+  EXPECT_GT(total, 5.0);
+  fakegd::var_free(&tr);
+  Var sum = call(i, "get_cube_task_summary", {});
+  EXPECT_EQ(entry(sum, "trials").i, 2);
+  EXPECT_EQ(entry(sum, "total_n").i, 2);
+  EXPECT_GT(entry(sum, "front_mean_s").f, 1.0);
+  EXPECT_GE(entry(sum, "total_max_s").f, total);
+  fakegd::var_free(&sum);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+  EXPECT_TRUE(ptr_bool(i, "stop"));
   destroy(i);
 }
 

@@ -241,6 +241,39 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_params_init")]
         internal static extern Result sh_filter_params_init(out FilterParams p);
 
+        // The cube task (docs/cube-task.md) ------------------------------------------------------
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_desc_init_sized")]
+        internal static extern Result sh_cube_task_desc_init_sized(ref CubeTaskDesc desc, uint struct_size);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_create")]
+        internal static extern Result sh_cube_task_create(ref CubeTaskDesc desc, out IntPtr task);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_destroy")]
+        internal static extern void sh_cube_task_destroy(IntPtr task);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_update")]
+        internal static extern Result sh_cube_task_update(IntPtr task, ref HandPose pose);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_handle_event")]
+        internal static extern Result sh_cube_task_handle_event(IntPtr task, ref TrackerEvent e);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_get_state")]
+        internal static extern Result sh_cube_task_get_state(IntPtr task, ref CubeTaskState state);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_get_trial")]
+        internal static extern Result sh_cube_task_get_trial(IntPtr task, uint index, ref CubeTrial trial);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_get_summary")]
+        internal static extern Result sh_cube_task_get_summary(IntPtr task, ref CubeSummary summary);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_task_write_csv")]
+        internal static extern Result sh_cube_task_write_csv(IntPtr task, byte[] results_csv_path,
+                                                             byte[] table1_csv_path);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_cube_name")]
+        internal static extern IntPtr sh_cube_name(int red_cube);
+
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_filter_create")]
         internal static extern Result sh_filter_create(ref FilterParams p, out IntPtr filter);
 

@@ -200,6 +200,10 @@ namespace Steadyhand
         RecordingStatus = 9,
         ChannelStatistics = 10,
         OutputStatus = 11,
+        CubeTaskDesc = 12,
+        CubeTaskState = 13,
+        CubeTrial = 14,
+        CubeSummary = 15,
     }
 
     public enum RecordingState : int
@@ -571,6 +575,154 @@ namespace Steadyhand
         {
             fixed (byte* p = LastError) return Utf8.FromFixed(p, 256);
         }
+    }
+
+    /// <summary>sh_cube_phase: where a cube task is (docs/cube-task.md).</summary>
+    public enum CubePhase : int
+    {
+        WaitingForHand = 0,
+        Blue = 1,
+        Red = 2,
+        Done = 3,
+    }
+
+    /// <summary>sh_cube_role: what the shown cube is, for its colour.</summary>
+    public enum CubeRole : int
+    {
+        None = 0,
+        /// <summary>The blue start cube.</summary>
+        Start = 1,
+        /// <summary>A red cube.</summary>
+        Target = 2,
+    }
+
+    /// <summary>sh_cube_task_flags.</summary>
+    [Flags]
+    public enum CubeTaskFlags : uint
+    {
+        None = 0,
+        Touching = 1u << 0,
+        Flexed = 1u << 1,
+    }
+
+    /// <summary>sh_cube_task_desc, 88 bytes: a cube task's settings (growable, input).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct CubeTaskDesc
+    {
+        public uint StructSize;
+        public uint Trials;
+        public Hand Hand;
+        public Convention Convention;
+        public float CubeEdgeM;
+        public float CubeDistanceM;
+        public fixed byte SubjectId[64];
+
+        public string GetSubjectId()
+        {
+            fixed (byte* p = SubjectId) return Utf8.FromFixed(p, 64);
+        }
+
+        /// <summary>Sets the subject id (UTF-8, truncated to 63 bytes).</summary>
+        public void SetSubjectId(string id)
+        {
+            byte[] b = Utf8.ToNative(id ?? "");
+            fixed (byte* p = SubjectId)
+            {
+                int n = Math.Min(b.Length - 1, 63);
+                for (int i = 0; i < 64; ++i)
+                    p[i] = i < n ? b[i] : (byte)0;
+            }
+        }
+    }
+
+    /// <summary>sh_cube_task_state, 272 bytes: what a front end renders of a cube task.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct CubeTaskState
+    {
+        public uint StructSize;
+        public CubePhase Phase;
+        /// <summary>0 - 4 while a red cube is shown, else -1.</summary>
+        public int RedCube;
+        public uint Trial;
+        public uint Trials;
+        public uint TrialsDone;
+        public uint Acquisitions;
+        public uint FlexEvents;
+        public CubeTaskFlags Flags;
+        public CubeRole CubeRole;
+        /// <summary>The shown cube's centre, in the tracker's convention.</summary>
+        public Vec3 CubeCentreM;
+        public float CubeEdgeM;
+        public Vec3 OriginM;
+        public Vec3 TouchPointM;
+        public uint TimesCount;
+        public uint Reserved;
+        public fixed double TimesS[5];
+        public double LastTimeS;
+        public long LastAcquiredNs;
+        public fixed byte Prompt[128];
+
+        public bool IsTouching
+        {
+            get { return (Flags & CubeTaskFlags.Touching) != 0; }
+        }
+
+        public bool IsFlexed
+        {
+            get { return (Flags & CubeTaskFlags.Flexed) != 0; }
+        }
+
+        /// <summary>What to tell the participant.</summary>
+        public string GetPrompt()
+        {
+            fixed (byte* p = Prompt) return Utf8.FromFixed(p, 128);
+        }
+
+        public double GetTime(int redCube)
+        {
+            fixed (double* p = TimesS) return redCube >= 0 && redCube < 5 ? p[redCube] : 0.0;
+        }
+    }
+
+    /// <summary>sh_cube_trial, 72 bytes: one completed trial.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct CubeTrial
+    {
+        public uint StructSize;
+        public uint Trial;
+        public fixed double TimeS[5];
+        public double TotalS;
+        public long StartedNs;
+        public long FinishedNs;
+
+        public double GetTime(int redCube)
+        {
+            fixed (double* p = TimeS) return redCube >= 0 && redCube < 5 ? p[redCube] : 0.0;
+        }
+    }
+
+    /// <summary>sh_cube_stat, 40 bytes: one column of Table 1.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct CubeStat
+    {
+        public uint N;
+        public uint Reserved;
+        public double MeanS;
+        public double SdS;
+        public double MinS;
+        public double MaxS;
+    }
+
+    /// <summary>sh_cube_summary, 248 bytes: the paper's Table 1 over the completed trials.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct CubeSummary
+    {
+        public uint StructSize;
+        public uint Trials;
+        /// <summary>Per red cube: front, left, right, up, down.</summary>
+        [MarshalAs(UnmanagedType.ByValArray, SizeConst = 5)]
+        public CubeStat[] Cube;
+        public CubeStat Total;
     }
 
     /// <summary>UTF-8 helpers for the C strings that cross the ABI.</summary>

@@ -30,6 +30,25 @@
 				Flat-hand tare of [param hand]: hold the hand flat, palm down, pointing forward, then call. Sets the mounting offsets and the heading alignment. The tracker must be running. Emits [signal calibration_done].
 			</description>
 		</method>
+		<method name="get_cube_task_state" qualifiers="const">
+			<return type="Dictionary" />
+			<description>
+				The cube task's state, to render: [code]phase[/code] (0 waiting for the hand, 1 blue cube, 2 red cube, 3 done), [code]red_cube[/code] (0-4, else -1) and [code]cube_name[/code], [code]trial[/code], [code]trials[/code], [code]trials_done[/code], [code]acquisitions[/code], [code]flex_events[/code], [code]touching[/code], [code]flexed[/code] (draw the hand green), [code]cube_visible[/code], [code]cube_role[/code] (1 the blue start cube, 2 a red cube), [code]cube_transform[/code] (the shown cube's centre as a Transform3D with an identity basis), [code]cube_edge_m[/code], [code]origin_transform[/code], [code]last_time_s[/code], [code]last_acquired_ns[/code] and [code]prompt[/code] (what to tell the participant). Empty after printing an error if no task was started.
+			</description>
+		</method>
+		<method name="get_cube_task_summary" qualifiers="const">
+			<return type="Dictionary" />
+			<description>
+				The paper's Table 1 over the completed trials: [code]trials[/code], and for each column ([code]front[/code], [code]left[/code], [code]right[/code], [code]up[/code], [code]down[/code], [code]total[/code]) [code]COLUMN_n[/code], [code]COLUMN_mean_s[/code], [code]COLUMN_sd_s[/code] (the sample SD), [code]COLUMN_min_s[/code], [code]COLUMN_max_s[/code].
+			</description>
+		</method>
+		<method name="get_cube_task_trial" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="index" type="int" />
+			<description>
+				Completed trial [param index] (from 0): [code]trial[/code] (from 1), [code]front_s[/code], [code]left_s[/code], [code]right_s[/code], [code]up_s[/code], [code]down_s[/code], [code]total_s[/code], [code]started_ns[/code], [code]finished_ns[/code]. Empty after printing an error if there is no such trial.
+			</description>
+		</method>
 		<method name="get_hand_pose" qualifiers="const">
 			<return type="Dictionary" />
 			<param index="0" name="hand" type="int" />
@@ -145,10 +164,33 @@
 				Opens the sources (those of [member sources] and those added with [method add_source]) and starts their threads. Returns false after printing the library's error message.
 			</description>
 		</method>
+		<method name="start_cube_task">
+			<return type="bool" />
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="trials" type="int" />
+			<param index="2" name="subject_id" type="String" />
+			<description>
+				Starts the paper's cube task (docs/cube-task.md) in the library, replacing any earlier one: from now on [method poll_events] feeds it the hand's pose and every event each frame, and [method get_cube_task_state] says what to draw. The rules (the cubes, the touch test, flex acquisition, the times, Table 1) are the library's; positions are in this node's space. Returns [code]false[/code] after printing an error for a bad hand or trial count (1 to 1000).
+			</description>
+		</method>
 		<method name="stop">
 			<return type="bool" />
 			<description>
 				Stops every source and joins its thread; poses keep their last values.
+			</description>
+		</method>
+		<method name="stop_cube_task">
+			<return type="void" />
+			<description>
+				Ends the cube task (its results are gone).
+			</description>
+		</method>
+		<method name="write_cube_task_csv">
+			<return type="bool" />
+			<param index="0" name="results_path" type="String" />
+			<param index="1" name="table1_path" type="String" />
+			<description>
+				Writes the completed trials as the results CSV and Table 1 as CSV (docs/cube-task.md); an empty path is skipped. Returns [code]false[/code] after printing an error.
 			</description>
 		</method>
 	</methods>

@@ -1,8 +1,9 @@
 // The cube task of the seed paper (§3.2), as defined once for every front end in
 // docs/cube-task.md: a blue start cube at the origin, then five red cubes one at a time
 // (front, left, right, up, down), each acquired by touching it with the hand and flexing the
-// index finger. The state machine is fed only what a person produces: the hand poses read
-// every frame and the flex events. Written against the public C API only.
+// index finger. The state machine is in the library (sh_cube_task_*); CubeTask here is its C++
+// view. Results CSV and Table 1 of files are here too (steadyhand cube-stats). Written
+// against the public C API only.
 #pragma once
 
 #include <array>
@@ -42,10 +43,10 @@ struct TrialResult {
 };
 
 enum class CubePhase {
-  WaitingForHand = 0,  ///< started; no valid touch-segment pose yet (origin unknown)
-  Blue = 1,            ///< the blue start cube is shown
-  Red = 2,             ///< red cube current_red() is shown
-  Done = 3,            ///< all trials completed
+  WaitingForHand = SH_CUBE_PHASE_WAITING_FOR_HAND,  ///< no valid touch-segment pose yet
+  Blue = SH_CUBE_PHASE_BLUE,                        ///< the blue start cube is shown
+  Red = SH_CUBE_PHASE_RED,                          ///< red cube current_red() is shown
+  Done = SH_CUBE_PHASE_DONE,                        ///< all trials completed
 };
 
 struct CubeTaskConfig {
@@ -55,9 +56,15 @@ struct CubeTaskConfig {
   sh_convention convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;
 };
 
+/// A C++ view of the C API's cube task (sh_cube_task_*, where the state machine lives): owns
+/// the handle, feeds it, and mirrors its state after every call. Throws std::runtime_error if
+/// the task cannot be created (a bad config: the library's message).
 class CubeTask {
  public:
   explicit CubeTask(const CubeTaskConfig& config);
+  ~CubeTask();
+  CubeTask(const CubeTask&) = delete;
+  CubeTask& operator=(const CubeTask&) = delete;
 
   /// Feed the hand's pose every frame (read before the frame's events are handled). The first
   /// pose with a valid touch-segment position sets the origin and shows the blue cube.
@@ -66,43 +73,34 @@ class CubeTask {
   /// hand acts: it acquires the current cube if the touch segment is inside it.
   void on_event(const sh_event& event);
 
-  CubePhase phase() const { return phase_; }
-  int current_red() const { return red_; }     ///< 0..4 in phase Red
-  int trial() const { return trial_; }         ///< 1-based number of the current trial
-  bool touching() const { return touching_; }  ///< touch segment inside the shown cube
-  bool flexed() const { return flexed_; }      ///< SH_HAND_INDEX_FLEXED of the last pose
-  Vec3 origin() const { return origin_; }
+  CubePhase phase() const { return static_cast<CubePhase>(state_.phase); }
+  int current_red() const { return state_.red_cube < 0 ? 0 : state_.red_cube; }  ///< 0..4
+  int trial() const { return static_cast<int>(state_.trial); }  ///< 1-based, current trial
+  bool touching() const { return (state_.flags & SH_CUBE_TOUCHING) != 0; }
+  bool flexed() const { return (state_.flags & SH_CUBE_FLEXED) != 0; }
+  Vec3 origin() const { return {state_.origin_m.x, state_.origin_m.y, state_.origin_m.z}; }
   /// Centre of the cube currently shown (blue or red); the origin before that.
-  Vec3 current_cube_centre() const;
-  Vec3 touch_point() const { return touch_; }
-  int acquisitions() const { return acquisitions_; }  ///< blue and red acquisitions so far
-  int flex_events() const { return flex_events_; }    ///< FLEX_BEGIN events seen
+  Vec3 current_cube_centre() const {
+    return {state_.cube_centre_m.x, state_.cube_centre_m.y, state_.cube_centre_m.z};
+  }
+  Vec3 touch_point() const {
+    return {state_.touch_point_m.x, state_.touch_point_m.y, state_.touch_point_m.z};
+  }
+  int acquisitions() const { return static_cast<int>(state_.acquisitions); }
+  int flex_events() const { return static_cast<int>(state_.flex_events); }
   const std::vector<TrialResult>& results() const { return results_; }
   /// Red-cube times of the trial in progress (those acquired so far).
   const std::vector<double>& current_times() const { return current_; }
   const CubeTaskConfig& config() const { return config_; }
+  /// The full state as the C API reports it (the prompt, the shown cube's role and edge).
+  const sh_cube_task_state& state() const { return state_; }
+  sh_cube_task* handle() const { return task_; }
 
  private:
-  static bool inside(const Vec3& p, const Vec3& centre);
-  /// Was the touch point inside the shown cube at the flex? The newest pose, or the newest
-  /// one sampled at or before the event's time (frames may lag the event).
-  bool touched_at(int64_t event_ns) const;
+  void refresh();
   CubeTaskConfig config_;
-  struct Sample {
-    int64_t t_ns;
-    Vec3 p;
-  };
-  std::array<Sample, 32> recent_{};  ///< ring of the last touch-point positions
-  size_t recent_count_ = 0, recent_next_ = 0;
-  CubePhase phase_ = CubePhase::WaitingForHand;
-  int red_ = 0;
-  int trial_ = 1;
-  bool touching_ = false;
-  bool flexed_ = false;
-  Vec3 origin_, touch_;
-  int64_t last_acquired_ns_ = 0;
-  int acquisitions_ = 0;
-  int flex_events_ = 0;
+  sh_cube_task* task_ = nullptr;
+  sh_cube_task_state state_{};
   std::vector<double> current_;
   std::vector<TrialResult> results_;
 };

@@ -1,7 +1,9 @@
-// steadyhand sample — the cube task scene (docs/cube-task.md): builds the cubes and a simple
-// hand, feeds CubeTaskLogic with the knuckle position every frame and with every FLEX_BEGIN
-// event (its timestamp), colours the hand green while the index is flexed, and writes the
-// results CSV and Table 1 when the task is finished.
+// steadyhand sample — the cube task scene (docs/cube-task.md): draws a simple hand and the cube
+// the task shows. The task itself (targets, touch test, flex acquisition, times, Table 1) is
+// the library's (Steadyhand.CubeTask over sh_cube_task_*): this controller feeds it the hand
+// pose every frame and every FLEX_BEGIN event, renders its state (the cube's centre, edge and
+// role; the hand green while the index is flexed; the prompt), and asks it to write the
+// results CSV and Table 1 when it is done.
 // Colours: each primitive keeps the material Unity gives it (the render pipeline's default:
 // Standard in the built-in pipeline, Lit in URP/HDRP) and only its main colour is set
 // (Material.color is the shader's [MainColor] property, _Color or _BaseColor). A shader looked
@@ -11,6 +13,8 @@
 using System.Collections.Generic;
 using System.IO;
 using UnityEngine;
+// The namespace of this sample is also called CubeTask: name the library's class by an alias.
+using NativeCubeTask = Steadyhand.CubeTask;
 
 namespace Steadyhand.Samples.CubeTask
 {
@@ -33,18 +37,23 @@ namespace Steadyhand.Samples.CubeTask
             Segment.LittleProximal, Segment.LittleIntermediate, Segment.LittleDistal, Segment.LittleTip,
         };
 
-        private CubeTaskLogic _logic;
-        private GameObject _start;
-        private readonly GameObject[] _cubes = new GameObject[5];
+        private NativeCubeTask _task;
+        private GameObject _cube;
+        private Material _cubeMaterial;
+        private uint _acquisitions;
         private readonly Transform[] _joints = new Transform[Drawn.Length];
         private Material _handMaterial;
         private readonly List<Material> _materials = new List<Material>();  // copies made here
         private bool _saved;
 
-        public CubeTaskLogic Logic
+        /// <summary>The task (null until Start).</summary>
+        public NativeCubeTask Task
         {
-            get { return _logic; }
+            get { return _task; }
         }
+
+        /// <summary>What to tell the participant now.</summary>
+        public string Prompt { get; private set; }
 
         private void Start()
         {
@@ -68,18 +77,15 @@ namespace Steadyhand.Samples.CubeTask
                 Destroy(go.GetComponent<Collider>());
                 _joints[i] = go.transform;
             }
-        }
-
-        private GameObject MakeCube(string name, Vec3 p, Color color)
-        {
-            var go = GameObject.CreatePrimitive(PrimitiveType.Cube);
-            go.name = name;
-            go.transform.SetParent(tracker.transform, false);
-            go.transform.localPosition = new Vector3(p.X, p.Y, p.Z);
-            go.transform.localScale = Vector3.one * cubeSizeM;
-            Colored(go.GetComponent<Renderer>(), color);
-            Destroy(go.GetComponent<Collider>());
-            return go;
+            _cube = GameObject.CreatePrimitive(PrimitiveType.Cube);
+            _cube.name = "cube";
+            _cube.transform.SetParent(tracker.transform, false);
+            _cubeMaterial = Colored(_cube.GetComponent<Renderer>(), Color.blue);
+            Destroy(_cube.GetComponent<Collider>());
+            _cube.SetActive(false);
+            // Positions in the tracker's convention (Unity's), as the poses.
+            _task = new NativeCubeTask(trials, hand, tracker.Tracker != null ? tracker.Tracker.Convention : Convention.Unity,
+                                 subject, cubeSizeM, cubeDistanceM);
         }
 
         // Renderer.material makes this renderer its own copy of its material; copies are not
@@ -96,6 +102,9 @@ namespace Steadyhand.Samples.CubeTask
         {
             if (tracker != null)
                 tracker.onFlexBegin.RemoveListener(OnFlexBegin);
+            if (_task != null)
+                _task.Dispose();
+            _task = null;
             foreach (var m in _materials)
                 if (m != null)
                     Destroy(m);
@@ -106,7 +115,7 @@ namespace Steadyhand.Samples.CubeTask
         {
             var t = tracker != null ? tracker.Tracker : null;
             HandPose hp;
-            if (t == null || !t.TryGetHandPose(hand, out hp))
+            if (_task == null || t == null || !t.TryGetHandPose(hand, out hp))
                 return;
             for (int i = 0; i < Drawn.Length; ++i)
             {
@@ -114,57 +123,41 @@ namespace Steadyhand.Samples.CubeTask
                 _joints[i].localPosition = new Vector3(p.PositionM.X, p.PositionM.Y, p.PositionM.Z);
                 _joints[i].localRotation = new Quaternion(p.Orientation.X, p.Orientation.Y, p.Orientation.Z, p.Orientation.W);
             }
-            _handMaterial.color = hp.IsIndexFlexed ? Color.green : Color.white;
-
-            var knuckle = hp.GetSegment(Segment.IndexProximal);
-            if (_logic == null)
-            {
-                if (!knuckle.IsPositionValid)
-                    return;
-                // The origin: the touch point in the first valid pose (docs/cube-task.md).
-                _logic = new CubeTaskLogic(knuckle.PositionM)
-                {
-                    Trials = trials,
-                    CubeDistanceM = cubeDistanceM,
-                    CubeSizeM = cubeSizeM,
-                };
-                _start = MakeCube("start cube", _logic.Origin, Color.blue);
-                for (int i = 0; i < _cubes.Length; ++i)
-                {
-                    _cubes[i] = MakeCube(CubeTaskLogic.CubeNames[i] + " cube", _logic.CubeCenter(i), Color.red);
-                    _cubes[i].SetActive(false);
-                }
-            }
-            _logic.OnPose(knuckle.PositionM);
-            ShowCubes();
-            if (_logic.Phase == CubeTaskPhase.Finished && !_saved)
-            {
-                _saved = true;
-                string path = Path.Combine(Application.persistentDataPath,
-                                           "cube_task_" + subject + "_" + System.DateTime.Now.ToString("yyyyMMdd_HHmmss") + ".csv");
-                File.WriteAllText(path, _logic.ResultsCsv(subject));
-                File.WriteAllText(Path.ChangeExtension(path, ".table1.csv"), _logic.TableCsv());
-                Debug.Log("cube task finished: " + path + "\n" + _logic.ResultsCsv(subject) + "\n" + _logic.TableCsv());
-            }
+            _task.Update(hp);  // before this frame's events (DefaultExecutionOrder above)
+            Render();
         }
 
         private void OnFlexBegin(Hand h, float flexionRad)
         {
-            if (_logic == null || h != hand)
+            if (_task == null)
                 return;
-            double t = tracker.CurrentEvent.TimestampNs * 1e-9;
-            int acquired = _logic.OnFlexBegin(t);
-            if (acquired >= 0)
-                Debug.Log(string.Format("cube task: {0} cube in {1:F3} s", CubeTaskLogic.CubeNames[acquired],
-                                        _logic.LastCubeTimeS));
-            ShowCubes();
+            _task.HandleEvent(tracker.CurrentEvent);  // the task keeps its own hand's only
+            Render();
         }
 
-        private void ShowCubes()
+        private void Render()
         {
-            _start.SetActive(_logic.Phase == CubeTaskPhase.WaitingForStart);
-            for (int i = 0; i < _cubes.Length; ++i)
-                _cubes[i].SetActive(_logic.CurrentCube == i);
+            CubeTaskState s = _task.GetState();
+            _handMaterial.color = s.IsFlexed ? Color.green : Color.white;
+            _cube.SetActive(s.CubeRole != CubeRole.None);
+            _cube.transform.localPosition = new Vector3(s.CubeCentreM.X, s.CubeCentreM.Y, s.CubeCentreM.Z);
+            _cube.transform.localScale = Vector3.one * s.CubeEdgeM;
+            _cubeMaterial.color = s.CubeRole == CubeRole.Start ? Color.blue : Color.red;
+            Prompt = s.GetPrompt();
+            if (s.Acquisitions != _acquisitions)
+            {
+                _acquisitions = s.Acquisitions;
+                Debug.Log("cube task: " + Prompt);
+            }
+            if (s.Phase == CubePhase.Done && !_saved)
+            {
+                _saved = true;
+                string path = Path.Combine(Application.persistentDataPath,
+                                           "cube_task_" + subject + "_" + System.DateTime.Now.ToString("yyyyMMdd_HHmmss") + ".csv");
+                string table = Path.ChangeExtension(path, ".table1.csv");
+                _task.WriteCsv(path, table);
+                Debug.Log("cube task finished: " + path + "\n" + File.ReadAllText(path) + "\n" + File.ReadAllText(table));
+            }
         }
     }
 }
