@@ -193,10 +193,9 @@ void DemoApp::advance_experiments() {
     static_saved_ = true;
   }
   if (task_ && task_->phase() == ex::CubePhase::Done && !task_saved_) {
-    std::string e;
-    if (!ex::write_results_csv(task_csv_, task_->results(), &e) ||
-        !ex::write_table1_csv(table_csv_, ex::table1(task_->results()), &e)) {
-      std::fprintf(stderr, "steadyhand_demo: %s\n", e.c_str());
+    // The task writes its own results CSV and Table 1 (sh_cube_task_write_csv).
+    if (SH_FAILED(sh_cube_task_write_csv(task_->handle(), task_csv_.c_str(), table_csv_.c_str()))) {
+      std::fprintf(stderr, "steadyhand_demo: %s\n", sh_get_last_error_message());
     }
     task_saved_ = true;
   }
@@ -250,13 +249,12 @@ void DemoApp::draw_views(int fw, int fh) {
     const sh_hand_pose* shown = p.corrected ? &hp_ : (tracker_off_ ? &hp_off_ : nullptr);
     if (opt_.draw_hand && shown) renderer_.hand(*shown, flexed_, false);
     if (opt_.ghost && have_truth_) renderer_.hand(hp_truth_, false, true);
-    if (task_ && task_->phase() != ex::CubePhase::WaitingForHand &&
-        task_->phase() != ex::CubePhase::Done) {
-      ex::Vec3 c = task_->current_cube_centre();
-      Rgba col = task_->phase() == ex::CubePhase::Blue ? Rgba{0.2f, 0.4f, 1.0f, 0.45f}
-                                                       : Rgba{0.95f, 0.15f, 0.12f, 0.45f};
-      renderer_.cube({static_cast<float>(c.x), static_cast<float>(c.y), static_cast<float>(c.z)},
-                     static_cast<float>(ex::kCubeEdge_m), col);
+    // The cube the task shows, where and as big as it says (sh_cube_task_get_state).
+    if (task_ && task_->state().cube_role != SH_CUBE_ROLE_NONE) {
+      const sh_cube_task_state& s = task_->state();
+      Rgba col = s.cube_role == SH_CUBE_ROLE_START ? Rgba{0.2f, 0.4f, 1.0f, 0.45f}
+                                                   : Rgba{0.95f, 0.15f, 0.12f, 0.45f};
+      renderer_.cube({s.cube_centre_m.x, s.cube_centre_m.y, s.cube_centre_m.z}, s.cube_edge_m, col);
     }
     renderer_.flush();
     if (opt_.panels) {
@@ -378,15 +376,8 @@ void DemoApp::draw_cube_task() {
   ImGui::SliderInt("trials", &trials_, 1, 30);
   if (ImGui::Button(task_ ? "Restart" : "Start")) start_task();
   if (task_) {
-    const char* ph[] = {"waiting for the hand", "blue start cube", "red cube", "done"};
     ImGui::SameLine();
-    if (task_->phase() == ex::CubePhase::Red) {
-      ImGui::Text("trial %d: red cube %d (%s)%s", task_->trial(), task_->current_red() + 1,
-                  ex::cube_name(task_->current_red()), task_->touching() ? " - touching" : "");
-    } else {
-      ImGui::Text("trial %d: %s%s", task_->trial(), ph[static_cast<int>(task_->phase())],
-                  task_->touching() ? " - touching" : "");
-    }
+    ImGui::TextUnformatted(task_->state().prompt);  // the task's own words
     std::string cur;
     for (size_t i = 0; i < task_->current_times().size(); ++i) {
       char b[32];
