@@ -48,11 +48,29 @@ int main(void) {
   failures += check("sh_filter_state", (unsigned)sizeof(sh_filter_state), SH_STRUCT_FILTER_STATE);
   failures += check("sh_recording_status", (unsigned)sizeof(sh_recording_status),
                     SH_STRUCT_RECORDING_STATUS);
+  failures += check("sh_channel_statistics", (unsigned)sizeof(sh_channel_statistics),
+                    SH_STRUCT_CHANNEL_STATISTICS);
+  failures +=
+      check("sh_output_status", (unsigned)sizeof(sh_output_status), SH_STRUCT_OUTPUT_STATUS);
+  failures +=
+      check("sh_recording_info", (unsigned)sizeof(sh_recording_info), SH_STRUCT_RECORDING_INFO);
+  failures += check("sh_recorded_imu_sample", (unsigned)sizeof(sh_recorded_imu_sample),
+                    SH_STRUCT_RECORDED_IMU_SAMPLE);
+  failures += check("sh_recorded_position_sample", (unsigned)sizeof(sh_recorded_position_sample),
+                    SH_STRUCT_RECORDED_POSITION_SAMPLE);
+  failures += check("sh_recording_damage", (unsigned)sizeof(sh_recording_damage),
+                    SH_STRUCT_RECORDING_DAMAGE);
+  failures +=
+      check("sh_cube_task_desc", (unsigned)sizeof(sh_cube_task_desc), SH_STRUCT_CUBE_TASK_DESC);
+  failures +=
+      check("sh_cube_task_state", (unsigned)sizeof(sh_cube_task_state), SH_STRUCT_CUBE_TASK_STATE);
+  failures += check("sh_cube_trial", (unsigned)sizeof(sh_cube_trial), SH_STRUCT_CUBE_TRIAL);
+  failures += check("sh_cube_summary", (unsigned)sizeof(sh_cube_summary), SH_STRUCT_CUBE_SUMMARY);
   if (sh_get_api_version() != SH_API_VERSION) {
     printf("FAIL api version: library %u, header %u\n", sh_get_api_version(),
            (unsigned)SH_API_VERSION);
     ++failures;
   }
-  printf("ABI layout: %d of 10 checks failed\n", failures);
+  printf("ABI layout: %d of 20 checks failed\n", failures);
   return failures != 0;
 }

@@ -39,10 +39,10 @@ static void* need(const char* name) {
 
 /* p_<name>: the library's <name>, looked up with dlsym (memcpy: ISO C has no cast from an
  * object pointer to a function pointer). */
-#define FN(ret, name, args)   \
-  ret(SH_CALL * p_##name) args; \
-  {                           \
-    void* sym_ = need(#name); \
+#define FN(ret, name, args)                \
+  ret(SH_CALL* p_##name) args;             \
+  {                                        \
+    void* sym_ = need(#name);              \
     memcpy(&p_##name, &sym_, sizeof sym_); \
   }
 
@@ -105,8 +105,7 @@ int main(int argc, char** argv) {
   FN(sh_result, sh_tracker_start, (sh_tracker*));
   FN(sh_result, sh_tracker_stop, (sh_tracker*));
   FN(sh_result, sh_tracker_get_segment_pose, (const sh_tracker*, sh_hand, sh_segment, sh_pose*));
-  FN(sh_result, sh_tracker_get_source_status,
-     (const sh_tracker*, sh_source_id, sh_source_status*));
+  FN(sh_result, sh_tracker_get_source_status, (const sh_tracker*, sh_source_id, sh_source_status*));
   printf("ok: loaded %s (steadyhand %s)\n", argv[1], p_sh_get_version_string());
 
   /* sim: */

@@ -78,6 +78,10 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_RECORDED_IMU_SAMPLE: return sizeof(sh_recorded_imu_sample);
     case SH_STRUCT_RECORDED_POSITION_SAMPLE: return sizeof(sh_recorded_position_sample);
     case SH_STRUCT_RECORDING_DAMAGE: return sizeof(sh_recording_damage);
+    case SH_STRUCT_CUBE_TASK_DESC: return sizeof(sh_cube_task_desc);
+    case SH_STRUCT_CUBE_TASK_STATE: return sizeof(sh_cube_task_state);
+    case SH_STRUCT_CUBE_TRIAL: return sizeof(sh_cube_trial);
+    case SH_STRUCT_CUBE_SUMMARY: return sizeof(sh_cube_summary);
     default: return 0;
   }
 }

@@ -175,12 +175,50 @@ class RecordingDamage(Structure):
                 ("reserved", c_uint32)]
 
 
+
+# The cube task (the paper's experiment; the package declares its structs for the layout
+# check, the task itself is driven from the tracker's bindings and the demo).
+CUBE_RED_COUNT = 5
+
+
+class CubeTaskDesc(Structure):
+    _fields_ = [("struct_size", c_uint32), ("trials", c_uint32), ("hand", c_int32),
+                ("convention", c_int32), ("cube_edge_m", c_float), ("cube_distance_m", c_float),
+                ("subject_id", c_char * 64)]
+
+
+class CubeTaskState(Structure):
+    _fields_ = [("struct_size", c_uint32), ("phase", c_int32), ("red_cube", c_int32),
+                ("trial", c_uint32), ("trials", c_uint32), ("trials_done", c_uint32),
+                ("acquisitions", c_uint32), ("flex_events", c_uint32), ("flags", c_uint32),
+                ("cube_role", c_int32), ("cube_centre_m", Vec3), ("cube_edge_m", c_float),
+                ("origin_m", Vec3), ("touch_point_m", Vec3), ("times_count", c_uint32),
+                ("reserved", c_uint32), ("times_s", c_double * CUBE_RED_COUNT),
+                ("last_time_s", c_double), ("last_acquired_ns", c_int64), ("prompt", c_char * 128)]
+
+
+class CubeTrial(Structure):
+    _fields_ = [("struct_size", c_uint32), ("trial", c_uint32),
+                ("time_s", c_double * CUBE_RED_COUNT), ("total_s", c_double),
+                ("started_ns", c_int64), ("finished_ns", c_int64)]
+
+
+class CubeStat(Structure):
+    _fields_ = [("n", c_uint32), ("reserved", c_uint32), ("mean_s", c_double), ("sd_s", c_double),
+                ("min_s", c_double), ("max_s", c_double)]
+
+
+class CubeSummary(Structure):
+    _fields_ = [("struct_size", c_uint32), ("trials", c_uint32),
+                ("cube", CubeStat * CUBE_RED_COUNT), ("total", CubeStat)]
+
+
 #: sh_struct_type value -> ctypes struct, for the layout check.
 STRUCT_TYPES = {
     0: Pose, 1: HandPose, 2: TrackerDesc, 3: ChannelInfo, 4: ChannelState, 5: SourceStatus,
     6: Event, 7: FilterParams, 8: FilterState, 9: RecordingStatus, 10: ChannelStatistics,
     11: OutputStatus, 12: RecordingInfo, 13: RecordedImuSample, 14: RecordedPositionSample,
-    15: RecordingDamage,
+    15: RecordingDamage, 16: CubeTaskDesc, 17: CubeTaskState, 18: CubeTrial, 19: CubeSummary,
 }
 
 # --- the library ---------------------------------------------------------------------------

@@ -80,8 +80,8 @@ Loaded load() {
     void* lib = dlopen(c.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr) {
       const char* why = dlerror();
-      if (c.find('/') == std::string::npos || (why && std::string(why).find("No such file") ==
-                                                          std::string::npos)) {
+      if (c.find('/') == std::string::npos ||
+          (why && std::string(why).find("No such file") == std::string::npos)) {
         tried += "\n  " + c + ": " + (why ? why : "cannot be loaded");
       } else {
         tried += "\n  " + c + ": no such file";
@@ -98,10 +98,11 @@ Loaded load() {
     l.from = c;
     return l;  // stays loaded for the life of the process
   }
-  l.error = "libserialport not found (the Yost driver's serialport transport and the port list "
-            "need it; ship libserialport.so beside the steadyhand library or install "
-            "libserialport0); tried:" +
-            tried;
+  l.error =
+      "libserialport not found (the Yost driver's serialport transport and the port list "
+      "need it; ship libserialport.so beside the steadyhand library or install "
+      "libserialport0); tried:" +
+      tried;
   return l;
 }
 
