@@ -50,10 +50,23 @@ endfunction()
 # base: errors, clocks, the seqlock, logging, URIs, names, UDP sockets, the driver interface,
 # the sample types and the sample-tap interface. Its public include paths are the public header's folder
 # and the generated version header.
+# What differs between POSIX and Windows is in files of its own (docs/windows.md), chosen here.
+if(WIN32)
+  set(sh_base_os src/base/clock_win32.cpp src/base/udp_socket_win32.cpp
+                 src/base/thread_name_win32.cpp src/base/os_file_win32.cpp)
+else()
+  set(sh_base_os src/base/clock.cpp src/base/udp_socket.cpp src/base/thread_name_posix.cpp
+                 src/base/os_file_posix.cpp)
+endif()
 steadyhand_layer(steadyhand_base
-  SOURCES src/base/clock.cpp src/base/latency_histogram.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
-          src/base/udp_socket.cpp
+  SOURCES src/base/latency_histogram.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
+          ${sh_base_os}
   USES Eigen3::Eigen Threads::Threads)
+if(WIN32)
+  target_link_libraries(steadyhand_base PUBLIC ws2_32)  # Winsock 2
+  # Windows 10 API level (SetThreadDescription is still looked up at run time).
+  target_compile_definitions(steadyhand_base PUBLIC _WIN32_WINNT=0x0A00 WIN32_LEAN_AND_MEAN NOMINMAX)
+endif()
 target_include_directories(steadyhand_base PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/include
   ${PROJECT_BINARY_DIR}/generated/include)
@@ -144,10 +157,17 @@ endif()
 set_target_properties(steadyhand PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(WIN32)
+  # steadyhand.dll (what Unity's DllImport("steadyhand") and the .gdextension name), with the
+  # import library libsteadyhand.dll.a beside it.
+  set_target_properties(steadyhand PROPERTIES PREFIX "")
+endif()
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
 target_link_libraries(steadyhand_static PUBLIC steadyhand_core steadyhand_output)
+# Windows: what links the static twin calls the C API directly, not through dllimport.
+target_compile_definitions(steadyhand_static INTERFACE SH_STATIC=1)
 
 # The SDK: the shared library, its header and a CMake package (find_package(steadyhand CONFIG))
 # and a pkg-config file, all in the install component `sdk` (tests/package builds a consumer

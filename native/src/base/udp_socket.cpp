@@ -17,6 +17,9 @@ namespace {
   throw std::runtime_error(what + ": " + std::strerror(errno));
 }
 
+// The descriptor, kept as intptr_t in the header for Windows' SOCKET.
+int sock(std::intptr_t fd) { return static_cast<int>(fd); }
+
 sockaddr_in to_sockaddr(uint32_t addr_be, uint16_t port) {
   sockaddr_in sa{};
   sa.sin_family = AF_INET;
@@ -26,6 +29,8 @@ sockaddr_in to_sockaddr(uint32_t addr_be, uint16_t port) {
 }
 
 }  // namespace
+
+std::string error_text(int code) { return std::strerror(code); }
 
 std::string ipv4_to_string(uint32_t addr_be) {
   char buf[INET_ADDRSTRLEN] = {0};
@@ -90,30 +95,30 @@ void UdpSocket::open() {
 
 void UdpSocket::close() noexcept {
   if (fd_ >= 0) {
-    ::close(fd_);
+    ::close(sock(fd_));
     fd_ = -1;
   }
 }
 
 void UdpSocket::set_reuse_address(bool on) {
   int v = on ? 1 : 0;
-  if (setsockopt(fd_, SOL_SOCKET, SO_REUSEADDR, &v, sizeof v) != 0) os_fail("SO_REUSEADDR");
+  if (setsockopt(sock(fd_), SOL_SOCKET, SO_REUSEADDR, &v, sizeof v) != 0) os_fail("SO_REUSEADDR");
 #ifdef SO_REUSEPORT
-  (void)setsockopt(fd_, SOL_SOCKET, SO_REUSEPORT, &v, sizeof v);
+  (void)setsockopt(sock(fd_), SOL_SOCKET, SO_REUSEPORT, &v, sizeof v);
 #endif
 }
 
 int UdpSocket::set_receive_buffer(int bytes) {
-  (void)setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
+  (void)setsockopt(sock(fd_), SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
   int got = 0;
   socklen_t len = sizeof got;
-  if (getsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &got, &len) != 0) os_fail("SO_RCVBUF");
+  if (getsockopt(sock(fd_), SOL_SOCKET, SO_RCVBUF, &got, &len) != 0) os_fail("SO_RCVBUF");
   return got;
 }
 
 void UdpSocket::bind(uint32_t addr_be, uint16_t port) {
   sockaddr_in sa = to_sockaddr(addr_be, port);
-  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
+  if (::bind(sock(fd_), reinterpret_cast<const sockaddr*>(&sa), sizeof sa) != 0) {
     os_fail("bind " + Endpoint{addr_be, port}.to_string());
   }
 }
@@ -121,7 +126,7 @@ void UdpSocket::bind(uint32_t addr_be, uint16_t port) {
 Endpoint UdpSocket::local_endpoint() const {
   sockaddr_in sa{};
   socklen_t len = sizeof sa;
-  if (getsockname(fd_, reinterpret_cast<sockaddr*>(&sa), &len) != 0) os_fail("getsockname");
+  if (getsockname(sock(fd_), reinterpret_cast<sockaddr*>(&sa), &len) != 0) os_fail("getsockname");
   return Endpoint{sa.sin_addr.s_addr, ntohs(sa.sin_port)};
 }
 
@@ -129,7 +134,7 @@ void UdpSocket::join_multicast(uint32_t group_be, uint32_t iface_be) {
   ip_mreq m{};
   m.imr_multiaddr.s_addr = group_be;
   m.imr_interface.s_addr = iface_be;
-  if (setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0) {
+  if (setsockopt(sock(fd_), IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) != 0) {
     os_fail("join multicast group " + ipv4_to_string(group_be) + " on " + ipv4_to_string(iface_be));
   }
 }
@@ -137,18 +142,20 @@ void UdpSocket::join_multicast(uint32_t group_be, uint32_t iface_be) {
 void UdpSocket::set_multicast_sender(uint32_t iface_be, int ttl, bool loop) {
   in_addr a{};
   a.s_addr = iface_be;
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_IF, &a, sizeof a) != 0) os_fail("IP_MULTICAST_IF");
+  if (setsockopt(sock(fd_), IPPROTO_IP, IP_MULTICAST_IF, &a, sizeof a) != 0)
+    os_fail("IP_MULTICAST_IF");
   unsigned char t = static_cast<unsigned char>(ttl);
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &t, sizeof t) != 0) os_fail("IP_MULTICAST_TTL");
+  if (setsockopt(sock(fd_), IPPROTO_IP, IP_MULTICAST_TTL, &t, sizeof t) != 0)
+    os_fail("IP_MULTICAST_TTL");
   unsigned char l = loop ? 1 : 0;
-  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_LOOP, &l, sizeof l) != 0)
+  if (setsockopt(sock(fd_), IPPROTO_IP, IP_MULTICAST_LOOP, &l, sizeof l) != 0)
     os_fail("IP_MULTICAST_LOOP");
 }
 
 bool UdpSocket::send_to(const Endpoint& to, const uint8_t* data, size_t size, int* errno_out) {
   sockaddr_in sa = to_sockaddr(to.addr_be, to.port);
-  ssize_t n =
-      ::sendto(fd_, data, size, MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&sa), sizeof sa);
+  ssize_t n = ::sendto(sock(fd_), data, size, MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&sa),
+                       sizeof sa);
   if (n < 0 || static_cast<size_t>(n) != size) {
     if (errno_out) *errno_out = errno;
     return false;
@@ -159,7 +166,7 @@ bool UdpSocket::send_to(const Endpoint& to, const uint8_t* data, size_t size, in
 long UdpSocket::receive(uint8_t* buffer, size_t capacity, Endpoint* from, int* errno_out) {
   sockaddr_in sa{};
   socklen_t len = sizeof sa;
-  ssize_t n = ::recvfrom(fd_, buffer, capacity, MSG_DONTWAIT | MSG_TRUNC,
+  ssize_t n = ::recvfrom(sock(fd_), buffer, capacity, MSG_DONTWAIT | MSG_TRUNC,
                          reinterpret_cast<sockaddr*>(&sa), &len);
   if (n < 0) {
     if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return -1;
@@ -175,7 +182,7 @@ int wait_readable(const UdpSocket* const* sockets, size_t count, int timeout_ms,
   pollfd fds[4];
   size_t n = count > 4 ? 4 : count;
   for (size_t i = 0; i < n; ++i) {
-    fds[i].fd = sockets[i] && sockets[i]->is_open() ? sockets[i]->fd() : -1;
+    fds[i].fd = sockets[i] && sockets[i]->is_open() ? sock(sockets[i]->fd()) : -1;
     fds[i].events = POLLIN;
     fds[i].revents = 0;
     ready[i] = false;

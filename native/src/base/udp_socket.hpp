@@ -1,4 +1,5 @@
-// Minimal IPv4 UDP socket wrapper (POSIX): the NatNet driver and emulator, the pose outputs.
+// Minimal IPv4 UDP socket wrapper: the NatNet driver and emulator, the pose outputs. POSIX
+// sockets in udp_socket.cpp, Winsock 2 in udp_socket_win32.cpp.
 // Errors throw std::runtime_error with the OS message; receive never blocks (poll first).
 #pragma once
 
@@ -7,6 +8,9 @@
 #include <string>
 
 namespace steadyhand::net {
+
+/// The text of an error code an errno_out below returned (errno; a WSA code on Windows).
+std::string error_text(int code);
 
 /// An IPv4 endpoint; the address in network byte order.
 struct Endpoint {
@@ -42,7 +46,8 @@ class UdpSocket {
   void open();
   void close() noexcept;
   bool is_open() const { return fd_ >= 0; }
-  int fd() const { return fd_; }
+  /// The descriptor (POSIX) or SOCKET (Windows), -1 when closed.
+  std::intptr_t fd() const { return fd_; }
 
   void set_reuse_address(bool on);
   /// Requests `bytes` of receive buffer; returns what the kernel granted (it may cap it at
@@ -63,11 +68,11 @@ class UdpSocket {
   long receive(uint8_t* buffer, size_t capacity, Endpoint* from, int* errno_out = nullptr);
 
  private:
-  int fd_ = -1;
+  std::intptr_t fd_ = -1;
 };
 
-/// poll() on up to 4 sockets; ready[i] tells which are readable. Returns the number ready
-/// (0 on timeout). EINTR counts as a timeout.
+/// poll() (Windows: select()) on up to 4 sockets; ready[i] tells which are readable. Returns the
+/// number ready (0 on timeout). EINTR counts as a timeout.
 int wait_readable(const UdpSocket* const* sockets, size_t count, int timeout_ms, bool* ready);
 
 }  // namespace steadyhand::net

@@ -8,6 +8,7 @@
 
 #include "base/error.hpp"
 #include "base/names.hpp"
+#include "base/os_file.hpp"
 #include "base/unit_quaternion.hpp"
 #include "core/calibration.hpp"
 
@@ -51,7 +52,7 @@ void Calibration::save(const std::string& path) const {
     out.flush();
     if (!out) throw Error(SH_ERROR_IO, "cannot write calibration file '" + tmp + "'");
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+  if (!os::replace_file(tmp, path)) {
     std::remove(tmp.c_str());
     throw Error(SH_ERROR_IO, "cannot replace calibration file '" + path + "'");
   }

@@ -2,10 +2,9 @@
 
 #include <cstring>
 
-#include <pthread.h>
-
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/thread_name.hpp"
 
 namespace steadyhand {
 
@@ -29,7 +28,7 @@ void SourceHost::start() {
   // Named (before start returns) so that users and tests can tell steadyhand's threads
   // apart: "sh-src<id>".
   std::string name = "sh-src" + std::to_string(id_);
-  pthread_setname_np(thread_.native_handle(), name.substr(0, 15).c_str());
+  set_thread_name(thread_, name);
 }
 
 void SourceHost::stop() {

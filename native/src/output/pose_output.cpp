@@ -1,7 +1,5 @@
 #include "output/pose_output.hpp"
 
-#include <pthread.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -9,6 +7,7 @@
 
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/thread_name.hpp"
 
 namespace steadyhand::output {
 namespace {
@@ -46,7 +45,7 @@ PoseOutput::PoseOutput(sh_output_id id, OutputConfig config, sh_convention conve
   start_unix_ns_ = unix_now_ns();
   thread_ = std::thread([this] { run(); });
   // Every thread of the library is named "sh-..." (tests count them; debuggers show them).
-  pthread_setname_np(thread_.native_handle(), ("sh-output-" + std::to_string(id_)).substr(0, 15).c_str());
+  set_thread_name(thread_, "sh-output-" + std::to_string(id_));
 }
 
 PoseOutput::~PoseOutput() {
@@ -105,7 +104,7 @@ void PoseOutput::tick(uint64_t n) {
     } else {
       send_errors_.fetch_add(1, std::memory_order_relaxed);
       record_error("sending " + std::to_string(p.size()) + " bytes to " + to.to_string() +
-                   " failed: " + std::strerror(err));
+                   " failed: " + net::error_text(err));
     }
   }
   ticks_.fetch_add(1, std::memory_order_relaxed);

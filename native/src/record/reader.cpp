@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "base/error.hpp"
+#include "base/os_file.hpp"
 #include "record/crc32c.hpp"
 
 namespace steadyhand::record {
@@ -180,10 +181,7 @@ ReadAll read_all(const std::string& path) {
 }
 
 ReadAll read_all(const std::vector<uint8_t>& bytes) {
-  // fmemopen needs a non-empty buffer; an empty recording is still "not a recording".
-  static const uint8_t kEmpty = 0;
-  std::FILE* f = bytes.empty() ? fmemopen(const_cast<uint8_t*>(&kEmpty), 0, "rb")
-                               : fmemopen(const_cast<uint8_t*>(bytes.data()), bytes.size(), "rb");
+  std::FILE* f = os::open_memory(bytes.data(), bytes.size());
   Reader r(f, "(memory)");
   return read_everything(r);
 }

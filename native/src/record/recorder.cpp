@@ -3,12 +3,10 @@
 #include <cerrno>
 #include <cstring>
 
-#include <fcntl.h>
-#include <pthread.h>
-#include <unistd.h>
-
 #include "base/clock.hpp"
 #include "base/error.hpp"
+#include "base/os_file.hpp"
+#include "base/thread_name.hpp"
 
 namespace steadyhand::record {
 
@@ -25,16 +23,16 @@ void Recorder::open(const std::string& path, ErrorFn on_error) {
     if (fd_ >= 0)
       throw Error(SH_ERROR_INVALID_STATE, "a recording is already running ('" + path_ + "')");
   }
-  int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  int fd = os::create_for_write(path);
   if (fd < 0) {
     throw Error(SH_ERROR_IO, "cannot create recording '" + path + "': " + std::strerror(errno));
   }
   uint8_t pre[kPreambleSize];
   encode_preamble(pre);
-  ssize_t w = ::write(fd, pre, sizeof(pre));
-  if (w != static_cast<ssize_t>(sizeof(pre))) {
+  long w = os::write_some(fd, pre, sizeof(pre));
+  if (w != static_cast<long>(sizeof(pre))) {
     std::string why = w < 0 ? std::strerror(errno) : "short write";
-    ::close(fd);
+    os::close_fd(fd);
     throw Error(SH_ERROR_IO, "cannot write recording '" + path + "': " + why);
   }
   std::lock_guard<std::mutex> lock(mu_);
@@ -54,7 +52,7 @@ void Recorder::open(const std::string& path, ErrorFn on_error) {
   bytes_ = sizeof(pre);
   for (auto& c : per_source_) c.store(0);
   writer_ = std::thread([this] { writer_main(); });
-  pthread_setname_np(writer_.native_handle(), "sh-recorder");
+  set_thread_name(writer_, "sh-recorder");
 }
 
 void Recorder::activate(const std::vector<uint8_t>& leading) {
@@ -114,7 +112,7 @@ size_t complete_prefix(const std::vector<uint8_t>& b, size_t limit, uint64_t& co
 bool Recorder::write_batch(const std::vector<uint8_t>& batch) {
   size_t done = 0;
   while (done < batch.size()) {
-    ssize_t w = ::write(fd_, batch.data() + done, batch.size() - done);
+    long w = os::write_some(fd_, batch.data() + done, batch.size() - done);
     if (w < 0 && errno == EINTR) continue;
     if (w <= 0) {
       int e = w < 0 ? errno : ENOSPC;
@@ -123,7 +121,7 @@ bool Recorder::write_batch(const std::vector<uint8_t>& batch) {
       uint64_t kept = 0;
       size_t whole = complete_prefix(batch, done, kept);
       uint64_t good = bytes_.load() + whole;
-      if (::ftruncate(fd_, static_cast<off_t>(good)) != 0) {
+      if (!os::truncate_to(fd_, good)) {
         // Nothing more to do: the reader reports the torn tail.
       }
       bytes_.store(good);
@@ -171,7 +169,7 @@ void Recorder::writer_main() {
         msg = last_error_;
         queue_.clear();
       }
-      ::fdatasync(fd_);
+      os::sync_data(fd_);
       if (on_error_) on_error_(SH_ERROR_IO, msg);
       // Wait for stop (the tracker keeps running; only the recording ended).
       std::unique_lock<std::mutex> lock(mu_);
@@ -180,7 +178,7 @@ void Recorder::writer_main() {
     }
     int64_t now = monotonic_ns();
     if (stopping || now - last_sync >= kSyncIntervalNs) {
-      ::fdatasync(fd_);
+      os::sync_data(fd_);
       last_sync = now;
     }
     if (stopping) return;
@@ -200,7 +198,7 @@ void Recorder::stop(const std::vector<uint8_t>& end_payload) {
   cv_.notify_all();
   if (writer_.joinable()) writer_.join();
   std::lock_guard<std::mutex> lock(mu_);
-  ::close(fd_);
+  os::close_fd(fd_);
   fd_ = -1;
   if (state_ == SH_RECORDING_ACTIVE) state_ = SH_RECORDING_IDLE;
 }

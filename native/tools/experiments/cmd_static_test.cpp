@@ -1,6 +1,5 @@
 // `steadyhand static-test [URI...|--replay FILE] --minutes M [-o DIR]`: the paper's static
 // test (§4.1, Figs. 11/12) with correction off and on, side by side.
-#include <sys/stat.h>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -8,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include "base/os_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "steadyhand_experiments/static_test.hpp"
@@ -34,8 +34,7 @@ const char* kStaticUsage =
 
 bool make_dir(const std::string& d) {
   if (d.empty() || d == ".") return true;
-  if (::mkdir(d.c_str(), 0777) == 0 || errno == EEXIST) return true;
-  return false;
+  return os::make_directory(d);
 }
 }  // namespace
 

@@ -1,12 +1,12 @@
 #include "natnet/natnet_emulator.hpp"
 
-#include <time.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 
+#include "base/clock.hpp"
 #include "base/udp_socket.hpp"
 
 namespace steadyhand::natnet_emu {
@@ -16,11 +16,7 @@ using net::UdpSocket;
 
 namespace {
 
-int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
+int64_t mono_ns() { return monotonic_ns(); }
 
 constexpr double kPi = 3.14159265358979323846;
 

@@ -6,11 +6,10 @@
 #include <map>
 #include <string>
 
-#include <sys/stat.h>
-
 #include <nlohmann/json.hpp>
 
 #include "base/error.hpp"
+#include "base/os_file.hpp"
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "record/reader.hpp"
@@ -71,7 +70,7 @@ int cmd_export(int argc, char** argv) {
   const std::string& file = a.positional[0];
   try {
     record::Reader reader(file);
-    if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
+    if (!os::make_directory(dir)) {
       std::fprintf(stderr, "steadyhand: cannot create directory '%s': %s\n", dir.c_str(),
                    std::strerror(errno));
       return 1;

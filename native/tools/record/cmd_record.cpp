@@ -68,7 +68,9 @@ int cmd_record(int argc, char** argv) {
   std::string meta_text = meta.dump();
 
   // A file-size limit must end the recording with an error, not kill the process.
+#ifdef SIGXFSZ  // POSIX; Windows has no file-size signal
   std::signal(SIGXFSZ, SIG_IGN);
+#endif
   sh_tracker* t = nullptr;
   sh_result r = sh_tracker_create(&desc, &t);
   if (SH_FAILED(r)) return report(r, "sh_tracker_create");

@@ -1,7 +1,5 @@
 #include "drivers/natnet/natnet_driver.hpp"
 
-#include <netinet/in.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <cstdlib>
@@ -139,7 +137,7 @@ void NatNetDriver::require_supported_version() const {
 void NatNetDriver::send(SourceContext& ctx, const std::vector<uint8_t>& b) {
   int err = 0;
   if (!cmd_.send_to(server_, b.data(), b.size(), &err)) {
-    ctx.log(SH_LOG_DEBUG, std::string("natnet: send failed: ") + std::strerror(err));
+    ctx.log(SH_LOG_DEBUG, std::string("natnet: send failed: ") + net::error_text(err));
   }
 }
 
@@ -439,7 +437,7 @@ Outcome NatNetDriver::receive_frames(SourceContext& ctx) {
         }
         if (n == -2) {
           if (err == ECONNREFUSED) continue;  // ICMP port unreachable: server may be gone
-          ctx.set_error(std::string("natnet: receive failed: ") + std::strerror(err), true);
+          ctx.set_error(std::string("natnet: receive failed: ") + net::error_text(err), true);
           break;
         }
         handle(ctx, buf_.data(), static_cast<size_t>(n), now);
