@@ -1,6 +1,9 @@
-// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3).
-#include <libserialport.h>
-#include <sys/stat.h>
+// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3). On
+// Windows, `list` and `emulate yost` are in cmd_yost_win32.cpp; `probe` is the same.
+#ifndef _WIN32
+#  include <libserialport.h>
+#  include <sys/stat.h>
+#endif
 
 #include <chrono>
 #include <cstdio>
@@ -11,10 +14,13 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "drivers/yost/device.hpp"
-#include "yost_emulator.hpp"
+#ifndef _WIN32
+#  include "yost_emulator.hpp"
+#endif
 
 namespace steadyhand::cli {
 
+#ifndef _WIN32
 int cmd_list(int argc, char** argv) {
   Args a = parse_args(argc, argv, {}, {"help"});
   if (!a.ok || a.has("help") || !a.positional.empty()) {
@@ -56,6 +62,7 @@ int cmd_list(int argc, char** argv) {
   std::printf("%d port(s), %d Yost sensor(s)\n", n, yost_count);
   return 0;
 }
+#endif
 
 int cmd_probe(int argc, char** argv) {
   Args a = parse_args(argc, argv, {"transport", "baud", "timeout-ms"}, {"help"});
@@ -99,6 +106,7 @@ int cmd_probe(int argc, char** argv) {
   }
 }
 
+#ifndef _WIN32
 namespace {
 
 const char* const kEmulateYostUsage =
@@ -267,5 +275,6 @@ int cmd_emulate_yost(int argc, char** argv) {
   }
   return 0;
 }
+#endif  // !_WIN32
 
 }  // namespace steadyhand::cli

@@ -14,7 +14,18 @@ if(NOT STEADYHAND_WITH_YOST)
   return()
 endif()
 
-# Transports, the command conversation and the driver live in the core library.
+# Transports, the command conversation and the driver live in the core library. Windows has
+# its own serial transport (serial_win32.cpp, docs/windows.md) and no libserialport.
+if(WIN32)
+  target_sources(steadyhand_drivers PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/serial_win32.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/device.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/yost_driver.cpp
+  )
+  target_link_libraries(steadyhand_drivers PUBLIC steadyhand_yost_codec)
+  target_compile_definitions(steadyhand_drivers PRIVATE SH_WITH_YOST=1)
+  return()
+endif()
 target_sources(steadyhand_drivers PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_serialport.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/transport_termios.cpp

@@ -30,6 +30,12 @@ std::unique_ptr<Transport> open_transport(const std::string& port, TransportKind
   std::string resolved = resolve_port_path(port);
   if (resolved_out) *resolved_out = resolved;
   if (resolved.empty()) throw TransportError("no such port " + port, true);
+#ifdef _WIN32
+  (void)kind;  // parse_yost_uri allows only transport=auto on Windows
+  std::unique_ptr<Transport> t = make_win32_transport();
+  t->open(resolved, baud);
+  return t;
+#else
   if (kind == TransportKind::Auto) {
     kind = is_pty_path(resolved) ? TransportKind::Pty : TransportKind::SerialPort;
   }
@@ -37,6 +43,7 @@ std::unique_ptr<Transport> open_transport(const std::string& port, TransportKind
       kind == TransportKind::Pty ? make_termios_transport() : make_serialport_transport();
   t->open(kind == TransportKind::Pty ? resolved : port, baud);
   return t;
+#endif
 }
 
 Device::Device(Transport& transport, FrameDecoder& decoder, int reply_timeout_ms,

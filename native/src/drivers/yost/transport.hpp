@@ -1,12 +1,14 @@
 // The byte transport under the Yost driver: libserialport for real ports, POSIX termios for
-// pseudo-terminals (libserialport 0.1.1 refuses ptys). Neither ever busy-waits: reads block in
-// poll() for at most the given timeout.
+// pseudo-terminals (libserialport 0.1.1 refuses ptys), and on Windows the Win32 serial API
+// (serial_win32.cpp). None ever busy-waits: reads block (poll(), or the Win32 read timeout)
+// for at most the given timeout.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace steadyhand::yost {
 
@@ -54,10 +56,18 @@ class Transport {
   virtual const char* name() const noexcept = 0;
 };
 
+#ifdef _WIN32
+/// Windows: the only transport (every TransportKind but Auto is refused by the URI parser).
+std::unique_ptr<Transport> make_win32_transport();
+/// The COM ports present ("COM3", ...): HKLM\HARDWARE\DEVICEMAP\SERIALCOMM and QueryDosDevice.
+std::vector<std::string> list_serial_ports();
+#else
 std::unique_ptr<Transport> make_serialport_transport();
 std::unique_ptr<Transport> make_termios_transport();
+#endif
 
-/// realpath() of a user-given port name ("" if it does not exist).
+/// realpath() of a user-given port name ("" if it does not exist). Windows: "COM5", "com5" and
+/// "\\.\COM5" give "\\.\COM5"; other names are returned as given.
 std::string resolve_port_path(const std::string& path);
 /// True if a resolved path is a pseudo-terminal slave (/dev/pts/N).
 bool is_pty_path(const std::string& resolved);

@@ -17,7 +17,7 @@ constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 constexpr double kMicroteslaPerGauss = 100.0;
 
 std::string base_name(const std::string& path) {
-  size_t slash = path.find_last_of('/');
+  size_t slash = path.find_last_of("/\\");  // "\\.\COM5" is named COM5
   return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
@@ -252,6 +252,13 @@ YostConfig parse_yost_uri(const Uri& uri) {
   }
   c.transport =
       static_cast<TransportKind>(o.get_choice("transport", 0, {"auto", "serialport", "pty"}));
+#ifdef _WIN32
+  if (c.transport != TransportKind::Auto) {
+    throw_bad_uri(uri.text,
+                  "key 'transport': Windows has one serial transport (Win32); use auto or leave "
+                  "the key out");
+  }
+#endif
   c.accel_sign = o.get_choice("accel_up", 0, {"positive", "negative"}) == 0 ? 1.0 : -1.0;
   c.reply_timeout_ms = static_cast<int>(o.get_int("timeout_ms", 1000, 50, 10000));
   c.stall_timeout_s = o.get_double("stall_s", 0.5, 0.05, 60.0);
