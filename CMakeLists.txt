@@ -27,12 +27,22 @@ list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(SteadyhandWarnings)
 include(SteadyhandSanitizers)
 
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-if(STEADYHAND_WITH_YOST)
-  pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+if(WIN32)
+  add_compile_definitions(_USE_MATH_DEFINES)  # M_PI with -std=c++17 in mingw's <cmath>
+endif()
+if(CMAKE_CROSSCOMPILING AND WIN32)
+  # Windows from Linux (cmake/toolchains/x86_64-w64-mingw32.cmake, docs/windows.md): the
+  # header-only packages through a private include folder, GoogleTest from its sources. The Yost
+  # driver uses its own Win32 serial transport there (no libserialport).
+  include(SteadyhandCrossDeps)
+else()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(nlohmann_json 3.10 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  if(STEADYHAND_WITH_YOST AND NOT WIN32)
+    pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+  endif()
 endif()
 
 # What an option turned off, said once at configure time.
@@ -44,6 +54,10 @@ foreach(opt YOST NATNET)
   endif()
 endforeach()
 
+if(WIN32)
+  # Every .exe and .dll in one folder, as Windows finds DLLs beside the program (tests, the tool).
+  set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endif()
 add_subdirectory(native)
 # The paper's experiments (static test, cube task) on the public C API, shared by the tool,
 # the demo and the tests.
@@ -52,8 +66,18 @@ if(NOT STEADYHAND_FUZZ)
 endif()
 if(STEADYHAND_BUILD_TESTS)
   enable_testing()
-  find_package(GTest REQUIRED)
-  add_subdirectory(tests)
+  if(WIN32)
+    # The Windows build runs the portable part of the suite under Wine (tests/windows).
+    if(CMAKE_CROSSCOMPILING)
+      steadyhand_cross_gtest()
+    else()
+      find_package(GTest REQUIRED)
+    endif()
+    add_subdirectory(tests/windows)
+  else()
+    find_package(GTest REQUIRED)
+    add_subdirectory(tests)
+  endif()
 endif()
 if(STEADYHAND_BUILD_BENCH)
   add_subdirectory(bench)

@@ -10,6 +10,11 @@ function(steadyhand_warnings target)
       $<$<COMPILE_LANGUAGE:CXX>:-Wnon-virtual-dtor -Woverloaded-virtual>)
     if(STEADYHAND_WARNINGS_AS_ERRORS)
       target_compile_options(${target} PRIVATE -Werror)
+      if(MINGW)
+        # mingw-w64 GCC 12 at -O3 reports a false -Wstringop-overflow inside libstdc++'s
+        # std::copy (stl_algobase.h); it stays a warning there (docs/windows.md).
+        target_compile_options(${target} PRIVATE -Wno-error=stringop-overflow)
+      endif()
     endif()
   endif()
 endfunction()

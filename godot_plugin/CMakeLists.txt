@@ -34,7 +34,11 @@ elseif(APPLE)
 else()
   set(SH_GODOT_PLATFORM ${CMAKE_SYSTEM_NAME}.${CMAKE_SYSTEM_PROCESSOR})
 endif()
-set(SH_CORE_SONAME libsteadyhand.so.${PROJECT_VERSION_MAJOR})
+if(WIN32)
+  set(SH_CORE_SONAME steadyhand.dll)
+else()
+  set(SH_CORE_SONAME libsteadyhand.so.${PROJECT_VERSION_MAJOR})
+endif()
 
 # The class reference, embedded so the editor (4.3+) can load it without file access.
 file(READ ${SH_GODOT_ADDON_SRC}/doc_classes/SteadyhandTracker.xml SH_DOC_XML)
@@ -55,6 +59,10 @@ if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
     "LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map" "LINKER:--no-undefined")
   set_property(TARGET steadyhand_godot APPEND PROPERTY LINK_DEPENDS
                ${CMAKE_CURRENT_SOURCE_DIR}/src/exports.map)
+endif()
+if(WIN32)
+  # steadyhand_godot.dll, as the .gdextension names it; it imports steadyhand.dll beside it.
+  set_target_properties(steadyhand_godot PROPERTIES PREFIX "")
 endif()
 steadyhand_warnings(steadyhand_godot)
 

@@ -1189,7 +1189,15 @@ void deinitialize(void*, GDExtensionInitializationLevel level) {
 
 }  // namespace
 
-extern "C" __attribute__((visibility("default"))) GDExtensionBool steadyhand_gdext_init(
+// The one symbol the extension exports (Linux: exports.map keeps it alone; Windows: the only
+// dllexport, so the linker exports nothing else).
+#ifdef _WIN32
+#  define SH_GODOT_ENTRY __declspec(dllexport)
+#else
+#  define SH_GODOT_ENTRY __attribute__((visibility("default")))
+#endif
+
+extern "C" SH_GODOT_ENTRY GDExtensionBool steadyhand_gdext_init(
     GDExtensionInterfaceGetProcAddress get_proc_address, GDExtensionClassLibraryPtr library,
     GDExtensionInitialization* r_initialization) {
   if (!get_proc_address || !r_initialization) return 0;

@@ -13,7 +13,17 @@ target_include_directories(steadyhand_experiments
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
          $<TARGET_PROPERTY:steadyhand,INTERFACE_INCLUDE_DIRECTORIES>)
 # stb_image_write (libstb-dev) writes the PNG plots; stb_easy_font draws their text.
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-target_include_directories(steadyhand_experiments SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
-target_link_libraries(steadyhand_experiments PRIVATE PkgConfig::STB)
+if(CMAKE_CROSSCOMPILING AND WIN32)
+  # The same headers through the cross build's private include folder (SteadyhandCrossDeps).
+  target_include_directories(steadyhand_experiments SYSTEM PRIVATE ${STEADYHAND_CROSS_INCLUDE_DIR}/stb)
+  target_sources(steadyhand_experiments PRIVATE src/stb_image_write_impl.c)
+else()
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  target_include_directories(steadyhand_experiments SYSTEM PRIVATE ${STB_INCLUDE_DIRS})
+  target_link_libraries(steadyhand_experiments PRIVATE PkgConfig::STB)
+endif()
+if(WIN32)
+  # Only the CLI uses it on Windows, with steadyhand_static: no dllimport.
+  target_compile_definitions(steadyhand_experiments PRIVATE SH_STATIC=1)
+endif()
 steadyhand_warnings(steadyhand_experiments)
