@@ -1,7 +1,13 @@
 // Helpers for tests of the public C API.
 #pragma once
 
-#include <dirent.h>
+#ifdef _WIN32
+#  include <windows.h>
+// (after windows.h, which defines its types)
+#  include <tlhelp32.h>
+#else
+#  include <dirent.h>
+#endif
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +26,29 @@ namespace steadyhand::testing {
 /// thread it starts). Sanitizer runtimes add threads of their own; those are not counted.
 inline int thread_count() {
   int n = 0;
+#ifdef _WIN32
+  // The threads of this process whose description (SetThreadDescription) starts with "sh-".
+  using GetDescriptionFn = HRESULT(WINAPI*)(HANDLE, PWSTR*);
+  FARPROC p = GetProcAddress(GetModuleHandleW(L"kernel32.dll"), "GetThreadDescription");
+  GetDescriptionFn get = nullptr;
+  std::memcpy(&get, &p, sizeof get);
+  HANDLE snap = CreateToolhelp32Snapshot(TH32CS_SNAPTHREAD, 0);
+  if (!get || snap == INVALID_HANDLE_VALUE) return 0;
+  THREADENTRY32 te{};
+  te.dwSize = sizeof te;
+  for (BOOL ok = Thread32First(snap, &te); ok; ok = Thread32Next(snap, &te)) {
+    if (te.th32OwnerProcessID != GetCurrentProcessId()) continue;
+    HANDLE h = OpenThread(THREAD_QUERY_LIMITED_INFORMATION, FALSE, te.th32ThreadID);
+    if (!h) continue;
+    PWSTR desc = nullptr;
+    if (SUCCEEDED(get(h, &desc)) && desc) {
+      if (desc[0] == L's' && desc[1] == L'h' && desc[2] == L'-') ++n;
+      LocalFree(desc);
+    }
+    CloseHandle(h);
+  }
+  CloseHandle(snap);
+#else
   if (DIR* d = opendir("/proc/self/task")) {
     while (dirent* e = readdir(d)) {
       if (e->d_name[0] == '.') continue;
@@ -32,6 +61,7 @@ inline int thread_count() {
     }
     closedir(d);
   }
+#endif
   return n;
 }
 

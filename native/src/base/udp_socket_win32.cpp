@@ -3,9 +3,9 @@
 // WSAEMSGSIZE instead of MSG_TRUNC, select() instead of poll(), WSAGetLastError codes and
 // FormatMessage texts, and SIO_UDP_CONNRESET off (an ICMP "port unreachable" would otherwise
 // fail the next recvfrom with WSAECONNRESET).
+#include <windows.h>
 #include <winsock2.h>
 #include <ws2tcpip.h>
-#include <windows.h>
 
 #include <cstring>
 #include <mutex>

@@ -2,11 +2,16 @@
 // .gdextension, pick the library for this platform, dlopen, call the entry symbol with a
 // get_proc_address, run the level callbacks) against a fake engine, then drives the
 // registered class through its ptrcall and call paths and compares with the C API.
-#include <dlfcn.h>
+#ifdef _WIN32
+#  include <windows.h>
+#else
+#  include <dlfcn.h>
+#endif
 
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -63,6 +68,14 @@ std::string unquote(const std::string& s) {
   return s.size() >= 2 && s.front() == '"' ? s.substr(1, s.size() - 2) : s;
 }
 
+void unload_library(void* handle) {
+#ifdef _WIN32
+  FreeLibrary(static_cast<HMODULE>(handle));
+#else
+  dlclose(handle);
+#endif
+}
+
 struct Loaded {
   void* handle = nullptr;
   GDExtensionInitialization init{};
@@ -76,11 +89,25 @@ Loaded load(uint32_t minor) {
   Loaded l;
   auto cfg = read_config(addon_dir() + "/steadyhand.gdextension");
   std::string entry = unquote(cfg["configuration"]["entry_symbol"]);
+#ifdef _WIN32
+  // LoadLibraryEx with the library's folder searched for its dependencies, as Godot does.
+  std::string lib = addon_dir() + "/" + unquote(cfg["libraries"]["windows.single.x86_64"]);
+  for (char& c : lib)
+    if (c == '/') c = '\\';
+  l.handle = static_cast<void*>(LoadLibraryExA(
+      lib.c_str(), nullptr, LOAD_LIBRARY_SEARCH_DLL_LOAD_DIR | LOAD_LIBRARY_SEARCH_DEFAULT_DIRS));
+  EXPECT_NE(l.handle, nullptr) << lib << ": error " << GetLastError();
+  if (!l.handle) return l;
+  FARPROC sym = GetProcAddress(static_cast<HMODULE>(l.handle), entry.c_str());
+  GDExtensionInitializationFunction fn = nullptr;
+  std::memcpy(&fn, &sym, sizeof fn);
+#else
   std::string lib = addon_dir() + "/" + unquote(cfg["libraries"]["linux.single.x86_64"]);
   l.handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_LOCAL);
   EXPECT_NE(l.handle, nullptr) << dlerror();
   if (!l.handle) return l;
   auto fn = reinterpret_cast<GDExtensionInitializationFunction>(dlsym(l.handle, entry.c_str()));
+#endif
   EXPECT_NE(fn, nullptr) << "entry symbol " << entry << " not found";
   if (!fn) return l;
   static int library_token;
@@ -97,7 +124,7 @@ void init_levels(Loaded& l, int top) {
 void deinit_levels(Loaded& l, int top) {
   for (int lv = top; lv >= 0; --lv)
     l.init.deinitialize(l.init.userdata, static_cast<GDExtensionInitializationLevel>(lv));
-  dlclose(l.handle);
+  unload_library(l.handle);
 }
 
 struct Instance {
@@ -943,7 +970,7 @@ TEST(GodotVersions, Godot41IsRefusedWithAMessage) {
   EXPECT_TRUE(contains(engine.errors, "4.2"));
   // It asked only for 4.1 functions before giving up.
   EXPECT_TRUE(engine.unknown_names.empty()) << engine.unknown_names[0];
-  dlclose(l.handle);
+  unload_library(l.handle);
 }
 
 TEST(GodotVersions, Godot43EditorLoadsAClassReferenceOfTheRegisteredSurface) {

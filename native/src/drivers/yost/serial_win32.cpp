@@ -190,7 +190,8 @@ std::string resolve_port_path(const std::string& path) {
   std::transform(upper.begin(), upper.end(), upper.begin(),
                  [](unsigned char ch) { return static_cast<char>(std::toupper(ch)); });
   if (upper.size() > 3 && upper.compare(0, 3, "COM") == 0 &&
-      std::all_of(upper.begin() + 3, upper.end(), [](unsigned char ch) { return std::isdigit(ch); }))
+      std::all_of(upper.begin() + 3, upper.end(),
+                  [](unsigned char ch) { return std::isdigit(ch); }))
     return "\\\\.\\" + upper;
   return path;
 }
