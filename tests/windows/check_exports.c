@@ -70,7 +70,8 @@ int main(int argc, char** argv) {
       ++failures;
     }
   }
-  printf("%u functions of steadyhand.h looked up\n", (unsigned)(sizeof kExports / sizeof kExports[0]));
+  printf("%u functions of steadyhand.h looked up\n",
+         (unsigned)(sizeof kExports / sizeof kExports[0]));
   if (sizeof kStructs / sizeof kStructs[0] != SH_STRUCT_TYPE_COUNT) {
     printf("FAIL the header has %d struct types, this program knows %u\n", SH_STRUCT_TYPE_COUNT,
            (unsigned)(sizeof kStructs / sizeof kStructs[0]));

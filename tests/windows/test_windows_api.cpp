@@ -56,8 +56,7 @@ TEST(WindowsRecording, ASimRecordingReplaysWithEverySample) {
 
 TEST(WindowsRecording, AnUnwritablePathIsAnIoError) {
   sh_tracker* t = make_tracker();
-  EXPECT_EQ(sh_tracker_start_recording(t, "Z:\\no\\such\\folder\\x.shrec", nullptr),
-            SH_ERROR_IO);
+  EXPECT_EQ(sh_tracker_start_recording(t, "Z:\\no\\such\\folder\\x.shrec", nullptr), SH_ERROR_IO);
   EXPECT_NE(std::string(sh_get_last_error_message()).find("cannot create recording"),
             std::string::npos);
   sh_tracker_destroy(t);
@@ -85,7 +84,7 @@ TEST(WindowsMisuse, BadCallsReturnTheirDocumentedResults) {
   EXPECT_EQ(sh_tracker_get_segment_pose(t, SH_HAND_RIGHT, SH_SEGMENT_PALM, nullptr),
             SH_ERROR_INVALID_ARGUMENT);
   sh_tracker_destroy(t);
-  sh_tracker_destroy(nullptr);  // a no-op
+  sh_tracker_destroy(nullptr);                              // a no-op
   EXPECT_EQ(sh_tracker_start(t), SH_ERROR_INVALID_HANDLE);  // a destroyed handle
 }
 

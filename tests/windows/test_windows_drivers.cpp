@@ -68,8 +68,8 @@ TEST(WineYost, AMissingPortIsReportedAndRetried) {
   ASSERT_EQ(sh_tracker_add_source(t, "yost:\\\\.\\COM250?segment=palm", &src), SH_OK)
       << sh_get_last_error_message();
   ASSERT_EQ(sh_tracker_start(t), SH_OK);
-  EXPECT_TRUE(wait_until([&] { return status_of(t, src).last_error[0] != 0; },
-                         std::chrono::seconds(10)));
+  EXPECT_TRUE(
+      wait_until([&] { return status_of(t, src).last_error[0] != 0; }, std::chrono::seconds(10)));
   EXPECT_NE(std::string(status_of(t, src).last_error).find("COM250"), std::string::npos);
   EXPECT_NE(status_of(t, src).state, SH_SOURCE_CONNECTED);
   sh_tracker_destroy(t);
