@@ -1,5 +1,8 @@
-// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3).
-#include <sys/stat.h>
+// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3). On
+// Windows, `list` and `emulate yost` are in cmd_yost_win32.cpp; `probe` is the same.
+#ifndef _WIN32
+#  include <sys/stat.h>
+#endif
 
 #include <chrono>
 #include <cstdio>
@@ -10,11 +13,14 @@
 #include "cli_args.hpp"
 #include "commands.hpp"
 #include "drivers/yost/device.hpp"
-#include "drivers/yost/serialport_api.hpp"
-#include "yost_emulator.hpp"
+#ifndef _WIN32
+#  include "drivers/yost/serialport_api.hpp"
+#  include "yost_emulator.hpp"
+#endif
 
 namespace steadyhand::cli {
 
+#ifndef _WIN32
 int cmd_list(int argc, char** argv) {
   Args a = parse_args(argc, argv, {}, {"help"});
   if (!a.ok || a.has("help") || !a.positional.empty()) {
@@ -63,6 +69,7 @@ int cmd_list(int argc, char** argv) {
   std::printf("libserialport: %s\n", yost::serialport_loaded_from().c_str());
   return 0;
 }
+#endif
 
 int cmd_probe(int argc, char** argv) {
   Args a = parse_args(argc, argv, {"transport", "baud", "timeout-ms"}, {"help"});
@@ -106,6 +113,7 @@ int cmd_probe(int argc, char** argv) {
   }
 }
 
+#ifndef _WIN32
 namespace {
 
 const char* const kEmulateYostUsage =
@@ -274,5 +282,6 @@ int cmd_emulate_yost(int argc, char** argv) {
   }
   return 0;
 }
+#endif  // !_WIN32
 
 }  // namespace steadyhand::cli
