@@ -13,6 +13,12 @@ endif()
 function(steadyhand_self_contained target)
   if(STEADYHAND_SELF_CONTAINED)
     target_link_options(${target} PRIVATE -static-libstdc++ -static-libgcc)
+    # A shipped library with a symbol nobody defines would fail only when a user loads it:
+    # refuse to link it instead (a layer missing from a link line, say).
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "SHARED_LIBRARY")
+      target_link_options(${target} PRIVATE LINKER:--no-undefined)
+    endif()
     set_property(GLOBAL APPEND PROPERTY STEADYHAND_SHIPPED_TARGETS ${target})
   endif()
 endfunction()

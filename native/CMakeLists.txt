@@ -141,8 +141,11 @@ add_library(steadyhand_api_obj OBJECT
   src/api/api_recording.cpp
   src/api/api_cube_task.cpp
 )
-target_link_libraries(steadyhand_api_obj PRIVATE steadyhand_core steadyhand_record steadyhand_output
-                                                 steadyhand_tasks)
+# The layers the C shims call into: every library made of them links this list (the shared
+# library, its static twin, the Unity package's library).
+set(STEADYHAND_API_LAYERS steadyhand_core steadyhand_record steadyhand_output steadyhand_tasks
+    CACHE INTERNAL "the layers under the C API")
+target_link_libraries(steadyhand_api_obj PRIVATE ${STEADYHAND_API_LAYERS})
 target_compile_definitions(steadyhand_api_obj PRIVATE SH_BUILDING=1)
 set_target_properties(steadyhand_api_obj PROPERTIES
   C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
@@ -155,7 +158,7 @@ target_include_directories(steadyhand PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(steadyhand PRIVATE steadyhand_core steadyhand_output steadyhand_tasks)
+target_link_libraries(steadyhand PRIVATE ${STEADYHAND_API_LAYERS})
 # Only the C API leaves the shared library (exports.map): the static parts linked into it (the
 # core, the drivers, their C++ and template symbols) stay inside. A Windows DLL exports only
 # SH_API anyway.
@@ -181,7 +184,7 @@ endif()
 
 # Static twin for in-tree tools and white-box tests.
 add_library(steadyhand_static STATIC $<TARGET_OBJECTS:steadyhand_api_obj>)
-target_link_libraries(steadyhand_static PUBLIC steadyhand_core steadyhand_output steadyhand_tasks)
+target_link_libraries(steadyhand_static PUBLIC ${STEADYHAND_API_LAYERS})
 # Windows: what links the static twin calls the C API directly, not through dllimport.
 target_compile_definitions(steadyhand_static INTERFACE SH_STATIC=1)
 

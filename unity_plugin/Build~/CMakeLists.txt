@@ -24,7 +24,7 @@ if(NOT CMAKE_SYSTEM_NAME STREQUAL "Linux" OR NOT CMAKE_SIZEOF_VOID_P EQUAL 8)
 endif()
 
 add_library(steadyhand_unity SHARED $<TARGET_OBJECTS:steadyhand_api_obj>)
-target_link_libraries(steadyhand_unity PRIVATE steadyhand_core steadyhand_output)
+target_link_libraries(steadyhand_unity PRIVATE ${STEADYHAND_API_LAYERS})
 set_target_properties(steadyhand_unity PROPERTIES
   OUTPUT_NAME steadyhand
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/Plugins/Linux/x86_64
