@@ -59,7 +59,8 @@ if [ "$linux_only" = 0 ]; then
     cmake --install "$wbuild" --component "$c" --prefix "$stage/windows-x86_64/$c" >/dev/null
   done
   platforms+=(--platform "windows-x86_64=$stage/windows-x86_64")
-  check+=(--platform windows-x86_64)
+  check+=(--platform windows-x86_64 --wine-loader "$wbuild/bin/sh_load_dll.exe"
+          --wine-prefix "$wbuild/wine")
 fi
 
 say "the shipped binaries' dependencies"

@@ -14,8 +14,8 @@ tests/bindings/csharp/check_unity_package.py (with the golden plugin metas) and 
 through tests/bindings/godot/check_addon.py. The unpacked folders stay in DIR/<artifact>/ for the
 tests after this one (the consumer build, the namespace test).
 
-Windows binaries: WINDOWS_HOOK below is where the Wine check goes once the Windows half is
-merged; until then asking for windows-x86_64 fails (nothing here pretends to have run them)."""
+Windows binaries: under Wine (check_windows): each DLL loaded from the unpacked folder by the
+windows-cross build's sh_load_dll.exe, each program run with --version."""
 import argparse
 import hashlib
 import json
@@ -74,11 +74,38 @@ def load_in_fresh_process(path):
     return p.returncode == 0, (p.stdout + p.stderr).strip().splitlines()[-1:] or [""]
 
 
-def WINDOWS_HOOK(folder, binaries):
-    """Runs each Windows binary of an unpacked artifact under Wine. Not wired yet: the
-    windows-cross branch brings the Wine runner (PLATFORM.md section 9); see docs/packaging.md."""
-    raise SystemExit("windows-x86_64: the Wine check of %s is not wired yet (WINDOWS_HOOK in "
-                     "tests/package/check_artifacts.py); see docs/packaging.md" % ", ".join(binaries))
+def wine_path(path):
+    """A Linux path as Wine's programs see it (drive Z: is the Linux root)."""
+    return "Z:" + os.path.abspath(path).replace("/", "\\")
+
+
+def check_windows(a, name, dest, loads, runs, version, fail):
+    """Each Windows binary of an unpacked artifact under Wine: every DLL loaded from its folder
+    by a small loader (the core DLL also answers sh_get_version_string), every program run
+    with --version."""
+    if not a.wine_loader:
+        fail("%s: windows-x86_64 needs --wine-loader (the windows-cross build's sh_load_dll.exe)"
+             % name)
+        return
+    wine = [os.path.join(a.source, "tools", "wine-run.sh"), "--prefix", a.wine_prefix]
+    for f in loads:
+        args = [a.wine_loader, wine_path(os.path.join(dest, f))]
+        if os.path.basename(f) == "steadyhand.dll":
+            args.append("--version")
+        r = subprocess.run(wine + args, capture_output=True, text=True, timeout=120)
+        said = (r.stdout + r.stderr).strip().splitlines()
+        ok = r.returncode == 0 and (len(args) == 2 or version in "\n".join(said))
+        print("%s %s: Wine loads %s: %s" % ("ok  " if ok else "FAIL", name, f, said[-1] if said else ""))
+        if not ok:
+            fail("%s: %s does not load under Wine from the unpacked folder" % (name, f))
+    for f in runs:
+        r = subprocess.run(wine + [os.path.join(dest, f), "--version"], capture_output=True,
+                           text=True, timeout=120)
+        said = (r.stdout + r.stderr).strip()
+        ok = r.returncode == 0 and version in said
+        print("%s %s: Wine runs %s --version: %s" % ("ok  " if ok else "FAIL", name, f, said))
+        if not ok:
+            fail("%s: %s --version did not run under Wine or name %s" % (name, f, version))
 
 
 def main():
@@ -89,9 +116,14 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--platform", action="append")
     ap.add_argument("--skip", action="append", default=[])
+    ap.add_argument("--wine-loader", help="sh_load_dll.exe of the windows-cross build")
+    ap.add_argument("--wine-prefix", help="the Wine prefix to use (default: beside the loader)")
     a = ap.parse_args()
     platforms = a.platform or ["linux-x86_64"]
     v = a.version
+    if a.wine_loader and not a.wine_prefix:
+        a.wine_prefix = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(a.wine_loader))),
+                                     "wine")
     with open(os.path.join(a.source, "tools", "packaging", "manifest.json"), encoding="utf-8") as f:
         arts = json.load(f)["artifacts"]
     sums = {}
@@ -140,7 +172,7 @@ def main():
             loads = [f.replace("{version}", v) for f in art.get("load", {}).get(p, [])]
             runs = [f.replace("{version}", v) for f in art.get("run", {}).get(p, [])]
             if p == "windows-x86_64":
-                WINDOWS_HOOK(dest, loads + runs)
+                check_windows(a, name, dest, loads, runs, v, fail)
                 continue
             for f in loads:
                 ok, said = load_in_fresh_process(os.path.join(dest, f))

@@ -110,3 +110,8 @@ else()
   message(STATUS "steadyhand: Windows Godot host test skipped (no Godot header)")
 endif()
 set_tests_properties(${sh_import_tests} PROPERTIES TIMEOUT 60 LABELS windows)
+
+# The Wine half of the release-artifact check (tests/package/check_artifacts.py): loads a DLL
+# from an unpacked artifact as an engine would.
+add_executable(sh_load_dll load_dll.c)
+set_target_properties(sh_load_dll PROPERTIES C_STANDARD 99)

@@ -45,6 +45,14 @@ static const struct struct_row kStructs[] = {
     {SH_STRUCT_RECORDING_STATUS, "sh_recording_status"},
     {SH_STRUCT_CHANNEL_STATISTICS, "sh_channel_statistics"},
     {SH_STRUCT_OUTPUT_STATUS, "sh_output_status"},
+    {SH_STRUCT_RECORDING_INFO, "sh_recording_info"},
+    {SH_STRUCT_RECORDED_IMU_SAMPLE, "sh_recorded_imu_sample"},
+    {SH_STRUCT_RECORDED_POSITION_SAMPLE, "sh_recorded_position_sample"},
+    {SH_STRUCT_RECORDING_DAMAGE, "sh_recording_damage"},
+    {SH_STRUCT_CUBE_TASK_DESC, "sh_cube_task_desc"},
+    {SH_STRUCT_CUBE_TASK_STATE, "sh_cube_task_state"},
+    {SH_STRUCT_CUBE_TRIAL, "sh_cube_trial"},
+    {SH_STRUCT_CUBE_SUMMARY, "sh_cube_summary"},
 };
 
 typedef uint32_t(SH_CALL* struct_size_fn)(sh_struct_type);

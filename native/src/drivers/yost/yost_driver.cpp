@@ -9,7 +9,9 @@
 #include "drivers/yost/clock_mapper.hpp"
 #include "drivers/yost/codec.hpp"
 #include "drivers/yost/device.hpp"
-#include "drivers/yost/serialport_api.hpp"
+#ifndef _WIN32
+#  include "drivers/yost/serialport_api.hpp"
+#endif
 
 namespace steadyhand::yost {
 namespace {
@@ -270,9 +272,11 @@ YostConfig parse_yost_uri(const Uri& uri) {
 
 std::unique_ptr<Driver> make_yost_driver(const Uri& uri) {
   YostConfig c = parse_yost_uri(uri);
+#ifndef _WIN32  // Windows refuses every transport but auto (the Win32 one) in the parser
   if (c.transport == TransportKind::SerialPort && !serialport_available()) {
     throw Error(SH_ERROR_UNSUPPORTED, "yost: transport=serialport: " + serialport_load_error());
   }
+#endif
   return std::make_unique<YostDriver>(std::move(c));
 }
 
