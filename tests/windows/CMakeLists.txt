@@ -115,3 +115,11 @@ set_tests_properties(${sh_import_tests} PROPERTIES TIMEOUT 60 LABELS windows)
 # from an unpacked artifact as an engine would.
 add_executable(sh_load_dll load_dll.c)
 set_target_properties(sh_load_dll PROPERTIES C_STANDARD 99)
+get_filename_component(sh_linux_build "${STEADYHAND_LINUX_CLI}" DIRECTORY)  # .../native/tools
+get_filename_component(sh_linux_build "${sh_linux_build}/../.." ABSOLUTE)
+add_test(NAME windows.artifacts_open_under_wine
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/artifacts_under_wine.sh ${PROJECT_SOURCE_DIR}
+          ${sh_linux_build} ${PROJECT_BINARY_DIR} ${PROJECT_VERSION}
+          ${CMAKE_CURRENT_BINARY_DIR}/artifacts $<TARGET_FILE:sh_load_dll> ${sh_wine_prefix})
+set_tests_properties(windows.artifacts_open_under_wine PROPERTIES TIMEOUT 300 LABELS windows
+                     PASS_REGULAR_EXPRESSION "artifact\\(s\\) opened, 0 problem\\(s\\)")
