@@ -5,6 +5,8 @@
 #   steadyhand-godot-X.Y.Z.zip                   addons/steadyhand/ with both platforms
 #   steadyhand-sdk-X.Y.Z-linux-x86_64.tar.gz     header, library, tool, CMake/pkg-config, docs
 #   steadyhand-sdk-X.Y.Z-windows-x86_64.zip      the same for Windows
+#   steadyhand-X.Y.Z-py3-none-manylinux_2_NN_x86_64.whl   the Python package (python/), tagged
+#                                                 for the glibc its library needs
 #   SHA256SUMS
 # then checks the shipped binaries' dependencies and opens every artifact as a user would.
 # Linux: preset package-linux (build/package-linux). Windows: preset windows-cross (mingw-w64 +
@@ -63,14 +65,31 @@ if [ "$linux_only" = 0 ]; then
           --wine-prefix "$wbuild/wine")
 fi
 
+say "python wheel (pip wheel ./python: scikit-build-core builds the library again)"
+wvenv="$stage/wheel-venv"
+python3 -m venv "$wvenv"
+"$wvenv/bin/pip" install -q --disable-pip-version-check wheel
+"$wvenv/bin/pip" wheel -q --disable-pip-version-check --no-deps -w "$stage/wheel" ./python
+mkdir -p "$stage/wheel/unpacked"
+"$wvenv/bin/python" -m zipfile -e "$stage"/wheel/steadyhand-*.whl "$stage/wheel/unpacked"
+
 say "the shipped binaries' dependencies"
-mapfile -t shipped < <(find "$stage" -type f \( -name '*.so*' -o -name '*.dll' -o -name '*.exe' -o -path '*/bin/steadyhand' \) | sort)
-python3 tests/package/check_deps.py --readme README.md "${shipped[@]}"
+mapfile -t shipped < <(find "$stage" -path "$stage/wheel-venv" -prune -o -type f \( -name '*.so*' -o -name '*.dll' -o -name '*.exe' -o -path '*/bin/steadyhand' \) -print | sort)
+deps=$(python3 tests/package/check_deps.py --readme README.md "${shipped[@]}") || { echo "$deps"; exit 1; }
+echo "$deps"
+glibc=$(echo "$deps" | sed -nE 's/^minimum glibc: ([0-9]+)\.([0-9]+) .*/\1_\2/p')
+[ -n "$glibc" ] || die "check_deps.py printed no minimum glibc"
 
 out=dist
 [ "$linux_only" = 1 ] && out=dist/linux-only
 say "artifacts -> $out/"
 python3 tools/packaging/assemble.py --source . --version "$version" --out "$out" "${platforms[@]}"
+# The wheel, tagged for the glibc its library really needs (PEP 600's manylinux_X_Y), beside the
+# artifacts and in SHA256SUMS.
+"$wvenv/bin/python" -m wheel tags --remove --platform-tag "manylinux_${glibc}_x86_64" \
+  "$stage"/wheel/steadyhand-*.whl >/dev/null
+cp "$stage"/wheel/steadyhand-*manylinux_"${glibc}"_x86_64.whl "$out/"
+(cd "$out" && sha256sum -- * | grep -v ' SHA256SUMS$' >SHA256SUMS.new && mv SHA256SUMS.new SHA256SUMS)
 say "opening each artifact as a user would"
 python3 tests/package/check_artifacts.py --source . --version "$version" --dist "$out" \
   --work build/package-unpacked "${check[@]}"
