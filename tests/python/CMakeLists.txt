@@ -1,7 +1,8 @@
 # The Python package (python/): its pytest suite, one CTest test per file, against the library
 # this build made (STEADYHAND_LIBRARY), in a venv with numpy and pytest from PyPI that the
-# fixture test makes once per build tree. Under ASan the sanitizer runtime is preloaded into
-# Python with leak detection off (the interpreter's own allocations are not ours to check);
+# fixture test makes once per build tree. Under ASan the sanitizer runtime (and libstdc++) is
+# preloaded into Python with leak detection off (the interpreter's own allocations are not
+# ours to check);
 # not under TSan: an uninstrumented interpreter's threads make its reports meaningless.
 if(STEADYHAND_SANITIZE MATCHES "thread")
   message(STATUS "steadyhand: the Python package's tests are not run under TSan")
@@ -29,9 +30,13 @@ set(env "STEADYHAND_LIBRARY=$<TARGET_FILE:steadyhand>"
         "PYTHONPATH=${PROJECT_SOURCE_DIR}/python/src"
         "PYTHONDONTWRITEBYTECODE=1")
 if(STEADYHAND_SANITIZE MATCHES "address")
+  # The ASan runtime must come first; libstdc++ with it, or ASan's __cxa_throw interceptor
+  # finds no real one (the interpreter does not link libstdc++: the library brings it later).
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE asan_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND env "LD_PRELOAD=${asan_rt}" "ASAN_OPTIONS=detect_leaks=0")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+                  OUTPUT_VARIABLE cxx_rt OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND env "LD_PRELOAD=${asan_rt}:${cxx_rt}" "ASAN_OPTIONS=detect_leaks=0")
 endif()
 file(GLOB py_tests RELATIVE ${PROJECT_SOURCE_DIR}/python/tests
      ${PROJECT_SOURCE_DIR}/python/tests/test_*.py)
