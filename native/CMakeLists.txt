@@ -60,6 +60,7 @@ else()
 endif()
 steadyhand_layer(steadyhand_base
   SOURCES src/base/latency_histogram.cpp src/base/uri.cpp src/base/names.cpp src/base/log.cpp
+          src/base/udp_socket_common.cpp
           ${sh_base_os}
   USES Eigen3::Eigen Threads::Threads)
 if(WIN32)

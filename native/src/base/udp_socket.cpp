@@ -32,25 +32,6 @@ sockaddr_in to_sockaddr(uint32_t addr_be, uint16_t port) {
 
 std::string error_text(int code) { return std::strerror(code); }
 
-std::string ipv4_to_string(uint32_t addr_be) {
-  char buf[INET_ADDRSTRLEN] = {0};
-  in_addr a{};
-  a.s_addr = addr_be;
-  inet_ntop(AF_INET, &a, buf, sizeof buf);
-  return buf;
-}
-
-std::string Endpoint::to_string() const {
-  return ipv4_to_string(addr_be) + ":" + std::to_string(port);
-}
-
-uint32_t ipv4_be(uint8_t a, uint8_t b, uint8_t c, uint8_t d) {
-  uint8_t bytes[4] = {a, b, c, d};
-  uint32_t v;
-  std::memcpy(&v, bytes, 4);
-  return v;
-}
-
 bool parse_ipv4(const std::string& text, uint32_t& addr_be) {
   in_addr a{};
   if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
@@ -72,19 +53,6 @@ uint32_t resolve_ipv4(const std::string& host) {
   v = reinterpret_cast<const sockaddr_in*>(res->ai_addr)->sin_addr.s_addr;
   freeaddrinfo(res);
   return v;
-}
-
-UdpSocket::~UdpSocket() { close(); }
-
-UdpSocket::UdpSocket(UdpSocket&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
-
-UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
-  if (this != &other) {
-    close();
-    fd_ = other.fd_;
-    other.fd_ = -1;
-  }
-  return *this;
 }
 
 void UdpSocket::open() {

@@ -53,23 +53,6 @@ std::string error_text(int code) {
   return text + " (" + std::to_string(code) + ")";
 }
 
-std::string ipv4_to_string(uint32_t addr_be) {
-  const auto* b = reinterpret_cast<const uint8_t*>(&addr_be);
-  return std::to_string(b[0]) + "." + std::to_string(b[1]) + "." + std::to_string(b[2]) + "." +
-         std::to_string(b[3]);
-}
-
-std::string Endpoint::to_string() const {
-  return ipv4_to_string(addr_be) + ":" + std::to_string(port);
-}
-
-uint32_t ipv4_be(uint8_t a, uint8_t b, uint8_t c, uint8_t d) {
-  uint8_t bytes[4] = {a, b, c, d};
-  uint32_t v;
-  std::memcpy(&v, bytes, 4);
-  return v;
-}
-
 bool parse_ipv4(const std::string& text, uint32_t& addr_be) {
   in_addr a{};
   if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
@@ -92,19 +75,6 @@ uint32_t resolve_ipv4(const std::string& host) {
   v = reinterpret_cast<const sockaddr_in*>(res->ai_addr)->sin_addr.s_addr;
   freeaddrinfo(res);
   return v;
-}
-
-UdpSocket::~UdpSocket() { close(); }
-
-UdpSocket::UdpSocket(UdpSocket&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
-
-UdpSocket& UdpSocket::operator=(UdpSocket&& other) noexcept {
-  if (this != &other) {
-    close();
-    fd_ = other.fd_;
-    other.fd_ = -1;
-  }
-  return *this;
 }
 
 void UdpSocket::open() {
