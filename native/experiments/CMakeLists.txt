@@ -7,6 +7,7 @@
 add_library(steadyhand_experiments STATIC
   src/cube_task.cpp
   src/static_test.cpp
+  src/static_plot_layout.cpp
   src/raster.cpp
 )
 target_include_directories(steadyhand_experiments

@@ -59,26 +59,58 @@ void Raster::line(double x0, double y0, double x1, double y1, Rgb c, int thickne
   }
 }
 
-void Raster::text(int x, int y, const std::string& s, Rgb c, int scale) {
+namespace {
+
+/// The quads of `s` in font units: x0, y0, x1, y1 each (x1 > x0, y1 > y0).
+std::vector<float> glyph_quads(const std::string& s) {
   static thread_local std::vector<char> buf(1 << 16);
   std::string copy = s;
   int quads =
       stb_easy_font_print(0, 0, copy.data(), nullptr, buf.data(), static_cast<int>(buf.size()));
   // Each vertex: x, y, z floats + 4 colour bytes = 16 bytes; 4 vertices per quad.
+  std::vector<float> out;
+  out.reserve(static_cast<size_t>(quads) * 4);
   for (int q = 0; q < quads; ++q) {
     const float* v0 = reinterpret_cast<const float*>(buf.data() + q * 64);
     const float* v2 = reinterpret_cast<const float*>(buf.data() + q * 64 + 32);
-    int qx0 = x + static_cast<int>(std::lround(v0[0] * static_cast<float>(scale)));
-    int qy0 = y + static_cast<int>(std::lround(v0[1] * static_cast<float>(scale)));
-    int qx1 = x + static_cast<int>(std::lround(v2[0] * static_cast<float>(scale)));
-    int qy1 = y + static_cast<int>(std::lround(v2[1] * static_cast<float>(scale)));
-    fill_rect(std::min(qx0, qx1), std::min(qy0, qy1), std::max(qx0, qx1), std::max(qy0, qy1), c);
+    out.insert(out.end(), {std::min(v0[0], v2[0]), std::min(v0[1], v2[1]), std::max(v0[0], v2[0]),
+                           std::max(v0[1], v2[1])});
+  }
+  return out;
+}
+
+int scaled(float v, int scale) {
+  return static_cast<int>(std::lround(v * static_cast<float>(scale)));
+}
+
+}  // namespace
+
+void Raster::text(int x, int y, const std::string& s, Rgb c, int scale) {
+  std::vector<float> q = glyph_quads(s);
+  for (size_t i = 0; i + 3 < q.size(); i += 4) {
+    fill_rect(x + scaled(q[i], scale), y + scaled(q[i + 1], scale), x + scaled(q[i + 2], scale),
+              y + scaled(q[i + 3], scale), c);
+  }
+}
+
+void Raster::text_vertical(int x, int y, const std::string& s, Rgb c, int scale) {
+  // Font (u, v) -> image (x + v, y + length - u): the glyphs' tops face left.
+  const int length = text_width(s, scale);
+  std::vector<float> q = glyph_quads(s);
+  for (size_t i = 0; i + 3 < q.size(); i += 4) {
+    fill_rect(x + scaled(q[i + 1], scale), y + length - scaled(q[i + 2], scale),
+              x + scaled(q[i + 3], scale), y + length - scaled(q[i], scale), c);
   }
 }
 
 int Raster::text_width(const std::string& s, int scale) {
   std::string copy = s;
   return stb_easy_font_width(copy.data()) * scale;
+}
+
+Rgb Raster::pixel(int x, int y) const {
+  size_t i = (static_cast<size_t>(y) * static_cast<size_t>(w_) + static_cast<size_t>(x)) * 3;
+  return {px_[i], px_[i + 1], px_[i + 2]};
 }
 
 bool Raster::write_png(const std::string& path) const {

@@ -23,7 +23,11 @@ class Raster {
   void line(double x0, double y0, double x1, double y1, Rgb c, int thickness = 1);
   /// Text at (x, y) (top-left), `scale` pixels per font unit (stb_easy_font is ~7 units high).
   void text(int x, int y, const std::string& s, Rgb c, int scale = 2);
+  /// The same text turned a quarter turn counter-clockwise (reads bottom to top, as a y-axis
+  /// label): its ink spans x .. x + 9 * scale and y .. y + text_width(s, scale).
+  void text_vertical(int x, int y, const std::string& s, Rgb c, int scale = 2);
   static int text_width(const std::string& s, int scale = 2);
+  Rgb pixel(int x, int y) const;  ///< (x, y) inside the raster
   bool write_png(const std::string& path) const;
 
  private:

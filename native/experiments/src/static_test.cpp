@@ -46,6 +46,13 @@ std::vector<sh_channel_info> imu_channels(const sh_tracker* t) {
   return out;
 }
 
+sh_filter_mode mode_of(const std::string& name) {
+  for (sh_filter_mode m : {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED}) {
+    if (name == mode_name(m)) return m;
+  }
+  return SH_FILTER_MODE_OFF;
+}
+
 }  // namespace
 
 const char* mode_name(sh_filter_mode m) {
@@ -248,87 +255,80 @@ bool StaticTest::write_csv(const std::string& path, std::string* error) const {
   return true;
 }
 
-bool StaticTest::write_png(const std::string& path, int width, int height,
-                           std::string* error) const {
+StaticPlotInput StaticTest::plot_input(int width, int height) const {
   // Segments in first-seen order, modes OFF, PAPER, IMPROVED.
-  std::vector<std::string> segments;
   std::vector<sh_filter_mode> modes;
+  StaticPlotInput in;
+  in.width = width;
+  in.height = height;
   for (const auto& s : series_) {
-    if (std::find(segments.begin(), segments.end(), s.segment) == segments.end())
-      segments.push_back(s.segment);
+    if (std::find(in.segments.begin(), in.segments.end(), s.segment) == in.segments.end())
+      in.segments.push_back(s.segment);
     if (std::find(modes.begin(), modes.end(), s.mode) == modes.end()) modes.push_back(s.mode);
   }
   std::sort(modes.begin(), modes.end());
-  if (segments.empty()) {
+  for (sh_filter_mode m : modes) in.modes.emplace_back(mode_name(m));
+  for (const auto& seg : in.segments) {
+    for (sh_filter_mode m : modes) {
+      int idx = find(seg, m);
+      bool have = idx >= 0 && !series_[static_cast<size_t>(idx)].drift_deg.empty();
+      in.drift_deg.push_back(have ? series_[static_cast<size_t>(idx)].drift_deg.back()
+                                  : std::numeric_limits<double>::quiet_NaN());
+    }
+  }
+  in.duration_s = options_.duration_s;
+  for (const auto& s : series_) {
+    if (!s.t_s.empty()) in.duration_s = std::max(in.duration_s, s.t_s.back());
+  }
+  if (!(in.duration_s > 0)) in.duration_s = 1;
+  return in;
+}
+
+bool StaticTest::write_png(const std::string& path, int width, int height,
+                           std::string* error) const {
+  const StaticPlotInput in = plot_input(width, height);
+  if (in.segments.empty()) {
     if (error) *error = "no IMU data was recorded, nothing to plot";
     return false;
   }
   const Rgb white{255, 255, 255}, black{0, 0, 0}, grey{200, 200, 200}, dark{90, 90, 90};
   const Rgb comp[4] = {{214, 39, 40}, {44, 160, 44}, {31, 119, 180}, {30, 30, 30}};
-  const char* comp_names[4] = {"qx", "qy", "qz", "qw"};
   Raster img(width, height, white);
-  const int top = 40, left = 40, bottom = 30;
-  const int cols = static_cast<int>(modes.size()), rows = static_cast<int>(segments.size());
-  const int cell_w = (img.width() - left) / cols, cell_h = (img.height() - top - bottom) / rows;
-  img.text(
-      left, 8,
-      "steadyhand static test: quaternion components, correction off vs on (cf. paper Figs. 11/12)",
-      black, 2);
-  int lx = left;
-  for (int c = 0; c < 4; ++c) {  // legend
-    img.fill_rect(lx, 26, lx + 18, 30, comp[c]);
-    img.text(lx + 22, 23, comp_names[c], black, 2);
-    lx += 70;
-  }
-  double tmax = options_.duration_s;
-  for (const auto& s : series_) {
-    if (!s.t_s.empty()) tmax = std::max(tmax, s.t_s.back());
-  }
-  if (!(tmax > 0)) tmax = 1;
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      int x0 = left + c * cell_w + 50, x1 = left + (c + 1) * cell_w - 10;
-      int y0 = top + r * cell_h + 22, y1 = top + (r + 1) * cell_h - 22;
-      if (x1 - x0 < 10 || y1 - y0 < 10) continue;
-      int idx = find(segments[static_cast<size_t>(r)], modes[static_cast<size_t>(c)]);
-      std::string title =
-          segments[static_cast<size_t>(r)] + " " + mode_name(modes[static_cast<size_t>(c)]);
-      if (idx >= 0 && !series_[static_cast<size_t>(idx)].drift_deg.empty()) {
-        char b[64];
-        std::snprintf(b, sizeof b, "  drift %.1f deg",
-                      series_[static_cast<size_t>(idx)].drift_deg.back());
-        title += b;
-      }
-      img.text(x0, y0 - 18, title, black, 2);
-      auto ymap = [&](double v) { return y1 - (v + 1.0) * 0.5 * (y1 - y0); };
-      auto xmap = [&](double t) { return x0 + t / tmax * (x1 - x0); };
-      for (double g : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
-        int y = static_cast<int>(std::lround(ymap(g)));
-        img.fill_rect(x0, y, x1, y + 1, g == 0.0 ? dark : grey);
-        char b[16];
-        std::snprintf(b, sizeof b, "%4.1f", g);
-        img.text(x0 - 44, y - 6, b, black, 2);
-      }
-      img.rect(x0, y0, x1 + 1, y1 + 1, black);
-      if (r == rows - 1) {
-        for (int k = 0; k <= 5; ++k) {
-          double t = tmax * k / 5.0;
-          int x = static_cast<int>(std::lround(xmap(t)));
-          char b[16];
-          std::snprintf(b, sizeof b, "%.0f", t);
-          img.text(x - Raster::text_width(b) / 2, y1 + 6, b, black, 2);
+  for (const PlotBox& b : layout_static_plot(in)) {
+    switch (b.part) {
+      case PlotPart::LegendSwatch:
+        img.fill_rect(b.x, b.y, b.x + b.w, b.y + b.h, comp[b.index]);
+        break;
+      case PlotPart::YAxisLabel: img.text_vertical(b.x, b.y, b.text, black, b.scale); break;
+      case PlotPart::PlotArea: {
+        const int x0 = b.x, y0 = b.y, x1 = b.x + b.w - 1, y1 = b.y + b.h - 1;
+        auto ymap = [&](double v) { return plot_value_y(v, b.y, b.h); };
+        auto xmap = [&](double t) { return x0 + t / in.duration_s * (x1 - x0); };
+        for (double g : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+          int y = static_cast<int>(std::lround(ymap(g)));
+          img.fill_rect(x0, y, x1 + 1, y + 1, g == 0.0 ? dark : grey);
         }
-        img.text(x1 - Raster::text_width("time (s)"),
-                 y1 + 20 > img.height() - 14 ? y1 - 16 : y1 + 20, "time (s)", black, 2);
-      }
-      if (idx < 0) continue;
-      const StaticSeries& s = series_[static_cast<size_t>(idx)];
-      for (int k = 0; k < 4; ++k) {
-        for (size_t i = 1; i < s.t_s.size(); ++i) {
-          img.line(xmap(s.t_s[i - 1]), ymap(s.q[i - 1][static_cast<size_t>(k)]), xmap(s.t_s[i]),
-                   ymap(s.q[i][static_cast<size_t>(k)]), comp[k], 2);
+        img.rect(x0, y0, x1 + 1, y1 + 1, black);
+        int idx = find(in.segments[static_cast<size_t>(b.row)],
+                       mode_of(in.modes[static_cast<size_t>(b.col)]));
+        if (idx < 0) break;
+        const StaticSeries& s = series_[static_cast<size_t>(idx)];
+        for (int k = 0; k < 4; ++k) {
+          for (size_t i = 1; i < s.t_s.size(); ++i) {
+            img.line(xmap(s.t_s[i - 1]), ymap(s.q[i - 1][static_cast<size_t>(k)]), xmap(s.t_s[i]),
+                     ymap(s.q[i][static_cast<size_t>(k)]), comp[k], 2);
+          }
         }
+        break;
       }
+      case PlotPart::XTick: {
+        // A short mark under the axis at the labelled time.
+        int x = b.x + b.w / 2, axis = b.y - kPlotGlyphUnits * b.scale / 2 - 4;
+        img.fill_rect(x, axis, x + 1, axis + 4, black);
+        img.text(b.x, b.y, b.text, black, b.scale);
+        break;
+      }
+      default: img.text(b.x, b.y, b.text, black, b.scale); break;
     }
   }
   if (!img.write_png(path)) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "steadyhand/steadyhand.h"
+#include "steadyhand_experiments/static_plot_layout.hpp"
 
 namespace steadyhand::experiments {
 
@@ -57,6 +58,8 @@ class StaticTest {
   /// PNG in the style of Figs. 11/12: a row per segment, a column per mode, the quaternion
   /// components over time.
   bool write_png(const std::string& path, int width, int height, std::string* error) const;
+  /// What write_png lays out at that size: rows, columns, final drifts, time span.
+  StaticPlotInput plot_input(int width, int height) const;
   /// One line per series: final drift and (if known) error, degrees.
   std::string summary() const;
 
