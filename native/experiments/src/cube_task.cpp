@@ -250,26 +250,55 @@ bool write_table1_csv(const std::string& path, const Table1& t, std::string* err
   return true;
 }
 
+double table1_value(const Table1& t, int row, int column) {
+  const Stat& s = column < kRedCubes ? t.cube[static_cast<size_t>(column)] : t.total;
+  switch (row) {
+    case 0: return s.mean;
+    case 1: return s.sd;
+    case 2: return s.min;
+    default: return s.max;
+  }
+}
+
 std::string format_table1(const Table1& t) {
-  std::string out;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%-6s %9s %9s %9s %9s %9s %9s\n", "", "1 front", "2 left",
-                "3 right", "4 up", "5 down", "total");
-  out += buf;
-  const char* names[] = {"Mean", "SD", "Min", "Max"};
-  for (int row = 0; row < 4; ++row) {
-    std::snprintf(buf, sizeof buf, "%-6s", names[row]);
-    out += buf;
-    for (int c = 0; c < kRedCubes + 1; ++c) {
-      const Stat& s = c < kRedCubes ? t.cube[static_cast<size_t>(c)] : t.total;
-      double v = row == 0 ? s.mean : row == 1 ? s.sd : row == 2 ? s.min : s.max;
-      std::snprintf(buf, sizeof buf, " %9.2f", v);
-      out += buf;
+  // Column widths: the widest of the header and the values; two spaces between columns.
+  const size_t stub_w = std::char_traits<char>::length(kTable1StubHeader);
+  std::array<size_t, kTable1Columns> w{};
+  std::array<std::array<std::string, kTable1Columns>, kTable1Rows> cells;
+  char buf[64];
+  for (int c = 0; c < kTable1Columns; ++c) {
+    w[static_cast<size_t>(c)] =
+        std::char_traits<char>::length(kTable1ColumnHeaders[static_cast<size_t>(c)]);
+    for (int r = 0; r < kTable1Rows; ++r) {
+      std::snprintf(buf, sizeof buf, "%.2f", table1_value(t, r, c));
+      cells[static_cast<size_t>(r)][static_cast<size_t>(c)] = buf;
+      w[static_cast<size_t>(c)] = std::max(w[static_cast<size_t>(c)], std::string(buf).size());
     }
+  }
+  auto pad_left = [](const std::string& s, size_t n) {
+    return std::string(n > s.size() ? n - s.size() : 0, ' ') + s;
+  };
+  auto pad_right = [](const std::string& s, size_t n) {
+    return s + std::string(n > s.size() ? n - s.size() : 0, ' ');
+  };
+  std::string out = std::string(kTable1Caption) + "\n";
+  // The spanning header, centred over the time columns between rules.
+  size_t span = 0;
+  for (size_t c = 0; c < w.size(); ++c) span += w[c] + 2;
+  span -= 2;
+  std::string label = std::string(" ") + kTable1Spanner + " ";
+  size_t rule = span > label.size() ? span - label.size() : 0;
+  out += std::string(stub_w + 2, ' ') + std::string(rule / 2, '-') + label +
+         std::string(rule - rule / 2, '-') + "\n";
+  out += kTable1StubHeader;
+  for (size_t c = 0; c < w.size(); ++c) out += "  " + pad_left(kTable1ColumnHeaders[c], w[c]);
+  out += "\n";
+  for (size_t r = 0; r < cells.size(); ++r) {
+    out += pad_right(kTable1RowNames[r], stub_w);
+    for (size_t c = 0; c < w.size(); ++c) out += "  " + pad_left(cells[r][c], w[c]);
     out += "\n";
   }
-  std::snprintf(buf, sizeof buf, "(n = %d trials; times in seconds; SD is the sample SD)\n",
-                t.total.n);
+  std::snprintf(buf, sizeof buf, "(n = %d trials; SD is the sample SD)\n", t.total.n);
   out += buf;
   return out;
 }

@@ -126,9 +126,29 @@ struct Table1 {
   Stat total;
 };
 Table1 table1(const std::vector<TrialResult>& results);
+/// The paper's Table 1 layout, for every front end that shows it (format_table1, the demo):
+/// a stub column of statistics under "Statistic values", then the red cubes and the total
+/// under the spanning header "Time in seconds".
+inline constexpr const char* kTable1Caption =
+    "Table 1. Statistical data of the time used to acquire red cubes";
+inline constexpr const char* kTable1StubHeader = "Statistic values";
+inline constexpr const char* kTable1Spanner = "Time in seconds";
+inline constexpr int kTable1Columns = kRedCubes + 1;
+inline constexpr std::array<const char*, kTable1Columns> kTable1ColumnHeaders = {
+    "1st cube (front)", "2nd cube (left)", "3rd cube (right)",
+    "4th cube (up)",    "5th cube (down)", "Total time"};
+inline constexpr int kTable1Rows = 4;
+inline constexpr std::array<const char*, kTable1Rows> kTable1RowNames = {"Mean", "SD", "Min",
+                                                                         "Max"};
+/// The value in row `row` (0..3: Mean, SD, Min, Max) and column `column` (0..4: the red cubes,
+/// 5: the total), seconds.
+double table1_value(const Table1& table, int row, int column);
+
 /// "statistic,front_s,...,total_s" with rows n, mean, sd, min, max.
 bool write_table1_csv(const std::string& path, const Table1& table, std::string* error);
-/// The table as aligned text, the paper's layout.
+/// The table as aligned text in the paper's layout: the caption, the spanning header over the
+/// six time columns, the column headers, the rows Mean, SD, Min, Max (two decimals, each value
+/// right-aligned under its header), then the number of trials.
 std::string format_table1(const Table1& table);
 
 }  // namespace steadyhand::experiments
