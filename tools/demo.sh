@@ -8,10 +8,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 if [ "${STEADYHAND_SKIP_INSTALL:-0}" != "1" ]; then
   tools/install-deps.sh
-  # The demo's own packages (GLFW, GL/EGL, Dear ImGui, stb; Xvfb for headless tests), in case
-  # install-deps.sh does not list them yet. The Mesa drivers come in as dependencies.
+  # The demo's own packages (GLFW, GL/EGL, Dear ImGui, stb; Xvfb and xdotool for the windowed
+  # tests), in case install-deps.sh does not list them yet. The Mesa drivers come in as
+  # dependencies.
   missing=""
-  for p in libglfw3-dev libgl-dev libegl-dev libopengl-dev libimgui-dev libstb-dev xvfb xauth; do
+  for p in libglfw3-dev libgl-dev libegl-dev libopengl-dev libimgui-dev libstb-dev xvfb xauth xdotool; do
     dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"
   done
   if [ -n "$missing" ]; then

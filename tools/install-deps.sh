@@ -15,7 +15,7 @@ apt-get install -y -q --no-install-recommends -o DPkg::Lock::Timeout=300 \
   socat iproute2 util-linux procps binutils abigail-tools \
   clang-14 libclang-rt-14-dev clang-format-14 \
   mono-mcs mono-runtime python3 python3-venv \
-  libglfw3-dev libgl-dev libegl-dev libopengl-dev mesa-utils xvfb xauth libimgui-dev libstb-dev \
+  libglfw3-dev libgl-dev libegl-dev libopengl-dev mesa-utils xvfb xauth xdotool libimgui-dev libstb-dev \
   g++-mingw-w64-x86-64-posix wine64
 # (mingw-w64 + Wine: the windows-cross preset, its tests run under /usr/lib/wine/wine64.)
 # The official Godot GDExtension header comes from crates.io (crate gdextension-api) through
