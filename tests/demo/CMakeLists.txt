@@ -18,3 +18,19 @@ steadyhand_gtest(demo_tests
 target_include_directories(demo_tests SYSTEM PRIVATE ${STB_DEMO_TESTS_INCLUDE_DIRS})
 target_compile_definitions(demo_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>")
 add_dependencies(demo_tests steadyhand_demo)
+
+# The demo checked as a person would look (issue 18): labels uncovered, the hand on the truth
+# with correction and off it without, a window driven by xdotool under Xvfb with a Yost emulator
+# on a pty. Not in sanitizer builds: Mesa's GL leaks under ASan and is uninstrumented for TSan;
+# the dev preset runs them.
+if(NOT STEADYHAND_SANITIZE AND TARGET steadyhand_cli)
+  steadyhand_gtest(demo_look_tests
+    SOURCES test_demo_look.cpp
+    LIBS steadyhand::steadyhand PkgConfig::STB_DEMO_TESTS nlohmann_json::nlohmann_json
+    LABELS gl
+    TIMEOUT 120)
+  target_include_directories(demo_look_tests SYSTEM PRIVATE ${STB_DEMO_TESTS_INCLUDE_DIRS})
+  target_compile_definitions(demo_look_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>"
+                                                     SH_CLI_EXE="$<TARGET_FILE:steadyhand_cli>")
+  add_dependencies(demo_look_tests steadyhand_demo steadyhand_cli)
+endif()
