@@ -11,9 +11,20 @@ add_executable(steadyhand_demo
   src/main.cpp
   src/options.cpp
   src/demo_app.cpp
+  src/tracking.cpp
+  src/experiments.cpp
+  src/camera_control.cpp
+  src/layout_report.cpp
   src/plots.cpp
   src/context.cpp
   src/renderer.cpp
+  src/render_adapter.cpp
+  src/panels/panel_layout.cpp
+  src/panels/pane_view.cpp
+  src/panels/source_panel.cpp
+  src/panels/status_panel.cpp
+  src/panels/plots_panel.cpp
+  src/panels/experiments_panel.cpp
 )
 target_include_directories(steadyhand_demo SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS})
 target_link_libraries(steadyhand_demo PRIVATE

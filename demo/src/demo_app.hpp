@@ -1,85 +1,82 @@
-// One run of the demo: the frame loop and what each frame does — read the trackers as a front
-// end would, keep the plots' history, advance the experiments, draw the views and the panels,
-// and (headless) take screenshots and decide when to stop. Uses only the public C API and the
-// experiments library.
+// One run of the demo: the frame loop. Each frame reads the tracker as a front end would (the
+// hand in the three modes, the truth, the events), advances the experiments, draws the panes
+// and the panels, records where everything went (LayoutReport) and, headless, takes the
+// screenshots (with their JSON and, --masks, the silhouettes) and decides when to stop. The
+// parts live in their own files: tracking, experiments, camera_control, panels/.
 #pragma once
 
 #include <chrono>
-#include <memory>
 #include <string>
 #include <vector>
 
+#include "camera_control.hpp"
 #include "context.hpp"
+#include "experiments.hpp"
+#include "layout_report.hpp"
 #include "options.hpp"
-#include "plots.hpp"
+#include "panels/panel_layout.hpp"
+#include "panels/plots_panel.hpp"
+#include "panels/source_panel.hpp"
+#include "panels/status_panel.hpp"
 #include "renderer.hpp"
-#include "steadyhand/steadyhand.h"
-#include "steadyhand_experiments/cube_task.hpp"
-#include "steadyhand_experiments/static_test.hpp"
+#include "tracking.hpp"
+
+struct ImFont;
 
 namespace demo {
 
 class DemoApp {
  public:
-  /// `tracker` (started, sources `sources`) drives the corrected view; `tracker_off` (may be
-  /// null) the uncorrected one. `reproducible`: the sources can be run again (sim, replay).
-  /// Every pointer must outlive the app; ImGui must be initialised.
-  DemoApp(Options& opt, Context& ctx, Renderer& renderer, sh_tracker* tracker,
-          sh_tracker* tracker_off, std::vector<sh_source_id> sources, bool reproducible);
+  /// `tracking` (started) and `ctx` (current) must outlive the app. `reproducible`: every
+  /// source can be run again (sim, replay). Sets up ImGui; init() must succeed before run().
+  DemoApp(Options& opt, Context& ctx, Tracking& tracking, bool reproducible);
+  ~DemoApp();
+  DemoApp(const DemoApp&) = delete;
+  DemoApp& operator=(const DemoApp&) = delete;
+  bool init(std::string* error);
 
   /// Runs frames until the window closes or the headless stop condition holds; the exit code.
   int run();
   /// What the run saw, on stdout (the tests read it).
-  void print_summary() const;
+  void print_summary();
 
  private:
-  void start_task();
-  void start_static();
+  struct Pane {
+    int mode;  // index into Tracking's modes
+    ScreenRect r;
+  };
   void read_inputs();
-  void record_history();
-  void advance_experiments();
   void begin_ui_frame(int fw, int fh);
-  void orbit_camera();
-  void draw_views(int fw, int fh);
-  void draw_status_panel();
-  void draw_plots_panel(int fw);
-  void draw_experiments_panel(int fh);
-  void draw_cube_task();
-  void draw_static_test();
+  std::vector<Pane> panes(const ScreenLayout& layout) const;
+  void draw_frame(int fw, int fh);
   /// Headless: screenshots and the stop condition; true on the last frame.
-  bool headless_step();
+  bool headless_step(int fw, int fh);
+  bool save_screenshot(const std::string& png_path, int fw, int fh);
+  void save_masks(int fw, int fh);
+  void write_layout_out(int fw, int fh);
 
   Options& opt_;
   Context& ctx_;
-  Renderer& renderer_;
-  sh_tracker* tracker_;
-  sh_tracker* tracker_off_;
-  std::vector<sh_source_id> sources_;
-  bool reproducible_;
+  Tracking& tracking_;
+  Renderer renderer_;
+  Experiments experiments_;
+  CameraControl camera_;
+  SourcePanel sources_;
+  PlotsPanel plots_;
+  ViewChoice view_;
+  LayoutReport report_;
+  std::vector<Pane> shown_;
+  ImFont* big_font_ = nullptr;
+  bool imgui_glfw_ = false;
 
-  std::unique_ptr<steadyhand::experiments::CubeTask> task_;
-  char subject_[64] = {};
-  int trials_ = 3;
-  bool task_saved_ = false;
-  std::string task_csv_, table_csv_;
-
-  std::unique_ptr<steadyhand::experiments::StaticTestSession> static_session_;
-  steadyhand::experiments::StaticTest* static_test_ = nullptr;
-  std::unique_ptr<steadyhand::experiments::StaticTest> static_on_main_;
-  bool static_saved_ = false;
-  std::string static_csv_, static_png_;
-
-  History hist_;
-  std::string view_;
-  bool correction_on_single_ = true;
   long frame_ = 0;
-  bool flexed_ = false, flexed_seen_ = false, have_truth_ = false;
-  std::chrono::steady_clock::time_point t_start_;
-  std::string last_event_;
+  int last_w_ = 0, last_h_ = 0;
+  bool flexed_seen_ = false;
   int flex_begins_ = 0;
   int frames_after_finish_ = 0;
   int exit_code_ = 0;
-  sh_hand_pose hp_{}, hp_off_{}, hp_truth_{};
+  std::string last_event_;
+  std::chrono::steady_clock::time_point t_start_, last_layout_out_{};
 };
 
 }  // namespace demo

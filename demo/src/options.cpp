@@ -26,9 +26,14 @@ const char* kUsageHead =
     "  --size WxH            frame size (default 1280x720)\n"
     "  --hand left|right     the hand shown and used by the task (default right)\n";
 const char* kUsageTail =
-    "  --view split|on|off   both views, or only the corrected / uncorrected one (default split)\n"
+    "  --view split|off|paper|improved   the three filters side by side (default), or one\n"
+    "                        large pane (keys 1 2 3, V toggles; on = improved, off = off)\n"
     "  --no-panels --no-hand --no-ghost --no-grid   hide parts of the frame (tests)\n"
-    "  --camera YAW,PITCH,DIST,TX,TY,TZ   the orbit camera (degrees, metres)\n"
+    "  --camera YAW,PITCH,DIST,TX,TY,TZ   a fixed orbit camera (degrees, metres); without it\n"
+    "                        the camera frames the hand and follows it\n"
+    "  --no-follow           frame the hand once, then keep the camera still\n"
+    "  --masks               headless: demo_mask_<MODE>_hand.png / _truth.png silhouettes\n"
+    "  --layout-out FILE     windowed: write the layout JSON to FILE (and FILE.png) every 0.3 s\n"
     "  --cube-task           start the cube task at once   --subject ID   --trials N (default 3)\n"
     "  --static-test         start the static test at once --static-minutes M (default 5)\n"
     "  --static-speed K      simulated static test: K times real time (default 30)\n";
@@ -47,7 +52,7 @@ void print_usage(FILE* f) {
   }
   std::fputs(kUsageHead, f);
   std::fprintf(f,
-               "  --mode improved|paper correction mode of the corrected view (default: the "
+               "  --mode improved|paper the tracker's own mode (events, cube task; default: the "
                "library's,\n                        %s)\n",
                name);
   std::fputs(kUsageTail, f);
@@ -149,8 +154,9 @@ int parse(int argc, char** argv, Options* o) {
     } else if (a == "--view") {
       if (!value(&v)) return 2;
       o->view = v;
-      if (o->view != "split" && o->view != "on" && o->view != "off") {
-        return std::fprintf(stderr, "steadyhand_demo: --view split|on|off\n"), 2;
+      if (o->view == "on") o->view = "improved";  // the names before three panes
+      if (o->view != "split" && o->view != "off" && o->view != "paper" && o->view != "improved") {
+        return std::fprintf(stderr, "steadyhand_demo: --view split|off|paper|improved\n"), 2;
       }
     } else if (a == "--no-panels") {
       o->panels = false;
@@ -174,6 +180,14 @@ int parse(int argc, char** argv, Options* o) {
       o->camera.pitch_deg = std::clamp(c[1], -89.0f, 89.0f);
       o->camera.distance_m = c[2];
       o->camera.target = {c[3], c[4], c[5]};
+      o->camera_given = true;
+    } else if (a == "--no-follow") {
+      o->follow = false;
+    } else if (a == "--masks") {
+      o->masks = true;
+    } else if (a == "--layout-out") {
+      if (!value(&v)) return 2;
+      o->layout_out = v;
     } else if (a == "--cube-task") {
       o->cube_task = true;
     } else if (a == "--subject") {

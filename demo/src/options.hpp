@@ -23,9 +23,13 @@ struct Options {
   int width = 1280, height = 720;
   sh_hand hand = SH_HAND_RIGHT;
   sh_filter_mode mode = library_default_mode();  // --mode overrides it
-  std::string view = "split";
+  std::string view = "split";                    // split | off | paper | improved
   bool panels = true, draw_hand = true, ghost = true, grid = true;
   OrbitCamera camera;
+  bool camera_given = false;  // --camera: fixed, no framing
+  bool follow = true;         // without --camera: the camera follows the hand (--no-follow)
+  bool masks = false;         // headless: silhouette PNGs beside demo.png
+  std::string layout_out;     // windowed: the layout JSON (and FILE.png) every ~0.3 s
   bool cube_task = false, static_test = false;
   std::string subject = "sim01";
   int trials = 3;

@@ -1,5 +1,5 @@
-// The live plots: a rolling history of the IMU channels' states and an ImGui box that draws
-// several series in one.
+// The live plots: a rolling history (the last 10 s) of the IMU channels' states and of each
+// mode's error, and an ImGui box that draws several series against time with labelled axes.
 #pragma once
 
 #include <deque>
@@ -11,28 +11,39 @@
 
 namespace demo {
 
-/// Rolling history for the live plots.
+/// Rolling history for the live plots: rows of the last kSpan_s seconds.
 struct History {
-  static constexpr size_t kMax = 600;
+  static constexpr double kSpan_s = 10.0;
+  static constexpr size_t kMaxRows = 4000;
   struct Row {
-    double t;
-    float q[3][4];   // palm, index proximal, index intermediate (corrected)
-    float bias[3];   // |estimated gyro bias|, deg/s
-    float alpha[3];  // stillness alpha
-    float err[3];    // error to truth, deg (NaN if unknown)
+    double t_s;
+    float q[3][4];        // palm, index proximal, index intermediate (the tracker's own mode)
+    float bias_deg_s[3];  // |estimated gyro bias|
+    float alpha[3];       // stillness alpha
+    float mode_deg[3];    // OFF, PAPER, IMPROVED: error to truth (or drift since start); NaN
+    bool mode_is_error;   // mode_deg is the error to the truth (else the drift since start)
   };
   std::deque<Row> rows;
   void push(const Row& r) {
     rows.push_back(r);
-    if (rows.size() > kMax) rows.pop_front();
+    while (rows.size() > kMaxRows || (rows.size() > 1 && r.t_s - rows.front().t_s > kSpan_s))
+      rows.pop_front();
   }
 };
 
-/// The angle between two orientations, degrees.
-float angle_deg(const sh_quat& a, const sh_quat& b);
+/// One plot's axes: the y range, its unit ("deg", "deg/s", "" for unitless) and the time span,
+/// ending at the last sample (ticks -span .. 0 s), or from 0 when `from_zero` (ticks 0 .. span).
+struct PlotAxes {
+  float lo, hi;
+  const char* y_unit;
+  double span_s = History::kSpan_s;
+  bool from_zero = false;
+};
 
-/// Several series in one ImGui plot box; non-finite points are gaps.
-void plot_lines(const char* label, const std::vector<std::vector<float>>& series,
-                const ImU32* colours, float lo, float hi, ImVec2 size);
+/// Several series (values at times t_s) in one box: the title with the y unit ("TITLE, deg" or
+/// "TITLE (unitless)"), y ticks (lo, hi), the time axis in s under it; non-finite points are gaps.
+void plot_lines(const char* title, const std::vector<double>& t_s,
+                const std::vector<std::vector<float>>& series, const ImU32* colours,
+                const PlotAxes& axes, ImVec2 size);
 
 }  // namespace demo

@@ -188,7 +188,7 @@ void Renderer::cube(V3 centre, float edge, Rgba c) {
   box(translation(centre) * scaling({edge, edge, edge}), c);
 }
 
-void Renderer::hand(const sh_hand_pose& hp, bool flexed, bool ghost) {
+void Renderer::hand(const sh_hand_pose& hp, bool flexed, bool ghost, const Rgba* flat) {
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
     const sh_pose& p = hp.segments[s];
     const uint32_t need = SH_POSE_ORIENTATION_VALID | SH_POSE_POSITION_VALID;
@@ -231,6 +231,8 @@ void Renderer::hand(const sh_hand_pose& hp, bool flexed, bool ghost) {
     bool inferred = (p.flags & SH_POSE_INFERRED) || !(p.flags & SH_POSE_ORIENTATION_TRACKED);
     Rgba col = flexed ? kFlexed : inferred ? kInferred : kSkin;
     if (flexed && inferred) col = {0.45f, 0.75f, 0.50f, 1.0f};
+    // Flat: above 1 / (the darkest shade, 0.55), so that the framebuffer clamps it to 1.
+    if (flat) col = {flat->r * 1.9f, flat->g * 1.9f, flat->b * 1.9f, 1.0f};
     box(model, col);
   }
 }

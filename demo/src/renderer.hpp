@@ -26,8 +26,9 @@ class Renderer {
   void box(const M4& model, Rgba colour);
   void line(V3 a, V3 b, Rgba colour);
   void grid_and_axes();
-  /// One solid per segment of a hand pose; ghost: edges only.
-  void hand(const sh_hand_pose& pose, bool flexed, bool ghost);
+  /// One solid per segment of a hand pose; ghost: edges only; `flat` (may be null): every
+  /// solid in that colour at full brightness (components 0 or 1: silhouettes).
+  void hand(const sh_hand_pose& pose, bool flexed, bool ghost, const Rgba* flat = nullptr);
   /// A translucent cube (the task's cubes), centre and edge in metres.
   void cube(V3 centre, float edge, Rgba colour);
   /// Draws the queued lines and translucent boxes.

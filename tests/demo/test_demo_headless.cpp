@@ -157,7 +157,7 @@ TEST(DemoHeadless, HandPixelsAtTheProjectedPalmAndNoneWithoutTheHand) {
   TempDir with("demo-hand"), without("demo-nohand");
   std::string common =
       std::string(
-          "--no-panels --view on --no-ghost --size 320x240 --until finished --frames 2000 ") +
+          "--no-panels --view improved --no-ghost --size 320x240 --until finished --frames 2000 ") +
       kCamera + " " + kStaticUri;
   ProcessResult a = run_demo("--out " + shell_quote(with.path()) + " " + common);
   ASSERT_EQ(a.exit_code, 0);
@@ -182,10 +182,10 @@ TEST(DemoHeadless, HandPixelsAtTheProjectedPalmAndNoneWithoutTheHand) {
 
 TEST(DemoHeadless, TheHandTurnsGreenWhileTheIndexIsFlexed) {
   TempDir dir("demo-flex");
-  ProcessResult r =
-      run_demo("--no-panels --view on --no-ghost --size 320x240 --until flexed --frames 3000 " +
-               std::string(kCamera) + " --out " + shell_quote(dir.path()) +
-               " 'sim:?motion=flex&realtime=0&duration_s=20&speed=4'");
+  ProcessResult r = run_demo(
+      "--no-panels --view improved --no-ghost --size 320x240 --until flexed --frames 3000 " +
+      std::string(kCamera) + " --out " + shell_quote(dir.path()) +
+      " 'sim:?motion=flex&realtime=0&duration_s=20&speed=4'");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_EQ(printed_int_after(r.out, "\nflexed "), 1) << "the run ended without a flexed frame";
   double p[3], px = 0, py = 0;
