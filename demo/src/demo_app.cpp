@@ -150,8 +150,8 @@ void DemoApp::draw_frame(int fw, int fh) {
     draw_status_panel(view_, camera_, tracking_, ctx_.backend_name(), last_event_,
                       {layout.status, resized}, report_);
     sources_.draw(tracking_, {layout.sources, resized}, report_);
-    plots_.draw({layout.plots, resized}, report_);
-    draw_experiments_panel(experiments_, {layout.experiments, resized}, report_);
+    plots_.draw({layout.plots, resized});
+    draw_experiments_panel(experiments_, {layout.experiments, resized});
   }
   shown_ = panes(layout);
   // One camera for every pane, framing the hands shown.

@@ -50,15 +50,6 @@ void LayoutReport::begin_frame() {
   panes_.clear();
 }
 
-void LayoutReport::window() {
-  ImVec2 p = ImGui::GetWindowPos(), s = ImGui::GetWindowSize();
-  // The window's name as the user sees it (without an "##id" suffix).
-  std::string name = ImGui::GetCurrentWindow()->Name;
-  size_t hash = name.find("##");
-  if (hash != std::string::npos) name.resize(hash);
-  windows_.push_back({name, {p.x, p.y, s.x, s.y}, 0});
-}
-
 void LayoutReport::widget(const char* name) {
   ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
   widgets_.push_back({name, {a.x, a.y, b.x - a.x, b.y - a.y}, 0});
@@ -75,17 +66,18 @@ void LayoutReport::pane(const ModeView& v, ScreenRect r) {
 }
 
 void LayoutReport::resolve_order() {
+  // Every window drawn this frame, popups and tooltips included, in ImGui's display order
+  // (back to front), with the rect it was drawn at.
   ImGuiContext& g = *ImGui::GetCurrentContext();
+  windows_.clear();
   int z = 0;
-  for (ImGuiWindow* w : g.Windows) {  // display order, back to front
-    if (!w->Active || (w->Flags & ImGuiWindowFlags_ChildWindow)) continue;
+  for (ImGuiWindow* w : g.Windows) {
+    if (!w->Active || w->Hidden || (w->Flags & ImGuiWindowFlags_ChildWindow)) continue;
+    if (w->DrawList->CmdBuffer.Size == 0 || w->DrawList->VtxBuffer.Size == 0) continue;
     std::string name = w->Name;
     size_t hash = name.find("##");
-    if (hash != std::string::npos) name.resize(hash);
-    for (auto& rec : windows_) {
-      if (rec.name == name) rec.z = z;
-    }
-    ++z;
+    if (hash != std::string::npos && hash > 0) name.resize(hash);
+    windows_.push_back({name, {w->Pos.x, w->Pos.y, w->Size.x, w->Size.y}, z++});
   }
   for (auto& l : labels_) l.z = z++;  // the foreground layer, over every window
 }

@@ -20,15 +20,13 @@ class LayoutReport {
  public:
   /// Forgets the last frame's records.
   void begin_frame();
-  /// Inside ImGui::Begin/End: the current window's name and rect.
-  void window();
   /// Right after an ImGui item: its rect under `name`.
   void widget(const char* name);
   void label(const std::string& name, const std::string& text, ScreenRect r,
              const unsigned char colour[3]);
   void pane(const ModeView& v, ScreenRect r);
-  /// After ImGui::Render: the windows' order from ImGui's display list (back to front); the
-  /// labels come after every window (they are drawn on top of all of them).
+  /// After ImGui::Render: every window drawn (rect, place in ImGui's display order, back to
+  /// front); the labels come after every window (they are drawn on top of all of them).
   void resolve_order();
 
   /// The JSON of this frame; `with_state`: also sources, recording and view.

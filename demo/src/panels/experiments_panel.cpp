@@ -79,10 +79,9 @@ void draw_static_test(Experiments& x) {
 
 }  // namespace
 
-void draw_experiments_panel(Experiments& x, const PanelPlace& place, LayoutReport& report) {
+void draw_experiments_panel(Experiments& x, const PanelPlace& place) {
   place_next_window(place);
   ImGui::Begin("Experiments");
-  report.window();
   if (ImGui::CollapsingHeader("Cube task (docs/cube-task.md)", ImGuiTreeNodeFlags_DefaultOpen)) {
     draw_cube_task(x);
   }

@@ -4,12 +4,10 @@
 #pragma once
 
 #include "../experiments.hpp"
-#include "../layout_report.hpp"
 #include "panel_layout.hpp"
 
 namespace demo {
 
-void draw_experiments_panel(Experiments& experiments, const PanelPlace& place,
-                            LayoutReport& report);
+void draw_experiments_panel(Experiments& experiments, const PanelPlace& place);
 
 }  // namespace demo

@@ -66,8 +66,8 @@ void draw_pane_label(const ModeView& v, int mode_index, const ScreenRect& r, ImF
     caption = "drift since start: palm turn (no truth known)";
   }
   ImFont* small = ImGui::GetFont();
-  // The large font unless the pane is too narrow for it.
-  ImFont* font = big && big->CalcTextSizeA(big->FontSize, 1e9f, 0, head).x + 24 < r.w ? big : small;
+  // The large font unless the panes are too narrow for it (the same in every pane).
+  ImFont* font = big && r.w >= 380 ? big : small;
   const float pad = 6;
   ImVec2 head_size = font->CalcTextSizeA(font->FontSize, 1e9f, 0, head);
   ImVec2 cap_size = small->CalcTextSizeA(small->FontSize, 1e9f, 0, caption);

@@ -52,10 +52,9 @@ void PlotsPanel::record(const Tracking& t, double now_s) {
   hist_.push(row);
 }
 
-void PlotsPanel::draw(const PanelPlace& place, LayoutReport& report) {
+void PlotsPanel::draw(const PanelPlace& place) {
   place_next_window(place);
   ImGui::Begin("Live plots (last 10 s)");
-  report.window();
   std::vector<double> t;
   for (const auto& r : hist_.rows) t.push_back(r.t_s);
   const float avail = ImGui::GetContentRegionAvail().x;

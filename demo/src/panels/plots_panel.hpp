@@ -14,7 +14,7 @@ class PlotsPanel {
  public:
   /// This frame's row of the history, `now_s` on the demo's clock.
   void record(const Tracking& tracking, double now_s);
-  void draw(const PanelPlace& place, LayoutReport& report);
+  void draw(const PanelPlace& place);
   const History& history() const { return hist_; }
 
  private:

@@ -249,7 +249,6 @@ void SourcePanel::draw(Tracking& t, const PanelPlace& place, LayoutReport& repor
   if (std::chrono::steady_clock::now() - last_refresh_ > std::chrono::seconds(3)) refresh_ports();
   place_next_window(place);
   ImGui::Begin("Sources");
-  report.window();
   draw_ports(t, report);
   draw_network_and_files(t, report);
   ImGui::Separator();

@@ -22,7 +22,6 @@ void draw_status_panel(ViewChoice& view, CameraControl& camera, const Tracking& 
   ImGui::Begin(
       "Status", nullptr,
       ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoScrollbar);
-  report.window();
   ImGui::AlignTextToFramePadding();
   ImGui::Text("%s, %.0f fps", backend, static_cast<double>(ImGui::GetIO().Framerate));
   ImGui::SameLine(0, 24);
