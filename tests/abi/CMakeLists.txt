@@ -105,7 +105,7 @@ add_test(NAME abi_versions.future_header_grows_every_struct
                  ${PROJECT_SOURCE_DIR}/native/include/steadyhand/steadyhand.h
                  ${CMAKE_CURRENT_BINARY_DIR}/future_check.h)
 set_tests_properties(abi_versions.future_header_grows_every_struct PROPERTIES
-  LABELS robustness PASS_REGULAR_EXPRESSION "grew sh_tracker_desc, sh_channel_info, sh_channel_state, sh_channel_statistics, sh_source_status, sh_filter_params, sh_filter_state, sh_recording_status, sh_recording_info, sh_output_status, sh_cube_task_desc, sh_cube_task_state, sh_cube_trial, sh_cube_summary")
+  LABELS robustness PASS_REGULAR_EXPRESSION "grew sh_tracker_desc, sh_channel_info, sh_channel_state, sh_channel_statistics, sh_source_status, sh_serial_port_info, sh_filter_params, sh_filter_state, sh_recording_status, sh_recording_info, sh_output_status, sh_cube_task_desc, sh_cube_task_state, sh_cube_trial, sh_cube_summary")
 
 # The exports and the ABI baseline (docs/abi.md "ABI check").
 set(header_dir ${PROJECT_SOURCE_DIR}/native/include/steadyhand)

@@ -63,6 +63,7 @@ static struct {
   sh_result (*filter_update)(sh_filter*, const float*, const float*, const float*, double);
   sh_result (*filter_get_params)(const sh_filter*, sh_filter_params*);
   sh_result (*filter_get_state)(const sh_filter*, sh_filter_state*);
+  sh_result (*serial_ports)(uint32_t, uint32_t*, sh_serial_port_info*);
   uint32_t (*struct_size)(sh_struct_type);
   const char* (*last_error)(void);
 } api;
@@ -90,6 +91,7 @@ static int load(const char* path) {
   SYM(start, "sh_tracker_start");
   SYM(stop, "sh_tracker_stop");
   SYM(enumerate, "sh_tracker_enumerate_channels");
+  SYM(serial_ports, "sh_enumerate_serial_ports");
   SYM(channel_state, "sh_tracker_get_channel_state");
   SYM(source_status, "sh_tracker_get_source_status");
   SYM(recording_status, "sh_tracker_get_recording_status");
@@ -257,6 +259,29 @@ static void test_filter(void) {
 
 /* The cube task: its descriptor in and its three output structs out, across versions; one
  * synthetic trial (a pose at the origin, six flexes at the cube centres the state gives). */
+/* The serial ports with the caller's stride. A machine may have none: then only the count. */
+static void test_serial_ports(void) {
+  struct entry {
+    sh_serial_port_info p;
+  } list[16];
+  uint32_t n = 0, i, written = min_u32((uint32_t)sizeof(sh_serial_port_info),
+                                       api.struct_size(SH_STRUCT_SERIAL_PORT_INFO));
+  int strides = 1;
+  sh_result r;
+  memset(list, CANARY, sizeof list);
+  for (i = 0; i < 16; ++i) list[i].p.struct_size = (uint32_t)sizeof(sh_serial_port_info);
+  r = api.serial_ports(16, &n, &list[0].p);
+  check(r == SH_OK || r == SH_ERROR_SIZE_INSUFFICIENT, "enumerate_serial_ports");
+  if (r != SH_OK && r != SH_ERROR_SIZE_INSUFFICIENT) printf("    %s\n", api.last_error());
+  for (i = 0; i < n && i < 16; ++i) {
+    if (list[i].p.struct_size != written ||
+        !intact(&list[i], written, sizeof(sh_serial_port_info)) || list[i].p.path[0] == 0)
+      strides = 0;
+  }
+  printf("[%s]      %u serial port(s)\n", label, n);
+  check(strides, "enumerate_serial_ports: each entry written up to its struct_size only");
+}
+
 static void test_cube_task(void) {
   struct {
     sh_cube_task_desc d;
@@ -418,6 +443,7 @@ int main(int argc, char** argv) {
   test_filter();
   test_tracker();
   test_cube_task();
+  test_serial_ports();
   printf("[%s] %d failure(s)\n", label, failures);
   return failures ? 1 : 0;
 }

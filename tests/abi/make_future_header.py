@@ -27,8 +27,8 @@ def main():
     with open(src, encoding="utf-8") as f:
         text = f.read()
     out, grown = grow(text)
-    if len(grown) < 14:
-        sys.exit("make_future_header: expected 14 growable structs, found %d: %s" % (len(grown), grown))
+    if len(grown) < 15:
+        sys.exit("make_future_header: expected 15 growable structs, found %d: %s" % (len(grown), grown))
     out = out.replace("#define STEADYHAND_H\n", "#define STEADYHAND_H\n#define SH_ABI_FUTURE 1\n", 1)
     with open(dst, "w", encoding="utf-8") as f:
         f.write(out)

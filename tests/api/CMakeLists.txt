@@ -12,6 +12,8 @@ steadyhand_gtest(api_tests
     test_calibration.cpp
     test_standalone_filter.cpp
     test_filter_batch.cpp
+    test_compare_modes.cpp
+    test_serial_ports.cpp
   LIBS steadyhand::steadyhand
   LABELS robustness)
 

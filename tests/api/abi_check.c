@@ -66,6 +66,8 @@ int main(void) {
       check("sh_cube_task_state", (unsigned)sizeof(sh_cube_task_state), SH_STRUCT_CUBE_TASK_STATE);
   failures += check("sh_cube_trial", (unsigned)sizeof(sh_cube_trial), SH_STRUCT_CUBE_TRIAL);
   failures += check("sh_cube_summary", (unsigned)sizeof(sh_cube_summary), SH_STRUCT_CUBE_SUMMARY);
+  failures += check("sh_serial_port_info", (unsigned)sizeof(sh_serial_port_info),
+                    SH_STRUCT_SERIAL_PORT_INFO);
   if (sh_get_api_version() != SH_API_VERSION) {
     printf("FAIL api version: library %u, header %u\n", sh_get_api_version(),
            (unsigned)SH_API_VERSION);

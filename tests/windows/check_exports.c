@@ -53,6 +53,7 @@ static const struct struct_row kStructs[] = {
     {SH_STRUCT_CUBE_TASK_STATE, "sh_cube_task_state"},
     {SH_STRUCT_CUBE_TRIAL, "sh_cube_trial"},
     {SH_STRUCT_CUBE_SUMMARY, "sh_cube_summary"},
+    {SH_STRUCT_SERIAL_PORT_INFO, "sh_serial_port_info"},
 };
 
 typedef uint32_t(SH_CALL* struct_size_fn)(sh_struct_type);

@@ -346,13 +346,25 @@ typedef uint32_t sh_source_id;
 typedef uint32_t sh_channel_id;
 #define SH_INVALID_ID 0xFFFFFFFFu
 
+/** Flags of sh_tracker_desc::flags. Unknown bits are refused (SH_ERROR_INVALID_ARGUMENT). */
+typedef enum sh_tracker_flags {
+  /**
+   * Every IMU channel also runs SH_FILTER_MODE_PAPER and SH_FILTER_MODE_IMPROVED alongside
+   * (SH_FILTER_MODE_OFF always runs), on the same samples and parameters, so that
+   * sh_tracker_get_hand_pose_in_mode can show the hand in any mode at once (the demo's three
+   * panes, comparisons). Costs two more filter updates per IMU sample. @since 0.2
+   */
+  SH_TRACKER_COMPARE_MODES = 1u << 0,
+  SH_TRACKER_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_tracker_flags;
+
 /** Tracker descriptor. 40 bytes on 64-bit platforms; layout pinned (docs/abi.md). */
 typedef struct sh_tracker_desc {
   uint32_t struct_size;         /**< sizeof(sh_tracker_desc) */
   uint32_t api_version;         /**< SH_API_VERSION */
   sh_convention convention;     /**< convention of every pose handed out */
   sh_filter_mode filter_mode;   /**< correction mode of every IMU channel */
-  uint32_t flags;               /**< reserved, set 0 */
+  uint32_t flags;               /**< sh_tracker_flags (0.1: reserved, set 0) */
   sh_log_level log_level;       /**< least severe level delivered to log_callback */
   sh_log_fn log_callback;       /**< may be NULL (then STEADYHAND_DEBUG=1 logs to stderr) */
   void* log_user;               /**< passed to log_callback */
@@ -494,6 +506,25 @@ SH_API sh_result SH_CALL sh_tracker_get_segment_pose(const sh_tracker* tracker, 
  */
 SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_hand hand,
                                                   sh_hand_pose* out_hand);
+
+/**
+ * Reads a hand as correction mode `mode` sees it, from the same samples as the tracker's own
+ * mode: the hand solved at this read from each bound IMU channel's filter running in `mode`
+ * (through the same mountings, heading alignment and wrist position; STALE judged as for
+ * sh_tracker_get_hand_pose; SH_HAND_INDEX_FLEXED is the tracker's own mode's). For the mode
+ * the channels run as their own it is the hand sh_tracker_get_hand_pose gives.
+ * SH_FILTER_MODE_OFF always works (every IMU channel runs it alongside); the other corrected
+ * mode needs SH_TRACKER_COMPARE_MODES at sh_tracker_create. A hand with no data is not an
+ * error: out_hand->flags is then 0.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (bad hand or mode, NULL out),
+ *         SH_ERROR_INVALID_STATE (a corrected mode other than the tracker's without
+ *         SH_TRACKER_COMPARE_MODES: the message says so).
+ * @thread_safety any thread; not wait-free (it solves the hand: a few microseconds), never
+ *         blocks a driver thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_get_hand_pose_in_mode(const sh_tracker* tracker, sh_hand hand,
+                                                          sh_filter_mode mode,
+                                                          sh_hand_pose* out_hand);
 
 /**
  * Reads a segment's ground-truth pose where the sources know it (the simulator): the same
@@ -708,6 +739,52 @@ typedef struct sh_source_status {
 SH_API sh_result SH_CALL sh_tracker_get_source_status(const sh_tracker* tracker,
                                                       sh_source_id source,
                                                       sh_source_status* out_status);
+
+/* ---------------------------------------------------------------------------------------------
+ * Serial ports
+ * ------------------------------------------------------------------------------------------- */
+
+/** Flags of sh_serial_port_info::flags. */
+typedef enum sh_serial_port_flags {
+  SH_SERIAL_PORT_USB = 1u << 0,  /**< a USB device: usb_vid and usb_pid are known */
+  SH_SERIAL_PORT_YOST = 1u << 1, /**< Yost Labs' USB vendor id (0x2476): a 3-Space sensor */
+  /** A Yost 3-Space 3.0 device (product id rule, docs/yost.md): this library cannot drive it. */
+  SH_SERIAL_PORT_YOST_V3 = 1u << 2,
+  SH_SERIAL_PORT_FLAGS_MAX_ENUM = 0x7FFFFFFF
+} sh_serial_port_flags;
+
+/**
+ * One serial port of this machine. 464 bytes; growable (struct_size rules, docs/abi.md).
+ * Strings are NUL-terminated and truncated to fit.
+ */
+typedef struct sh_serial_port_info {
+  uint32_t struct_size;      /**< set by the caller in element 0 (0 in the others or the same) */
+  uint32_t flags;            /**< sh_serial_port_flags */
+  uint16_t usb_vid;          /**< USB vendor id (SH_SERIAL_PORT_USB), else 0 */
+  uint16_t usb_pid;          /**< USB product id (SH_SERIAL_PORT_USB), else 0 */
+  uint32_t reserved;         /**< zero */
+  char path[256];            /**< "/dev/ttyACM0", "COM3": the PATH of "yost:PATH?segment=.." */
+  char description[128];     /**< the product or driver's name, "" if unknown */
+  char serial_number[64];    /**< the USB serial number, "" if unknown */
+} sh_serial_port_info;
+
+/**
+ * Lists the serial ports present now, in the system's order: on Linux through libserialport
+ * (loaded at the first call, docs/packaging.md), USB ids included; on Windows the COM ports
+ * of the registry (no USB ids: probe a port to identify it). Pseudo-terminals (the Yost
+ * emulator's ports) are never listed; open them by path. The array's stride is
+ * out_ports[0].struct_size (0: this library's size), as for sh_tracker_enumerate_channels.
+ * @param capacity  entries out_ports has room for (0 and NULL: only count; that call returns
+ *        SH_ERROR_SIZE_INSUFFICIENT when there are ports, like every two-call list).
+ * @param out_count  receives the number of ports found, even when it exceeds capacity.
+ * @errors SH_ERROR_INVALID_ARGUMENT (NULL), SH_ERROR_STRUCT_SIZE, SH_ERROR_SIZE_INSUFFICIENT
+ *         (more ports than capacity: the first capacity are written), SH_ERROR_UNSUPPORTED
+ *         (Linux: libserialport cannot be loaded; the message says where it looked),
+ *         SH_ERROR_IO (the system refused the listing).
+ * @thread_safety any thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_enumerate_serial_ports(uint32_t capacity, uint32_t* out_count,
+                                                   sh_serial_port_info* out_ports);
 
 typedef enum sh_event_type {
   SH_EVENT_NONE = 0,
@@ -1534,7 +1611,8 @@ typedef enum sh_struct_type {
   SH_STRUCT_CUBE_TASK_STATE = 17,
   SH_STRUCT_CUBE_TRIAL = 18,
   SH_STRUCT_CUBE_SUMMARY = 19,
-  SH_STRUCT_TYPE_COUNT = 20,
+  SH_STRUCT_SERIAL_PORT_INFO = 20,
+  SH_STRUCT_TYPE_COUNT = 21,
   SH_STRUCT_TYPE_MAX_ENUM = 0x7FFFFFFF
 } sh_struct_type;
 

@@ -84,42 +84,7 @@ bool is_live(const sh_filter* f) noexcept {
 
 void write_channel_infos(const std::vector<sh_channel_info>& list, uint32_t capacity,
                          uint32_t* out_count, sh_channel_info* out) {
-  require(out_count, "out_count");
-  if (capacity > 0) require(out, "out_channels");
-  size_t n = std::min<size_t>(capacity, list.size());
-  // The array's stride is the caller's struct size: the first entry's struct_size (0 = this
-  // library's), which every entry must repeat (or leave 0). Checked before anything is
-  // written.
-  uint32_t stride = n > 0 && out[0].struct_size != 0
-                        ? out[0].struct_size
-                        : static_cast<uint32_t>(sizeof(sh_channel_info));
-  check_size_value<sh_channel_info>(stride, "out_channels[0]");
-  if (stride % alignof(sh_channel_info) != 0) {
-    throw Error(SH_ERROR_STRUCT_SIZE, "out_channels[0]->struct_size " + std::to_string(stride) +
-                                          " is not a multiple of " +
-                                          std::to_string(alignof(sh_channel_info)));
-  }
-  auto* base = reinterpret_cast<unsigned char*>(out);
-  auto entry = [&](size_t i) {
-    return reinterpret_cast<sh_channel_info*>(base + i * static_cast<size_t>(stride));
-  };
-  for (size_t i = 1; i < n; ++i) {
-    uint32_t s = entry(i)->struct_size;
-    if (s != 0 && s != stride) {
-      throw Error(SH_ERROR_STRUCT_SIZE,
-                  "out_channels[" + std::to_string(i) + "]->struct_size is " + std::to_string(s) +
-                      ", expected " + std::to_string(stride) + " like out_channels[0] (or 0)");
-    }
-  }
-  *out_count = static_cast<uint32_t>(list.size());
-  for (size_t i = 0; i < n; ++i) {
-    entry(i)->struct_size = stride;
-    write_versioned(entry(i), list[i], "out_channels[i]");
-  }
-  if (capacity < list.size()) {
-    throw Error(SH_ERROR_SIZE_INSUFFICIENT, "capacity " + std::to_string(capacity) + " < " +
-                                                std::to_string(list.size()) + " channels");
-  }
+  write_array(list, capacity, out_count, out, "out_channels", "channels");
 }
 
 }  // namespace steadyhand::api

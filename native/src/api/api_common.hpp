@@ -2,6 +2,7 @@
 // `guard`, which runs a body and turns every exception into an sh_result.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <new>
@@ -79,20 +80,60 @@ const steadyhand::Tracker& tracker_of(const sh_tracker* t);
 steadyhand::OrientationFilter& filter_of(sh_filter* f);
 const steadyhand::OrientationFilter& filter_of(const sh_filter* f);
 
-/// Writes a channel list with the two-call idiom and the caller's stride
-/// (sh_tracker_enumerate_channels' rules); throws Error as that function documents.
+/// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming `what` if p is NULL.
+template <typename T>
+void require(const T* p, const char* what) {
+  if (!p) throw Error(SH_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
+}
+
+/// Writes a list of growable structs with the two-call idiom and the caller's stride
+/// (sh_tracker_enumerate_channels' rules): the stride is out[0].struct_size (0: this
+/// library's sizeof), which every other entry repeats or leaves 0; checked before anything is
+/// written. `name` is the out parameter's name, `items` the list's noun, for the messages.
+/// Throws Error as sh_tracker_enumerate_channels documents.
+template <typename T>
+void write_array(const std::vector<T>& list, uint32_t capacity, uint32_t* out_count, T* out,
+                 const char* name, const char* items) {
+  require(out_count, "out_count");
+  if (capacity > 0) require(out, name);
+  const size_t n = std::min<size_t>(capacity, list.size());
+  const std::string nm(name);
+  uint32_t stride =
+      n > 0 && out[0].struct_size != 0 ? out[0].struct_size : static_cast<uint32_t>(sizeof(T));
+  check_size_value<T>(stride, (nm + "[0]").c_str());
+  if (stride % alignof(T) != 0) {
+    throw Error(SH_ERROR_STRUCT_SIZE, nm + "[0]->struct_size " + std::to_string(stride) +
+                                          " is not a multiple of " + std::to_string(alignof(T)));
+  }
+  auto* base = reinterpret_cast<unsigned char*>(out);
+  auto entry = [&](size_t i) { return reinterpret_cast<T*>(base + i * size_t{stride}); };
+  for (size_t i = 1; i < n; ++i) {
+    const uint32_t s = entry(i)->struct_size;
+    if (s != 0 && s != stride) {
+      throw Error(SH_ERROR_STRUCT_SIZE, nm + "[" + std::to_string(i) + "]->struct_size is " +
+                                            std::to_string(s) + ", expected " +
+                                            std::to_string(stride) + " like " + nm +
+                                            "[0] (or 0)");
+    }
+  }
+  *out_count = static_cast<uint32_t>(list.size());
+  for (size_t i = 0; i < n; ++i) {
+    entry(i)->struct_size = stride;
+    write_versioned(entry(i), list[i], (nm + "[i]").c_str());
+  }
+  if (capacity < list.size()) {
+    throw Error(SH_ERROR_SIZE_INSUFFICIENT, "capacity " + std::to_string(capacity) + " < " +
+                                                std::to_string(list.size()) + " " + items);
+  }
+}
+
+/// write_array for channel lists (sh_tracker_enumerate_channels, sh_recording_*).
 void write_channel_infos(const std::vector<sh_channel_info>& list, uint32_t capacity,
                          uint32_t* out_count, sh_channel_info* out);
 
 /// Whether the handle is live (registry and magic), without throwing.
 bool is_live(const sh_tracker* t) noexcept;
 bool is_live(const sh_filter* f) noexcept;
-
-/// Throws Error(SH_ERROR_INVALID_ARGUMENT) naming `what` if p is NULL.
-template <typename T>
-void require(const T* p, const char* what) {
-  if (!p) throw Error(SH_ERROR_INVALID_ARGUMENT, std::string(what) + " is NULL");
-}
 
 using steadyhand::check_hand;  // base/names.hpp
 using steadyhand::check_segment;

@@ -3,9 +3,35 @@
 
 #include "api/api_common.hpp"
 #include "base/names.hpp"
+#include "drivers/yost/port_list.hpp"
 
 using steadyhand::Error;
 using namespace steadyhand::api;
+
+namespace {
+
+template <size_t N>
+void copy_text(char (&dst)[N], const std::string& src) {
+  const size_t n = src.size() < N - 1 ? src.size() : N - 1;
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+}
+
+sh_serial_port_info to_abi(const steadyhand::SerialPortEntry& e) {
+  sh_serial_port_info p{};
+  p.struct_size = sizeof p;
+  p.flags = (e.usb ? uint32_t{SH_SERIAL_PORT_USB} : 0u) |
+            (e.yost ? uint32_t{SH_SERIAL_PORT_YOST} : 0u) |
+            (e.yost_v3 ? uint32_t{SH_SERIAL_PORT_YOST_V3} : 0u);
+  p.usb_vid = static_cast<uint16_t>(e.usb_vid);
+  p.usb_pid = static_cast<uint16_t>(e.usb_pid);
+  copy_text(p.path, e.path);
+  copy_text(p.description, e.description);
+  copy_text(p.serial_number, e.serial);
+  return p;
+}
+
+}  // namespace
 
 extern "C" {
 
@@ -82,8 +108,22 @@ SH_API uint32_t SH_CALL sh_get_struct_size(sh_struct_type type) {
     case SH_STRUCT_CUBE_TASK_STATE: return sizeof(sh_cube_task_state);
     case SH_STRUCT_CUBE_TRIAL: return sizeof(sh_cube_trial);
     case SH_STRUCT_CUBE_SUMMARY: return sizeof(sh_cube_summary);
+    case SH_STRUCT_SERIAL_PORT_INFO: return sizeof(sh_serial_port_info);
     default: return 0;
   }
+}
+
+SH_API sh_result SH_CALL sh_enumerate_serial_ports(uint32_t capacity, uint32_t* out_count,
+                                                   sh_serial_port_info* out_ports) {
+  if (out_count) *out_count = 0;
+  return guard([&] {
+    require(out_count, "out_count");
+    if (capacity > 0) require(out_ports, "out_ports");
+    std::vector<sh_serial_port_info> list;
+    for (const auto& e : steadyhand::list_serial_ports_now()) list.push_back(to_abi(e));
+    write_array(list, capacity, out_count, out_ports, "out_ports", "serial ports");
+    return SH_OK;
+  });
 }
 
 }  // extern "C"

@@ -72,6 +72,12 @@ SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_track
     if (level < SH_LOG_DEBUG || level > SH_LOG_NONE) {
       throw invalid("log_level", level, "sh_log_level");
     }
+    constexpr uint32_t kKnownFlags = SH_TRACKER_COMPARE_MODES;
+    if ((d.flags & ~kKnownFlags) != 0) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT,
+                  "desc->flags has unknown bits (" + std::to_string(d.flags & ~kKnownFlags) +
+                      "; known: SH_TRACKER_COMPARE_MODES)");
+    }
     auto t = std::make_unique<sh_tracker>(d);
     if (!HandleRegistry::insert(t.get(), HandleKind::kTracker)) {
       throw Error(SH_ERROR_LIMIT, "too many live trackers and filters (at most " +
@@ -162,6 +168,23 @@ SH_API sh_result SH_CALL sh_tracker_get_hand_pose(const sh_tracker* tracker, sh_
     check_hand(hand);
     require(out_hand, "out_hand");
     t.hand_pose(hand, *out_hand);
+    return SH_OK;
+  });
+}
+
+SH_API sh_result SH_CALL sh_tracker_get_hand_pose_in_mode(const sh_tracker* tracker, sh_hand hand,
+                                                          sh_filter_mode mode,
+                                                          sh_hand_pose* out_hand) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    const int32_t m = steadyhand::raw_enum(mode);
+    if (m != SH_FILTER_MODE_OFF && m != SH_FILTER_MODE_PAPER && m != SH_FILTER_MODE_IMPROVED) {
+      throw Error(SH_ERROR_INVALID_ARGUMENT,
+                  "mode is " + std::to_string(m) + ", not a valid sh_filter_mode");
+    }
+    require(out_hand, "out_hand");
+    t.hand_pose_in_mode(hand, static_cast<sh_filter_mode>(m), *out_hand);
     return SH_OK;
   });
 }

@@ -38,6 +38,7 @@ SH_STRUCT_VERSION(sh_cube_task_desc, 88);
 SH_STRUCT_VERSION(sh_cube_task_state, 272);
 SH_STRUCT_VERSION(sh_cube_trial, 72);
 SH_STRUCT_VERSION(sh_cube_summary, 248);
+SH_STRUCT_VERSION(sh_serial_port_info, 464);
 #undef SH_STRUCT_VERSION
 
 template <typename T>

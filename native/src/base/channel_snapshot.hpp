@@ -13,6 +13,8 @@ struct ChannelSnapshot {
   uint64_t samples = 0;
   double q[4] = {0, 0, 0, 1};            ///< sensor -> ENU, tracker mode (x y z w)
   double q_off[4] = {0, 0, 0, 1};        ///< sensor -> ENU, mode OFF
+  /// sensor -> ENU, modes PAPER and IMPROVED run alongside (SH_TRACKER_COMPARE_MODES only)
+  double q_compare[2][4] = {{0, 0, 0, 1}, {0, 0, 0, 1}};
   double q_truth[4] = {0, 0, 0, 1};      ///< sensor -> ENU, truth
   double q_truth_seg[4] = {0, 0, 0, 1};  ///< segment -> ENU, truth
   double position[3] = {0, 0, 0};        ///< tracking frame (Y-up): last tracked marker position

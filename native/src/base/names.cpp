@@ -56,6 +56,11 @@ const char* source_state_name(int state) {
                                                                                   : nullptr;
 }
 
+const char* filter_mode_name(int mode) {
+  static const char* const kNames[] = {"OFF", "PAPER", "IMPROVED"};
+  return mode >= 0 && mode < 3 ? kNames[mode] : "?";
+}
+
 void check_hand(const sh_hand& hand) {
   int32_t v = raw_enum(hand);
   if (v != SH_HAND_LEFT && v != SH_HAND_RIGHT) {

@@ -11,6 +11,8 @@ const char* segment_name(int segment);
 int segment_from_name(const char* name);
 /// Lowercase source state ("connected"), or nullptr when out of range.
 const char* source_state_name(int state);
+/// Uppercase correction mode as the docs write it ("IMPROVED"), or "?" when out of range.
+const char* filter_mode_name(int mode);
 
 /// Throw Error(SH_ERROR_INVALID_ARGUMENT) unless the value is a hand / a segment. By reference
 /// and read as integers (base/raw_enum.hpp): an out-of-range value from a C caller is never

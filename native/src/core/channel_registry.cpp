@@ -105,11 +105,14 @@ int ChannelRegistry::add_channel_locked(int source_index, const ChannelDesc& des
     sh_filter_params p = desc.has_filter_params ? desc.filter_params : defaults;
     s.filter_abi = p;
     s.filter = std::make_unique<OrientationFilter>(filter_params_from_abi(p));
+    for (auto& f : s.filter_compare) f.reset();
+    if (compare_modes_) make_compare_filters(s, p);
     p.mode = SH_FILTER_MODE_OFF;
     s.filter_off = std::make_unique<OrientationFilter>(filter_params_from_abi(p));
   } else {
     s.filter.reset();
     s.filter_off.reset();
+    for (auto& f : s.filter_compare) f.reset();
   }
   s.source_index.store(source_index);
   s.in_use.store(true, std::memory_order_release);
@@ -170,12 +173,27 @@ int ChannelRegistry::bind_locked(int slot, sh_hand hand, sh_segment segment) {
   return displaced;
 }
 
+void ChannelRegistry::make_compare_filters(ChannelSlot& s, sh_filter_params p) {
+  const sh_filter_mode modes[2] = {SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED};
+  for (int k = 0; k < 2; ++k) {
+    p.mode = modes[k];
+    s.filter_compare[k] = std::make_unique<OrientationFilter>(filter_params_from_abi(p));
+  }
+}
+
 void ChannelRegistry::set_filter_defaults_locked(const sh_filter_params& params) {
   const FilterParams mapped = filter_params_from_abi(params);
+  const sh_filter_mode modes[2] = {SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED};
   for (ChannelSlot& s : slots_) {
     if (s.in_use.load() && s.filter && !s.desc.has_filter_params) {
       s.filter->set_params(mapped);
       s.filter_abi = params;
+      for (int k = 0; k < 2; ++k) {
+        if (!s.filter_compare[k]) continue;
+        sh_filter_params p = params;
+        p.mode = modes[k];
+        s.filter_compare[k]->set_params(filter_params_from_abi(p));
+      }
     }
   }
 }

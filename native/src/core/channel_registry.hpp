@@ -42,6 +42,9 @@ struct ChannelSlot {
   // The pipeline's state: only the channel's driver thread touches it, except
   // set_filter_defaults_locked (stopped tracker).
   std::unique_ptr<OrientationFilter> filter, filter_off;
+  /// Modes PAPER and IMPROVED alongside, with `filter`'s other parameters (only when the
+  /// tracker compares modes, SH_TRACKER_COMPARE_MODES).
+  std::unique_ptr<OrientationFilter> filter_compare[2];
   sh_filter_params filter_abi{};  ///< the parameters `filter` was made from (recordings)
   int64_t last_time_ns = 0;
   bool has_last = false;
@@ -88,6 +91,10 @@ class ChannelRegistry {
   /// Binds the slot (SH_SEGMENT_NONE unbinds). Returns the slot that lost the binding to it,
   /// or -1. Throws Error(SH_ERROR_INVALID_ARGUMENT) for bindings the channel's kind cannot take.
   int bind_locked(int slot, sh_hand hand, sh_segment segment);
+  /// Every IMU channel added from now on also runs modes PAPER and IMPROVED (set before the
+  /// first channel, at the tracker's creation).
+  void set_compare_modes(bool on) { compare_modes_ = on; }
+  bool compare_modes() const { return compare_modes_; }
   /// The new default filter parameters for the IMU channels without parameters of their own.
   void set_filter_defaults_locked(const sh_filter_params& params);
 
@@ -112,6 +119,10 @@ class ChannelRegistry {
 
  private:
   void unbind_locked(int slot);
+  /// Filters of the modes PAPER and IMPROVED with `p`'s other parameters.
+  static void make_compare_filters(ChannelSlot& s, sh_filter_params p);
+
+  bool compare_modes_ = false;
 
   struct SourceClock {
     std::atomic<bool> own{false};

@@ -53,8 +53,19 @@ PoseReader::PoseReader(const ChannelRegistry& registry, const TrackerConfig& con
   }
 }
 
-void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const {
-  const bool truth = times == nullptr;
+/// A channel's sensor -> ENU orientation from `source` (not Truth).
+static const double* source_orientation(const ChannelSnapshot& snap, PoseSource source) {
+  switch (source) {
+    case PoseSource::Off: return snap.q_off;
+    case PoseSource::Paper: return snap.q_compare[0];
+    case PoseSource::Improved: return snap.q_compare[1];
+    default: return snap.q;
+  }
+}
+
+void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times,
+                             PoseSource source) const {
+  const bool truth = source == PoseSource::Truth;
   in.hand = hand;
   const GlobalConfig g = config_.global();
   const HandConfig hc = config_.hand(hand);
@@ -76,7 +87,7 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
     if (!has(snap, truth)) continue;
     // The truth of a segment is known directly; measured ones go through the mounting.
     Quaterniond q = truth ? yup_from_enu() * q_from(snap.q_truth_seg)
-                          : align * q_from(snap.q) * q_from(cfg.mount);
+                          : align * q_from(source_orientation(snap, source)) * q_from(cfg.mount);
     si.valid = true;
     si.orientation = q.normalized();
     si.timestamp_ns = snap.timestamp_ns;
@@ -129,12 +140,9 @@ void PoseReader::build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot
   in.position.sequence = snap.samples;
 }
 
-double PoseReader::refresh(sh_hand hand, SampleTimes* times) {
-  std::lock_guard<std::mutex> lock(solve_mu_[hand]);
-  const int64_t start_ns = times ? monotonic_ns() : 0;
-  HandSnapshot snap{};
+void PoseReader::solve(sh_hand hand, PoseSource source, HandSnapshot& snap) const {
   skeleton::HandInput in;
-  build_input(hand, in, &snap);
+  build_input(hand, in, &snap, source);
   skeleton::HandOutput solved;
   skeleton::solve_hand(in, solved);
   for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
@@ -146,6 +154,13 @@ double PoseReader::refresh(sh_hand hand, SampleTimes* times) {
   snap.timestamp_ns = solved.timestamp_ns;
   snap.index_flexion_rad = static_cast<float>(solved.index_flexion_rad);
   snap.flags = solved.active ? uint32_t{SH_HAND_ACTIVE} : 0u;
+}
+
+double PoseReader::refresh(sh_hand hand, SampleTimes* times) {
+  std::lock_guard<std::mutex> lock(solve_mu_[hand]);
+  const int64_t start_ns = times ? monotonic_ns() : 0;
+  HandSnapshot snap{};
+  solve(hand, PoseSource::Filtered, snap);
   const int64_t solved_ns = times ? monotonic_ns() : 0;
   hands_[hand].store(snap);
   if (times) {
@@ -153,7 +168,7 @@ double PoseReader::refresh(sh_hand hand, SampleTimes* times) {
     times->solve_ns += solved_ns - start_ns;
     times->publish_ns += times->done_ns - solved_ns;
   }
-  return solved.index_flexion_rad;
+  return snap.index_flexion_rad;
 }
 
 uint32_t PoseReader::stale_now(const HandSnapshot::Input* inputs,
@@ -182,7 +197,7 @@ void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
   const uint32_t flexed = flex_.flexed(hand) ? uint32_t{SH_HAND_INDEX_FLEXED} : 0u;
   if (truth) {  // diagnostics (the simulator's truth): solved here, from the channels' truths
     skeleton::HandInput in;
-    build_input(hand, in, nullptr);
+    build_input(hand, in, nullptr, PoseSource::Truth);
     skeleton::HandOutput t;
     skeleton::solve_hand(in, t);
     to_hand_pose(t, convention_, out);
@@ -195,6 +210,17 @@ void PoseReader::hand_pose(sh_hand hand, sh_hand_pose& out, bool truth) const {
     out.flags |= flexed;
     return;
   }
+  judged(s, hand, out);
+}
+
+void PoseReader::hand_pose_from(sh_hand hand, PoseSource source, sh_hand_pose& out) const {
+  HandSnapshot s{};
+  solve(hand, source, s);
+  judged(s, hand, out);
+}
+
+void PoseReader::judged(const HandSnapshot& s, sh_hand hand, sh_hand_pose& out) const {
+  const uint32_t flexed = flex_.flexed(hand) ? uint32_t{SH_HAND_INDEX_FLEXED} : 0u;
   bool lost = false;
   const uint32_t stale = stale_now(s.inputs, s.timeouts, s.present, &lost);
   for (int j = 0; j < SH_SEGMENT_COUNT; ++j) {

@@ -20,6 +20,15 @@
 
 namespace steadyhand {
 
+/// Which orientation of each IMU channel a solve reads.
+enum class PoseSource {
+  Filtered,  ///< the channel's own filter (the tracker's mode)
+  Truth,     ///< the simulator's ground truth
+  Off,       ///< mode OFF, run alongside
+  Paper,     ///< mode PAPER, run alongside (SH_TRACKER_COMPARE_MODES)
+  Improved,  ///< mode IMPROVED, run alongside (SH_TRACKER_COMPARE_MODES)
+};
+
 class PoseReader {
  public:
   /// Publishes both hands as they are now (no channel bound: no data).
@@ -42,6 +51,9 @@ class PoseReader {
   /// truth instead, solved by the read from the channels' truths (diagnostics, not a copy).
   void hand_pose(sh_hand hand, sh_hand_pose& out, bool truth = false) const;
   void segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const;
+  /// The hand solved now from the channels' orientations of `source` (not Truth), judged like
+  /// hand_pose (STALE, position lost; the flex state is the tracker's). Not wait-free: a solve.
+  void hand_pose_from(sh_hand hand, PoseSource source, sh_hand_pose& out) const;
   /// `slot` holds channel `channel` of kind `kind` (read under the registry's lock by the
   /// caller). Throws Error(SH_ERROR_INTERNAL) if the snapshot stays busy.
   void channel_state(int slot, sh_channel_id channel, sh_channel_kind kind,
@@ -51,7 +63,12 @@ class PoseReader {
  private:
   /// `times`: a measured solve (no input stale, the position tracked), the inputs' sources and
   /// times recorded there; null: the truth solve.
-  void build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times) const;
+  void build_input(sh_hand hand, skeleton::HandInput& in, HandSnapshot* times,
+                   PoseSource source) const;
+  /// Solves the hand from `source` into a snapshot (times and staleness inputs recorded).
+  void solve(sh_hand hand, PoseSource source, HandSnapshot& snap) const;
+  /// The snapshot as a read hands it out: staleness judged now, the flex state added.
+  void judged(const HandSnapshot& s, sh_hand hand, sh_hand_pose& out) const;
   /// The inputs among `wanted` that are stale now, and whether the position is lost; "now" on
   /// each input's source clock, the host's read once, coarse (a tick's error, a few ms, against
   /// time-outs of 0.25 s and 2 s by default).

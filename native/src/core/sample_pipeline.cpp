@@ -116,6 +116,9 @@ bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCount
       Vector3d m = x.mag_uT.cast<double>();
       s.filter->update(g, a, x.has_mag ? &m : nullptr, dt);
       s.filter_off->update(g, a, x.has_mag ? &m : nullptr, dt);
+      for (auto& c : s.filter_compare) {
+        if (c) c->update(g, a, x.has_mag ? &m : nullptr, dt);
+      }
     }
     // A gap longer than 1 s is not integrated (the next sample continues from the state).
   }
@@ -131,6 +134,9 @@ bool SamplePipeline::publish_imu(ChannelSlot& s, const ImuSample& x, SourceCount
   snap.samples += 1;
   q_to(f.orientation_enu(), snap.q);
   q_to(s.filter_off->orientation_enu(), snap.q_off);
+  for (int k = 0; k < 2; ++k) {
+    if (s.filter_compare[k]) q_to(s.filter_compare[k]->orientation_enu(), snap.q_compare[k]);
+  }
   q_to(x.truth.cast<double>(), snap.q_truth);
   q_to(x.truth_segment.cast<double>(), snap.q_truth_seg);
   v_to(f.bias(), snap.bias);

@@ -22,6 +22,27 @@ Tracker::Tracker(const sh_tracker_desc& desc)
       calibration_(registry_, config_, poses_, events_, taps_),
       filter_params_(default_abi_filter_params()) {
   filter_params_.mode = desc.filter_mode;
+  registry_.set_compare_modes((desc.flags & SH_TRACKER_COMPARE_MODES) != 0);
+}
+
+void Tracker::hand_pose_in_mode(sh_hand hand, sh_filter_mode mode, sh_hand_pose& out) const {
+  if (mode == filter_params().mode) {
+    poses_.hand_pose(hand, out);
+    return;
+  }
+  if (mode == SH_FILTER_MODE_OFF) {
+    poses_.hand_pose_from(hand, PoseSource::Off, out);
+    return;
+  }
+  if (!registry_.compare_modes()) {
+    throw Error(SH_ERROR_INVALID_STATE,
+                std::string("the tracker runs ") + filter_mode_name(filter_params().mode) +
+                    " and OFF only; create it with SH_TRACKER_COMPARE_MODES to read " +
+                    filter_mode_name(mode));
+  }
+  poses_.hand_pose_from(hand, mode == SH_FILTER_MODE_PAPER ? PoseSource::Paper
+                                                           : PoseSource::Improved,
+                        out);
 }
 
 Tracker::~Tracker() {

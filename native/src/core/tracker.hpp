@@ -93,6 +93,11 @@ class Tracker final : private SourceOwner {
   void segment_pose(sh_hand hand, sh_segment segment, sh_pose& out, bool truth = false) const {
     poses_.segment_pose(hand, segment, out, truth);
   }
+  /// The hand as `mode` sees it (sh_tracker_get_hand_pose_in_mode). Throws
+  /// Error(SH_ERROR_INVALID_STATE) for a corrected mode other than the tracker's without
+  /// SH_TRACKER_COMPARE_MODES.
+  void hand_pose_in_mode(sh_hand hand, sh_filter_mode mode, sh_hand_pose& out) const;
+  bool compares_modes() const { return registry_.compare_modes(); }
   void channel_state(sh_channel_id channel, sh_channel_state& out) const;
   /// Throws Error(SH_ERROR_NOT_FOUND).
   void channel_statistics(sh_channel_id channel, sh_channel_statistics& out) const;

@@ -7,6 +7,7 @@ endif()
 if(WIN32)
   # No pseudo-terminals: no emulator; `list` from the registry (docs/windows.md).
   target_sources(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_yost.cpp
+                                        ${CMAKE_CURRENT_SOURCE_DIR}/cmd_list.cpp
                                         ${CMAKE_CURRENT_SOURCE_DIR}/cmd_yost_win32.cpp)
   target_compile_definitions(steadyhand_cli PRIVATE SH_CLI_WITH_YOST=1)
   return()
@@ -18,6 +19,7 @@ target_include_directories(steadyhand_yost_emulator PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(steadyhand_yost_emulator PUBLIC steadyhand_core Threads::Threads)
 steadyhand_warnings(steadyhand_yost_emulator)
 
-target_sources(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_yost.cpp)
+target_sources(steadyhand_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cmd_yost.cpp
+                                      ${CMAKE_CURRENT_SOURCE_DIR}/cmd_list.cpp)
 target_link_libraries(steadyhand_cli PRIVATE steadyhand_yost_emulator)  # libserialport: dlopen
 target_compile_definitions(steadyhand_cli PRIVATE SH_CLI_WITH_YOST=1)

@@ -1,5 +1,5 @@
-// `steadyhand list`, `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3). On
-// Windows, `list` and `emulate yost` are in cmd_yost_win32.cpp; `probe` is the same.
+// `steadyhand probe PORT`, `steadyhand emulate yost ...` (issue 3); `list` is in cmd_list.cpp.
+// On Windows, `emulate yost` is in cmd_yost_win32.cpp; `probe` is the same.
 #ifndef _WIN32
 #  include <sys/stat.h>
 #endif
@@ -14,62 +14,11 @@
 #include "commands.hpp"
 #include "drivers/yost/device.hpp"
 #ifndef _WIN32
-#  include "drivers/yost/serialport_api.hpp"
 #  include "yost_emulator.hpp"
 #endif
 
 namespace steadyhand::cli {
 
-#ifndef _WIN32
-int cmd_list(int argc, char** argv) {
-  Args a = parse_args(argc, argv, {}, {"help"});
-  if (!a.ok || a.has("help") || !a.positional.empty()) {
-    std::fprintf(a.has("help") ? stdout : stderr,
-                 "usage: steadyhand list\n"
-                 "Lists serial ports (libserialport; exit code 3 if it is not found). Ports with "
-                 "Yost Labs' USB vendor id 0x2476 "
-                 "are marked,\nwith the generation told by the product id. Pseudo-terminals "
-                 "(the emulator) are never listed.\n");
-    return a.has("help") ? 0 : 2;
-  }
-  const yost::SerialPortApi* sp = yost::serialport_api();
-  if (sp == nullptr) {
-    std::fprintf(stderr, "steadyhand list: %s\n", yost::serialport_load_error().c_str());
-    return 3;
-  }
-  sp_port** ports = nullptr;
-  if (sp->list_ports(&ports) != SP_OK) {
-    std::fprintf(stderr, "steadyhand list: cannot enumerate serial ports\n");
-    return 1;
-  }
-  int n = 0, yost_count = 0;
-  for (sp_port** p = ports; *p; ++p, ++n) {
-    const char* name = sp->get_port_name(*p);
-    const char* desc = sp->get_port_description(*p);
-    std::string line = std::string(name ? name : "?") + "  " + (desc ? desc : "");
-    if (sp->get_port_transport(*p) == SP_TRANSPORT_USB) {
-      int vid = 0, pid = 0;
-      if (sp->get_port_usb_vid_pid(*p, &vid, &pid) == SP_OK) {
-        char ids[64];
-        std::snprintf(ids, sizeof ids, "  usb %04x:%04x", vid, pid);
-        line += ids;
-        if (vid == yost::kYostUsbVendorId) {
-          ++yost_count;
-          line += yost::is_v3_usb_product(pid) ? "  [Yost 3-Space 3.0: not supported]"
-                                               : "  [Yost 3-Space 2.x]";
-        }
-      }
-      const char* serial = sp->get_port_usb_serial(*p);
-      if (serial && *serial) line += std::string("  serial ") + serial;
-    }
-    std::printf("%s\n", line.c_str());
-  }
-  sp->free_port_list(ports);
-  std::printf("%d port(s), %d Yost sensor(s)\n", n, yost_count);
-  std::printf("libserialport: %s\n", yost::serialport_loaded_from().c_str());
-  return 0;
-}
-#endif
 
 int cmd_probe(int argc, char** argv) {
   Args a = parse_args(argc, argv, {"transport", "baud", "timeout-ms"}, {"help"});

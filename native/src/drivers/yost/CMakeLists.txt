@@ -10,6 +10,10 @@ steadyhand_layer_includes(steadyhand_yost_codec drivers)  # part of the drivers 
 target_link_libraries(steadyhand_yost_codec PUBLIC Eigen3::Eigen)
 steadyhand_warnings(steadyhand_yost_codec)
 
+# The serial port list (sh_enumerate_serial_ports) is always there; without the driver it
+# says SH_ERROR_UNSUPPORTED.
+target_sources(steadyhand_drivers PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/port_list.cpp)
+
 if(NOT STEADYHAND_WITH_YOST)
   return()
 endif()
