@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -123,6 +125,27 @@ class Child {
 
  private:
   pid_t pid_ = -1;
+};
+
+/// With STEADYHAND_LOOK_KEEP=DIR set, copies `from` (a test's output) to DIR/`name` when it
+/// goes out of scope, so that a person can look at what the test looked at.
+class KeepForLooking {
+ public:
+  KeepForLooking(std::string from, std::string name)
+      : from_(std::move(from)), name_(std::move(name)) {}
+  ~KeepForLooking() {
+    const char* to = std::getenv("STEADYHAND_LOOK_KEEP");
+    if (!to || !*to) return;
+    std::error_code ec;
+    std::filesystem::create_directories(std::string(to) + "/" + name_, ec);
+    std::filesystem::copy(from_, std::string(to) + "/" + name_,
+                          std::filesystem::copy_options::recursive |
+                              std::filesystem::copy_options::overwrite_existing,
+                          ec);
+  }
+
+ private:
+  std::string from_, name_;
 };
 
 /// Polls `ready` every 50 ms until it returns true or `timeout_s` pass.

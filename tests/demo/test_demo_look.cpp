@@ -47,6 +47,7 @@ bool is(const unsigned char* p, const Rgb& c) {
 
 TEST(DemoLook, PaneLabelsAreUncoveredAndTheirColourIsOnlyInsideThem) {
   TempDir dir("look-labels");
+  KeepForLooking keep(dir.path(), "look-labels");
   ProcessResult r = run_demo("--size 1280x720 --frames 90 --out " + shell_quote(dir.path()) +
                              " 'sim:?motion=demo&realtime=0&duration_s=30&speed=2'");
   ASSERT_EQ(r.exit_code, 0);
@@ -153,11 +154,60 @@ bool deep_inside(const Image& m, int x, int y) {
   return true;
 }
 
+/// Two groups of colours by k-means (k = 2): their centres, sizes, the distance between the
+/// centres and the median distance of a colour to its group's centre.
+struct ColourGroups {
+  std::array<std::array<double, 3>, 2> centre{};
+  std::array<size_t, 2> size{};
+  double distance = 0, spread = 0;
+};
+
+double dist(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+ColourGroups two_groups(const std::vector<std::array<double, 3>>& v) {
+  ColourGroups g;
+  std::array<double, 3> mean{};
+  for (const auto& c : v)
+    for (int k = 0; k < 3; ++k) mean[k] += c[k] / static_cast<double>(v.size());
+  auto farthest = [&](const std::array<double, 3>& from) {
+    size_t best = 0;
+    for (size_t i = 1; i < v.size(); ++i)
+      if (dist(v[i], from) > dist(v[best], from)) best = i;
+    return v[best];
+  };
+  g.centre[0] = farthest(mean);
+  g.centre[1] = farthest(g.centre[0]);
+  std::vector<int> of(v.size(), 0);
+  for (int iter = 0; iter < 30; ++iter) {
+    std::array<std::array<double, 3>, 2> sum{};
+    g.size = {0, 0};
+    for (size_t i = 0; i < v.size(); ++i) {
+      of[i] = dist(v[i], g.centre[1]) < dist(v[i], g.centre[0]) ? 1 : 0;
+      ++g.size[static_cast<size_t>(of[i])];
+      for (int k = 0; k < 3; ++k) sum[static_cast<size_t>(of[i])][k] += v[i][k];
+    }
+    for (size_t j = 0; j < 2; ++j)
+      if (g.size[j])
+        for (int k = 0; k < 3; ++k) g.centre[j][k] = sum[j][k] / static_cast<double>(g.size[j]);
+  }
+  std::vector<double> d;
+  for (size_t i = 0; i < v.size(); ++i)
+    d.push_back(dist(v[i], g.centre[static_cast<size_t>(of[i])]));
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  g.spread = d.empty() ? 0 : d[d.size() / 2];
+  g.distance = dist(g.centre[0], g.centre[1]);
+  return g;
+}
+
 }  // namespace
 
 TEST(DemoLook, WithAStrongGyroBiasOnlyTheUncorrectedHandLeavesTheTruth) {
   // 60 s of a moving hand with a 2 deg/s bias on every gyro, 30x real time.
   TempDir dir("look-iou");
+  KeepForLooking keep(dir.path(), "look-iou");
   ProcessResult r = run_demo(
       "--masks --size 1280x720 --until finished --frames 100000 --out " + shell_quote(dir.path()) +
       " 'sim:?motion=slow_rotation&bias_dps=2&realtime=0&duration_s=60&speed=30'");
@@ -202,52 +252,37 @@ TEST(DemoLook, WithAStrongGyroBiasOnlyTheUncorrectedHandLeavesTheTruth) {
   EXPECT_GT(iou["IMPROVED"], 0.8);
 
   // Measured and inferred segments differ in colour. The glove measures the palm and two index
-  // segments; the other fingers are inferred, drawn lighter. Lighting multiplies a surface's
-  // colour, which leaves its saturation ((max - min) / max) alone, while a lighter tint (mixed
-  // towards white) lowers it: the hand's skin pixels fall in two saturation groups.
+  // segments; the other fingers are inferred, drawn in another colour. Lighting multiplies a
+  // surface's colour, so each pixel is taken as its colour over its brightest channel (shading
+  // cancels out): the hand's pixels then fall in two tight groups, far apart.
   Image shot(dir / "demo.png"), mask(dir / "demo_mask_IMPROVED_hand.png");
   ASSERT_TRUE(shot.ok() && mask.ok());
   Rect pane;
   for (const json& p : panes)
     if (p.at("mode") == "IMPROVED") pane = rect_of(p);
-  std::vector<double> sat;
+  std::vector<std::array<double, 3>> px;
   for (int y = pane.y; y < pane.y + pane.h; ++y) {
     for (int x = pane.x; x < pane.x + pane.w; ++x) {
       if (!deep_inside(mask, x, y)) continue;
       const unsigned char* c = shot.at(x, y);
-      // Skin-hued only (red over green over blue): not the truth ghost's lines drawn across.
-      if (!(c[0] >= c[1] && c[1] >= c[2] && c[0] > c[2] + 15 && c[0] > 60)) continue;
-      sat.push_back(static_cast<double>(c[0] - c[2]) / c[0]);
+      double m = std::max({c[0], c[1], c[2]});
+      if (m < 40) continue;  // too dark to tell a colour
+      px.push_back({c[0] / m, c[1] / m, c[2] / m});
     }
   }
-  ASSERT_GT(sat.size(), 200u) << "skin-coloured pixels inside the hand's silhouette";
-  // Two groups by 1-D k-means (the split that minimises the within-group variance).
-  std::sort(sat.begin(), sat.end());
-  const size_t n = sat.size();
-  std::vector<double> pre(n + 1, 0), pre2(n + 1, 0);
-  for (size_t i = 0; i < n; ++i) {
-    pre[i + 1] = pre[i] + sat[i];
-    pre2[i + 1] = pre2[i] + sat[i] * sat[i];
-  }
-  auto sse = [&](size_t a, size_t b) {  // [a, b)
-    double m = (pre[b] - pre[a]) / static_cast<double>(b - a);
-    return pre2[b] - pre2[a] - m * m * static_cast<double>(b - a);
-  };
-  size_t best = 1;
-  double best_sse = 1e300;
-  for (size_t k = n / 20; k < n - n / 20; ++k) {  // each group >= 5 % of the pixels
-    double s = sse(0, k) + sse(k, n);
-    if (s < best_sse) best_sse = s, best = k;
-  }
-  double m_lo = (pre[best] - pre[0]) / static_cast<double>(best),
-         m_hi = (pre[n] - pre[best]) / static_cast<double>(n - best);
-  double sd = std::sqrt(best_sse / static_cast<double>(n));
+  ASSERT_GT(px.size(), 200u) << "pixels inside the hand's silhouette";
+  ColourGroups g = two_groups(px);
   std::printf(
-      "hand saturation: %zu px, groups %.3f (%zu px) and %.3f (%zu px), within-group SD "
-      "%.3f\n",
-      n, m_lo, best, m_hi, n - best, sd);
-  EXPECT_GT(m_hi - m_lo, 0.08) << "two distinct colours";
-  EXPECT_GT(m_hi - m_lo, 4 * sd) << "the groups are apart, not one spread of shades";
+      "hand colours (over the brightest channel): %zu px in groups (%.2f %.2f %.2f) x %zu "
+      "and (%.2f %.2f %.2f) x %zu, %.3f apart, median spread %.3f\n",
+      px.size(), g.centre[0][0], g.centre[0][1], g.centre[0][2], g.size[0], g.centre[1][0],
+      g.centre[1][1], g.centre[1][2], g.size[1], g.distance, g.spread);
+  // Each group >= 10 % of the pixels: the inferred fingers are a good part of the hand, and a
+  // few highlights, edges or truth-wireframe pixels must not pass for a second colour.
+  EXPECT_GE(g.size[0], px.size() / 10);
+  EXPECT_GE(g.size[1], px.size() / 10);
+  EXPECT_GT(g.distance, 0.1) << "two distinct colours";
+  EXPECT_LT(g.spread, g.distance / 4) << "two tight groups, not one spread of shades";
 }
 
 // ---- the window, driven as a person would ---------------------------------------------------
@@ -301,6 +336,7 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   if (!have("Xvfb") || !have("xdotool"))
     GTEST_SKIP() << "Xvfb or xdotool not installed (Debian: apt-get install xvfb xdotool)";
   TempDir dir("look-window");
+  KeepForLooking keep(dir.path(), "look-window");
   // Xvfb picks a free display itself and writes its number to our pipe.
   int fds[2];
   ASSERT_EQ(pipe(fds), 0);
@@ -340,7 +376,7 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   // The demo in a window; a still simulated left hand so that the picture changes only when we
   // act (the demo always opens a source; the Yost sensor will be the right hand's palm).
   const std::string file = dir / "layout.json";
-  Child demo({SH_DEMO_EXE, "--size", "1280x720", "--layout-out", file,
+  Child demo({SH_DEMO_EXE, "--size", "1280x720", "--layout-out", file, "--out", dir / "out",
               "sim:?motion=static&hand=left&marker=0"},
              dir / "demo.log", {"DISPLAY=" + display});
   json layout;
@@ -358,7 +394,8 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   ASSERT_FALSE(win.empty()) << "no demo window on " << display;
   auto click = [&](const std::string& widget) {
     json l = read_json(file);
-    const json* w = l.is_object() ? find_named(l.at("widgets"), widget) : nullptr;
+    const json* w =
+        l.is_object() && l.contains("widgets") ? find_named(l["widgets"], widget) : nullptr;
     if (!w) return false;
     Rect r = rect_of(*w);
     xdo(display, "mousemove --window " + win + " " + std::to_string(r.x + r.w / 2) + " " +
@@ -379,13 +416,13 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
     samples = s->value("samples", -1L);
     return samples > 0;
   });
-  ASSERT_TRUE(connected) << "the typed port did not connect; sources: "
-                         << read_json(file).value("sources", json()).dump() << "\n"
+  ASSERT_TRUE(connected) << "the typed port did not connect; layout: " << read_text(file) << "\n"
                          << read_text(dir / "demo.log");
   long later = samples;
   EXPECT_TRUE(wait_for(5,
                        [&] {
-                         const json* s = source_with(read_json(file), pty);
+                         const json l = read_json(file);
+                         const json* s = source_with(l, pty);
                          later = s ? s->value("samples", -1L) : -1;
                          return later > samples;
                        }))
@@ -393,12 +430,16 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   std::printf("yost source %s: CONNECTED, samples %ld then %ld\n", pty.c_str(), samples, later);
 
   // "single view".
-  const std::string view0 = read_json(file).value("view", "");
+  auto view_now = [&] {
+    json l = read_json(file);
+    return l.is_object() ? l.value("view", "") : std::string();
+  };
+  const std::string view0 = view_now();
   ASSERT_TRUE(click("single view"));
   std::string view1 = view0;
   EXPECT_TRUE(wait_for(5,
                        [&] {
-                         view1 = read_json(file).value("view", "");
+                         view1 = view_now();
                          return !view1.empty() && view1 != view0;
                        }))
       << "the view stays '" << view0 << "'";
@@ -430,7 +471,7 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   }
   std::string drag = "mousemove --window " + win + " " + std::to_string(sx) + " " +
                      std::to_string(sy) + " sleep 0.1 mousedown 1";
-  for (int i = 1; i <= 10; ++i)
+  for (int i = 1; i <= 15; ++i)
     drag += " sleep 0.05 mousemove --window " + win + " " + std::to_string(sx + 20 * i) + " " +
             std::to_string(sy + 4 * i);
   drag += " sleep 0.1 mouseup 1";
