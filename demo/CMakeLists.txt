@@ -14,6 +14,7 @@ add_executable(steadyhand_demo
   src/plots.cpp
   src/context.cpp
   src/renderer.cpp
+  src/hand_shapes.cpp
 )
 target_include_directories(steadyhand_demo SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS})
 target_link_libraries(steadyhand_demo PRIVATE

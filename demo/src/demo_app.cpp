@@ -247,8 +247,8 @@ void DemoApp::draw_views(int fw, int fh) {
     renderer_.begin(p.x, 0, p.w, fh, opt_.camera, true);
     if (opt_.grid) renderer_.grid_and_axes();
     const sh_hand_pose* shown = p.corrected ? &hp_ : (tracker_off_ ? &hp_off_ : nullptr);
-    if (opt_.draw_hand && shown) renderer_.hand(*shown, flexed_, false);
-    if (opt_.ghost && have_truth_) renderer_.hand(hp_truth_, false, true);
+    if (opt_.draw_hand && shown) renderer_.hand(*shown, HandLook::Solid, flexed_);
+    if (opt_.ghost && have_truth_) renderer_.hand(hp_truth_, HandLook::Ghost);
     // The cube the task shows, where and as big as it says (sh_cube_task_get_state).
     if (task_ && task_->state().cube_role != SH_CUBE_ROLE_NONE) {
       const sh_cube_task_state& s = task_->state();

@@ -1,5 +1,7 @@
 # The GLFW demo in headless mode (issue 6): pixels at the projected palm, green while flexed,
-# the simulated participant's cube task, the live static test. The demo renders with EGL
+# the simulated participant's cube task, the live static test; the hand's look (measured vs
+# inferred colours, the drawing inside hand_bounds) and the camera's framing (the demo's
+# hand_shapes.cpp compiled in). The demo renders with EGL
 # surfaceless (no X server needed); one test also runs it in a hidden GLFW window under
 # xvfb-run when that is installed. Only built with -DSTEADYHAND_BUILD_DEMO=ON.
 if(NOT STEADYHAND_BUILD_DEMO)
@@ -11,10 +13,12 @@ if(NOT STEADYHAND_DEMO_DEPS_FOUND)
 endif()
 pkg_check_modules(STB_DEMO_TESTS REQUIRED IMPORTED_TARGET stb)
 steadyhand_gtest(demo_tests
-  SOURCES test_demo_headless.cpp
+  SOURCES test_demo_headless.cpp test_demo_hand_look.cpp
+          ${PROJECT_SOURCE_DIR}/demo/src/hand_shapes.cpp
   LIBS steadyhand::steadyhand PkgConfig::STB_DEMO_TESTS
   LABELS gl
   TIMEOUT 180)
 target_include_directories(demo_tests SYSTEM PRIVATE ${STB_DEMO_TESTS_INCLUDE_DIRS})
+target_include_directories(demo_tests PRIVATE ${PROJECT_SOURCE_DIR}/demo/src)
 target_compile_definitions(demo_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>")
 add_dependencies(demo_tests steadyhand_demo)
