@@ -170,7 +170,7 @@ void DemoApp::draw_frame(int fw, int fh) {
     const ModeView& v = tracking_.view(p.mode);
     draw_pane_scene(renderer_, p.r, fh, camera_.camera(), v, tracking_, experiments_, what);
     report_.pane(v, p.r);
-    draw_pane_label(v, p.mode, p.r, big_font_, report_);
+    if (opt_.panels) draw_pane_label(v, p.mode, p.r, big_font_, report_);
   }
   glViewport(0, 0, fw, fh);
   ImGui::Render();

@@ -28,7 +28,8 @@ const char* kUsageHead =
 const char* kUsageTail =
     "  --view split|off|paper|improved   the three filters side by side (default), or one\n"
     "                        large pane (keys 1 2 3, V toggles; on = improved, off = off)\n"
-    "  --no-panels --no-hand --no-ghost --no-grid   hide parts of the frame (tests)\n"
+    "  --no-panels --no-hand --no-ghost --no-grid   hide parts of the frame (tests; no panels:\n"
+    "                        no pane labels either)\n"
     "  --camera YAW,PITCH,DIST,TX,TY,TZ   a fixed orbit camera (degrees, metres); without it\n"
     "                        the camera frames the hand and follows it\n"
     "  --no-follow           frame the hand once, then keep the camera still\n"

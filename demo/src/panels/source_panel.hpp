@@ -26,7 +26,7 @@ class SourcePanel {
  private:
   struct Port {
     std::string path, description, serial;
-    bool yost = false, usb = false;
+    bool yost = false, yost_v3 = false, usb = false;
     unsigned vid = 0, pid = 0;
     int segment = 0;  // index into the segment picker
   };
