@@ -24,7 +24,7 @@ cmake --build --preset demo -j "$(nproc 2>/dev/null || echo 2)"
 demo=build/demo/demo/steadyhand_demo
 out=build/demo/demo_out
 if [ -n "${DISPLAY:-}" ] && [ "${STEADYHAND_DEMO_HEADLESS:-0}" != "1" ] && [[ " $* " != *" --headless "* ]]; then
-  echo "steadyhand demo: opening a window (drag to orbit, wheel to zoom); results go to $out"
+  echo "steadyhand demo: opening a window (drag to orbit, wheel to zoom, keys 1 2 3 and V for the panes); results go to $out"
   exec "$demo" --cube-task --out "$out" "$@"
 fi
 echo "steadyhand demo: no display, running headless (simulated participant, 3 trials, 4x real time)"

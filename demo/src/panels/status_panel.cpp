@@ -1,18 +1,20 @@
 #include "status_panel.hpp"
 
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
 #include <imgui.h>
 
 namespace demo {
 
 void ViewChoice::keys() {
-  if (ImGui::GetIO().WantTextInput) return;
-  // ImGui 1.86 keeps the GLFW key codes (io.KeysDown[GLFW_KEY_*]).
-  if (ImGui::IsKeyPressed(GLFW_KEY_1, false)) show("off");
-  if (ImGui::IsKeyPressed(GLFW_KEY_2, false)) show("paper");
-  if (ImGui::IsKeyPressed(GLFW_KEY_3, false)) show("improved");
-  if (ImGui::IsKeyPressed(GLFW_KEY_V, false)) toggle();
+  // The characters typed since the last frame (ImGui 1.86 queues them; a key's down state
+  // would miss a press and release within one frame, as synthetic input sends them).
+  const ImGuiIO& io = ImGui::GetIO();
+  if (io.WantTextInput) return;
+  for (ImWchar c : io.InputQueueCharacters) {
+    if (c == '1') show("off");
+    if (c == '2') show("paper");
+    if (c == '3') show("improved");
+    if (c == 'v' || c == 'V') toggle();
+  }
 }
 
 void draw_status_panel(ViewChoice& view, CameraControl& camera, const Tracking& t,

@@ -20,7 +20,8 @@ struct ViewChoice {
   /// Split <-> the single pane.
   void toggle() { view = split() ? single : "split"; }
   void show(const std::string& mode) { view = single = mode; }
-  /// The keyboard: 1 2 3 one pane, V toggles (not while typing in a field).
+  /// The keyboard (call after ImGui::NewFrame): 1 2 3 one pane, V toggles (not while typing
+  /// in a field).
   void keys();
 };
 
