@@ -8,6 +8,24 @@
 #include "render_adapter.hpp"
 
 namespace demo {
+namespace {
+
+/// The part of the view's height the box's projection spans with `camera`.
+float height_fraction(const OrbitCamera& camera, V3 lo, V3 hi, float aspect) {
+  M4 vp = camera.projection(aspect) * camera.view();
+  float y0 = 1e9f, y1 = -1e9f;
+  for (int i = 0; i < 8; ++i) {
+    V3 c{(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
+    float y = vp.at(1, 0) * c.x + vp.at(1, 1) * c.y + vp.at(1, 2) * c.z + vp.at(1, 3);
+    float w = vp.at(3, 0) * c.x + vp.at(3, 1) * c.y + vp.at(3, 2) * c.z + vp.at(3, 3);
+    if (w <= 1e-6f) continue;
+    y0 = std::min(y0, y / w);
+    y1 = std::max(y1, y / w);
+  }
+  return y1 > y0 ? (y1 - y0) / 2 : 0.0f;
+}
+
+}  // namespace
 
 CameraControl::CameraControl(const OrbitCamera& initial, bool fixed, bool follow)
     : camera_(initial), fixed_(fixed), follow_(follow) {}
@@ -43,6 +61,11 @@ void CameraControl::update(const sh_hand_pose* const* poses, int count, float as
   if (!any) return;
   OrbitCamera want = camera_;
   frame_box(&want, lo, hi, aspect, kFraction);
+  // A pane narrower than the hand: let the box fill more of the width (up to 90 %) so that
+  // it still spans kMinHeight of the height.
+  float hf = height_fraction(want, lo, hi, aspect);
+  if (hf > 0 && hf < kMinHeight)
+    frame_box(&want, lo, hi, aspect, std::min(0.9f, kFraction * kMinHeight / hf));
   want.distance_m *= zoom_;
   if (!framed_) {
     camera_ = want;  // the first view of the hand: at once

@@ -21,8 +21,10 @@ class CameraControl {
   bool following() const { return !fixed_ && follow_; }
   void set_follow(bool on) { follow_ = on; }
 
-  /// The part of the pane's height the hand's box fills when framed.
-  static constexpr float kFraction = 0.55f;
+  /// The part of the pane's height (or width, when tighter) the hand's box fills when framed,
+  /// and the least part of the height it spans (narrow panes: up to 90 % of the width).
+  static constexpr float kFraction = 0.6f;
+  static constexpr float kMinHeight = 0.3f;
 
  private:
   OrbitCamera camera_;
