@@ -85,7 +85,7 @@ int DemoApp::run() {
     draw_frame(fw, fh);
     bool last = opt_.headless && headless_step(fw, fh);
     if (!opt_.headless && opt_.frames_given && frame_ + 1 >= opt_.frames) last = true;
-    if (!opt_.headless && !opt_.layout_out.empty()) write_layout_out(fw, fh);
+    if (!opt_.layout_out.empty()) write_layout_out(fw, fh);
     ctx_.end_frame();
     if (last) break;
   }

@@ -34,7 +34,8 @@ const char* kUsageTail =
     "                        the camera frames the hand and follows it\n"
     "  --no-follow           frame the hand once, then keep the camera still\n"
     "  --masks               headless: demo_mask_<MODE>_hand.png / _truth.png silhouettes\n"
-    "  --layout-out FILE     windowed: write the layout JSON to FILE (and FILE.png) every 0.3 s\n"
+    "  --layout-out FILE     write the layout JSON to FILE (and the frame to FILE.png) every 0.3 "
+    "s\n"
     "  --cube-task           start the cube task at once   --subject ID   --trials N (default 3)\n"
     "  --static-test         start the static test at once --static-minutes M (default 5)\n"
     "  --static-speed K      simulated static test: K times real time (default 30)\n";

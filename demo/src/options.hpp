@@ -29,7 +29,7 @@ struct Options {
   bool camera_given = false;  // --camera: fixed, no framing
   bool follow = true;         // without --camera: the camera follows the hand (--no-follow)
   bool masks = false;         // headless: silhouette PNGs beside demo.png
-  std::string layout_out;     // windowed: the layout JSON (and FILE.png) every ~0.3 s
+  std::string layout_out;     // the layout JSON (and FILE.png) every ~0.3 s (windowed tests)
   bool cube_task = false, static_test = false;
   std::string subject = "sim01";
   int trials = 3;
