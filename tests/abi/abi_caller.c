@@ -264,8 +264,9 @@ static void test_serial_ports(void) {
   struct entry {
     sh_serial_port_info p;
   } list[16];
-  uint32_t n = 0, i, written = min_u32((uint32_t)sizeof(sh_serial_port_info),
-                                       api.struct_size(SH_STRUCT_SERIAL_PORT_INFO));
+  uint32_t n = 0, i,
+           written = min_u32((uint32_t)sizeof(sh_serial_port_info),
+                             api.struct_size(SH_STRUCT_SERIAL_PORT_INFO));
   int strides = 1;
   sh_result r;
   memset(list, CANARY, sizeof list);

@@ -42,8 +42,8 @@ void run_to_end(sh_tracker* t) {
 }
 
 double angle_deg(const sh_quat& a, const sh_quat& b) {
-  double d = std::fabs(double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z +
-                       double{a.w} * b.w);
+  double d =
+      std::fabs(double{a.x} * b.x + double{a.y} * b.y + double{a.z} * b.z + double{a.w} * b.w);
   return 2.0 * std::acos(std::fmin(1.0, d)) * 180.0 / M_PI;
 }
 

@@ -112,8 +112,7 @@ void write_array(const std::vector<T>& list, uint32_t capacity, uint32_t* out_co
     if (s != 0 && s != stride) {
       throw Error(SH_ERROR_STRUCT_SIZE, nm + "[" + std::to_string(i) + "]->struct_size is " +
                                             std::to_string(s) + ", expected " +
-                                            std::to_string(stride) + " like " + nm +
-                                            "[0] (or 0)");
+                                            std::to_string(stride) + " like " + nm + "[0] (or 0)");
     }
   }
   *out_count = static_cast<uint32_t>(list.size());

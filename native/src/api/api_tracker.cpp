@@ -74,9 +74,9 @@ SH_API sh_result SH_CALL sh_tracker_create(const sh_tracker_desc* desc, sh_track
     }
     constexpr uint32_t kKnownFlags = SH_TRACKER_COMPARE_MODES;
     if ((d.flags & ~kKnownFlags) != 0) {
-      throw Error(SH_ERROR_INVALID_ARGUMENT,
-                  "desc->flags has unknown bits (" + std::to_string(d.flags & ~kKnownFlags) +
-                      "; known: SH_TRACKER_COMPARE_MODES)");
+      throw Error(SH_ERROR_INVALID_ARGUMENT, "desc->flags has unknown bits (" +
+                                                 std::to_string(d.flags & ~kKnownFlags) +
+                                                 "; known: SH_TRACKER_COMPARE_MODES)");
     }
     auto t = std::make_unique<sh_tracker>(d);
     if (!HandleRegistry::insert(t.get(), HandleKind::kTracker)) {

@@ -11,8 +11,8 @@ struct ChannelSnapshot {
   uint32_t flags = 0;  ///< sh_channel_state_flags
   int64_t timestamp_ns = 0;
   uint64_t samples = 0;
-  double q[4] = {0, 0, 0, 1};            ///< sensor -> ENU, tracker mode (x y z w)
-  double q_off[4] = {0, 0, 0, 1};        ///< sensor -> ENU, mode OFF
+  double q[4] = {0, 0, 0, 1};      ///< sensor -> ENU, tracker mode (x y z w)
+  double q_off[4] = {0, 0, 0, 1};  ///< sensor -> ENU, mode OFF
   /// sensor -> ENU, modes PAPER and IMPROVED run alongside (SH_TRACKER_COMPARE_MODES only)
   double q_compare[2][4] = {{0, 0, 0, 1}, {0, 0, 0, 1}};
   double q_truth[4] = {0, 0, 0, 1};      ///< sensor -> ENU, truth

@@ -40,9 +40,8 @@ void Tracker::hand_pose_in_mode(sh_hand hand, sh_filter_mode mode, sh_hand_pose&
                     " and OFF only; create it with SH_TRACKER_COMPARE_MODES to read " +
                     filter_mode_name(mode));
   }
-  poses_.hand_pose_from(hand, mode == SH_FILTER_MODE_PAPER ? PoseSource::Paper
-                                                           : PoseSource::Improved,
-                        out);
+  poses_.hand_pose_from(
+      hand, mode == SH_FILTER_MODE_PAPER ? PoseSource::Paper : PoseSource::Improved, out);
 }
 
 Tracker::~Tracker() {

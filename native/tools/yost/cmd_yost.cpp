@@ -19,7 +19,6 @@
 
 namespace steadyhand::cli {
 
-
 int cmd_probe(int argc, char** argv) {
   Args a = parse_args(argc, argv, {"transport", "baud", "timeout-ms"}, {"help"});
   if (!a.ok || a.has("help") || a.positional.size() != 1) {
