@@ -101,6 +101,9 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   gd.dictionary_empty = gd.variant_get_ptr_constructor(GDEXTENSION_VARIANT_TYPE_DICTIONARY, 0);
   gd.dictionary_copy = gd.variant_get_ptr_constructor(GDEXTENSION_VARIANT_TYPE_DICTIONARY, 1);
   gd.dictionary_destroy = gd.variant_get_ptr_destructor(GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  gd.array_empty = gd.variant_get_ptr_constructor(GDEXTENSION_VARIANT_TYPE_ARRAY, 0);
+  gd.array_copy = gd.variant_get_ptr_constructor(GDEXTENSION_VARIANT_TYPE_ARRAY, 1);
+  gd.array_destroy = gd.variant_get_ptr_destructor(GDEXTENSION_VARIANT_TYPE_ARRAY);
   auto from = gd.get_variant_from_type_constructor;
   gd.from_bool = from(GDEXTENSION_VARIANT_TYPE_BOOL);
   gd.from_int = from(GDEXTENSION_VARIANT_TYPE_INT);
@@ -110,16 +113,18 @@ bool load_interface(GDExtensionInterfaceGetProcAddress gpa, GDExtensionClassLibr
   gd.from_transform = from(GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
   gd.from_dictionary = from(GDEXTENSION_VARIANT_TYPE_DICTIONARY);
   gd.from_object = from(GDEXTENSION_VARIANT_TYPE_OBJECT);
+  gd.from_array = from(GDEXTENSION_VARIANT_TYPE_ARRAY);
   auto to = gd.get_variant_to_type_constructor;
   gd.to_bool = to(GDEXTENSION_VARIANT_TYPE_BOOL);
   gd.to_int = to(GDEXTENSION_VARIANT_TYPE_INT);
   gd.to_float = to(GDEXTENSION_VARIANT_TYPE_FLOAT);
   gd.to_string = to(GDEXTENSION_VARIANT_TYPE_STRING);
   if (!gd.string_empty || !gd.string_destroy || !gd.string_name_empty || !gd.string_name_destroy ||
-      !gd.dictionary_empty || !gd.dictionary_copy || !gd.dictionary_destroy || !gd.from_bool ||
-      !gd.from_int || !gd.from_float || !gd.from_string || !gd.from_string_name ||
-      !gd.from_transform || !gd.from_dictionary || !gd.from_object || !gd.to_bool || !gd.to_int ||
-      !gd.to_float || !gd.to_string) {
+      !gd.dictionary_empty || !gd.dictionary_copy || !gd.dictionary_destroy || !gd.array_empty ||
+      !gd.array_copy || !gd.array_destroy || !gd.from_array || !gd.from_bool || !gd.from_int ||
+      !gd.from_float || !gd.from_string || !gd.from_string_name || !gd.from_transform ||
+      !gd.from_dictionary || !gd.from_object || !gd.to_bool || !gd.to_int || !gd.to_float ||
+      !gd.to_string) {
     gd.print_error("steadyhand: the engine did not provide a builtin constructor or converter",
                    "steadyhand_gdext_init", __FILE__, __LINE__, 1);
     return false;
@@ -274,6 +279,31 @@ void Dictionary::assign_to(GDExtensionTypePtr dst) {
 void Dictionary::write_variant(GDExtensionUninitializedVariantPtr dst) {
   gd.from_dictionary(dst, P(slot_));
 }
+
+// --- Array --------------------------------------------------------------------------------
+
+Array::Array() { gd.array_empty(P(slot_), nullptr); }
+Array::~Array() { gd.array_destroy(P(slot_)); }
+
+void Array::append(Dictionary& d) {
+  // A Variant holding this Array shares its content, so appending through it appends here.
+  Variant self, item, ret;
+  gd.variant_destroy(self.ptr());
+  gd.from_array(self.ptr(), P(slot_));
+  gd.variant_destroy(item.ptr());
+  d.write_variant(item.ptr());
+  StringName name("append");
+  GDExtensionConstVariantPtr argv[1] = {item.cptr()};
+  GDExtensionCallError err{};
+  gd.variant_destroy(ret.ptr());
+  gd.variant_call(self.ptr(), name.cptr(), argv, 1, ret.ptr(), &err);
+}
+void Array::assign_to(GDExtensionTypePtr dst) {
+  gd.array_destroy(P(dst));
+  GDExtensionConstTypePtr args[1] = {P(slot_)};
+  gd.array_copy(P(dst), args);
+}
+void Array::write_variant(GDExtensionUninitializedVariantPtr dst) { gd.from_array(dst, P(slot_)); }
 
 bool call_object(GDExtensionObjectPtr obj, const char* method, const Variant* const* args, int argc,
                  Variant* ret) {

@@ -36,6 +36,7 @@ constexpr size_t kStringSize = 8;
 constexpr size_t kStringNameSize = 8;
 constexpr size_t kVariantSize = 24;
 constexpr size_t kDictionarySize = 8;
+constexpr size_t kArraySize = 8;
 
 struct Interface {
   uint32_t major = 0, minor = 0, patch = 0;
@@ -83,10 +84,14 @@ struct Interface {
   GDExtensionPtrConstructor dictionary_empty = nullptr;
   GDExtensionPtrConstructor dictionary_copy = nullptr;
   GDExtensionPtrDestructor dictionary_destroy = nullptr;
+  GDExtensionPtrConstructor array_empty = nullptr;
+  GDExtensionPtrConstructor array_copy = nullptr;
+  GDExtensionPtrDestructor array_destroy = nullptr;
   GDExtensionVariantFromTypeConstructorFunc from_bool = nullptr, from_int = nullptr,
                                             from_float = nullptr, from_string = nullptr,
                                             from_string_name = nullptr, from_transform = nullptr,
-                                            from_dictionary = nullptr, from_object = nullptr;
+                                            from_dictionary = nullptr, from_object = nullptr,
+                                            from_array = nullptr;
   GDExtensionTypeFromVariantConstructorFunc to_bool = nullptr, to_int = nullptr, to_float = nullptr,
                                             to_string = nullptr;
 };
@@ -190,6 +195,24 @@ class Dictionary {
  private:
   void set_entry(Variant& key, const Value& v);
   alignas(8) unsigned char slot_[kDictionarySize];
+};
+
+/// An Array being filled (of Dictionaries), then moved into a return slot.
+class Array {
+ public:
+  Array();
+  ~Array();
+  Array(const Array&) = delete;
+  Array& operator=(const Array&) = delete;
+  /// Appends a Dictionary that shares `d`'s content (Array.append, called by name).
+  void append(Dictionary& d);
+  /// Destroys the live Array at `dst` and makes it share this one's content.
+  void assign_to(GDExtensionTypePtr dst);
+  /// Puts this Array into an uninitialized Variant slot.
+  void write_variant(GDExtensionUninitializedVariantPtr dst);
+
+ private:
+  alignas(8) unsigned char slot_[kArraySize];
 };
 
 /// Calls `method` on an engine object through a Variant (by name; no method hashes needed).

@@ -159,6 +159,7 @@ struct Tracker {
   };
   bool publish_xr = false;
   bool xr_unavailable_reported = false;
+  bool compare_modes = false;  // SH_TRACKER_COMPARE_MODES at creation
   XrHand xr[2] = {{"/user/steadyhand/left", nullptr, "", ""},
                   {"/user/steadyhand/right", nullptr, "", ""}};
 
@@ -186,6 +187,7 @@ sh_tracker* ensure(Tracker& t) {
   sh_tracker_desc desc;
   sh_tracker_desc_init(&desc);
   desc.convention = SH_CONVENTION_RIGHT_HANDED_Y_UP;  // Godot's convention, applied by the core
+  if (t.compare_modes) desc.flags |= SH_TRACKER_COMPARE_MODES;
   desc.log_level = SH_LOG_WARNING;
   desc.log_callback = log_to_queue;
   desc.log_user = t.log.get();
@@ -457,7 +459,7 @@ void enable_processing(Tracker& t) {
 // ---------------------------------------------------------------------------------------------
 
 enum class ArgType { INT, BOOL, STRING };
-enum class RetType { NONE, BOOL, INT, FLOAT, STRING, TRANSFORM3D, DICTIONARY };
+enum class RetType { NONE, BOOL, INT, FLOAT, STRING, TRANSFORM3D, DICTIONARY, ARRAY };
 
 struct Args {
   int64_t i[3] = {};
@@ -465,7 +467,7 @@ struct Args {
   std::string s[3];
 };
 
-using Impl = void (*)(Tracker&, const Args&, Value&, Dictionary*);
+using Impl = void (*)(Tracker&, const Args&, Value&, Dictionary*, Array*);
 
 struct MethodDef {
   const char* name;
@@ -498,6 +500,46 @@ bool read_pose(Tracker& t, int64_t hand, int64_t segment, sh_pose& pose, const c
     return false;
   }
   return true;
+}
+
+/// A hand as get_hand_pose gives it: segment index -> Transform3D.
+void hand_dictionary(const sh_hand_pose& h, Dictionary& d) {
+  for (int64_t s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    Value v;
+    v.kind = Value::TRANSFORM3D;
+    pack_transform(h.segments[s], v.xform);
+    d.set(s, v);
+  }
+}
+
+void serial_port_dictionary(const sh_serial_port_info& p, Dictionary& d) {
+  d.set("path", string_value(p.path));
+  d.set("description", string_value(p.description));
+  d.set("serial_number", string_value(p.serial_number));
+  d.set("usb_vid", int_value(p.usb_vid));
+  d.set("usb_pid", int_value(p.usb_pid));
+  d.set("is_usb", bool_value(p.flags & SH_SERIAL_PORT_USB));
+  d.set("is_yost", bool_value(p.flags & SH_SERIAL_PORT_YOST));
+  d.set("is_yost_v3", bool_value(p.flags & SH_SERIAL_PORT_YOST_V3));
+}
+
+/// The machine's serial ports now (the two-call idiom; a port appearing in between is retried).
+std::vector<sh_serial_port_info> serial_port_list() {
+  std::vector<sh_serial_port_info> list;
+  uint32_t n = 0;
+  sh_result r = sh_enumerate_serial_ports(0, &n, nullptr);
+  while (r == SH_ERROR_SIZE_INSUFFICIENT) {
+    list.assign(n, sh_serial_port_info{});
+    for (auto& p : list) p.struct_size = sizeof p;
+    const uint32_t capacity = n;
+    r = sh_enumerate_serial_ports(capacity, &n, list.data());
+    if (r == SH_OK) list.resize(n < capacity ? n : capacity);
+  }
+  if (SH_FAILED(r)) {
+    fail("sh_enumerate_serial_ports", r);
+    list.clear();
+  }
+  return list;
 }
 
 void status_dictionary(const sh_source_status& s, Dictionary& d) {
@@ -636,7 +678,7 @@ const std::vector<MethodDef>& methods() {
        RetType::NONE,
        {{"uris", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value&, Dictionary*) {
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) {
          t.sources_text = a.s[0];
          t.sources_dirty = true;
        }},
@@ -644,24 +686,24 @@ const std::vector<MethodDef>& methods() {
        RetType::STRING,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = string_value(t.sources_text.c_str());
        }},
       {"set_autostart",
        RetType::NONE,
        {{"enabled", ArgType::BOOL}},
        false,
-       [](Tracker& t, const Args& a, Value&, Dictionary*) { t.autostart = a.b[0]; }},
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) { t.autostart = a.b[0]; }},
       {"get_autostart",
        RetType::BOOL,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(t.autostart); }},
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) { r = bool_value(t.autostart); }},
       {"set_publish_xr_hand_trackers",
        RetType::NONE,
        {{"enabled", ArgType::BOOL}},
        false,
-       [](Tracker& t, const Args& a, Value&, Dictionary*) {
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) {
          t.publish_xr = a.b[0];
          if (t.publish_xr && t.in_game_tree) enable_processing(t);
        }},
@@ -669,43 +711,49 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(t.publish_xr); }},
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
+         r = bool_value(t.publish_xr);
+       }},
       {"set_xr_left_hand_tracker_name",
        RetType::NONE,
        {{"name", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value&, Dictionary*) { t.xr[SH_HAND_LEFT].name = a.s[0]; }},
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) {
+         t.xr[SH_HAND_LEFT].name = a.s[0];
+       }},
       {"get_xr_left_hand_tracker_name",
        RetType::STRING,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = string_value(t.xr[SH_HAND_LEFT].name.c_str());
        }},
       {"set_xr_right_hand_tracker_name",
        RetType::NONE,
        {{"name", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value&, Dictionary*) { t.xr[SH_HAND_RIGHT].name = a.s[0]; }},
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) {
+         t.xr[SH_HAND_RIGHT].name = a.s[0];
+       }},
       {"get_xr_right_hand_tracker_name",
        RetType::STRING,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = string_value(t.xr[SH_HAND_RIGHT].name.c_str());
        }},
       {"add_source",
        RetType::INT,
        {{"uri", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = int_value(add_source(t, a.s[0]));
        }},
       {"remove_source",
        RetType::BOOL,
        {{"source_id", ArgType::INT}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!ensure(t)) return;
          sh_result res = sh_tracker_remove_source(t.tracker, static_cast<sh_source_id>(a.i[0]));
@@ -718,24 +766,24 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {},
        false,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(start(t)); }},
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) { r = bool_value(start(t)); }},
       {"stop",
        RetType::BOOL,
        {},
        false,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = bool_value(stop(t)); }},
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) { r = bool_value(stop(t)); }},
       {"is_running",
        RetType::BOOL,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = bool_value(t.tracker && sh_tracker_is_running(t.tracker));
        }},
       {"calibrate",
        RetType::BOOL,
        {{"hand", ArgType::INT}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!check_hand(a.i[0], "calibrate") || !ensure(t)) return;
          sh_result res = sh_tracker_calibrate_flat_hand(t.tracker, static_cast<sh_hand>(a.i[0]), 1);
@@ -746,7 +794,7 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {{"hand", ArgType::INT}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!check_hand(a.i[0], "reset_calibration") || !ensure(t)) return;
          sh_result res = sh_tracker_reset_calibration(t.tracker, static_cast<sh_hand>(a.i[0]));
@@ -757,7 +805,7 @@ const std::vector<MethodDef>& methods() {
        RetType::TRANSFORM3D,
        {{"hand", ArgType::INT}, {"segment", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          sh_pose p;
          read_pose(t, a.i[0], a.i[1], p, "sh_tracker_get_segment_pose");
          r.kind = Value::TRANSFORM3D;
@@ -767,7 +815,7 @@ const std::vector<MethodDef>& methods() {
        RetType::INT,
        {{"hand", ArgType::INT}, {"segment", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          sh_pose p;
          read_pose(t, a.i[0], a.i[1], p, "sh_tracker_get_segment_pose");
          r = int_value(p.flags);
@@ -776,7 +824,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {{"hand", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          sh_hand_pose h;
          std::memset(&h, 0, sizeof h);
          if (ensure(t) && check_hand(a.i[0], "get_hand_pose")) {
@@ -786,18 +834,64 @@ const std::vector<MethodDef>& methods() {
              std::memset(&h, 0, sizeof h);
            }
          }
-         for (int64_t s = 0; s < SH_SEGMENT_COUNT; ++s) {
-           Value v;
-           v.kind = Value::TRANSFORM3D;
-           pack_transform(h.segments[s], v.xform);
-           d->set(s, v);
+         hand_dictionary(h, *d);
+       }},
+      {"get_hand_pose_in_mode",
+       RetType::DICTIONARY,
+       {{"hand", ArgType::INT}, {"mode", ArgType::INT}},
+       true,
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
+         sh_hand_pose h;
+         std::memset(&h, 0, sizeof h);
+         if (ensure(t) && check_hand(a.i[0], "get_hand_pose_in_mode")) {
+           // The mode goes to the library as given: it refuses an unknown one with a message.
+           const auto mode = static_cast<sh_filter_mode>(
+               a.i[1] < INT32_MIN || a.i[1] > INT32_MAX ? -1 : static_cast<int32_t>(a.i[1]));
+           sh_result res =
+               sh_tracker_get_hand_pose_in_mode(t.tracker, static_cast<sh_hand>(a.i[0]), mode, &h);
+           if (SH_FAILED(res)) {
+             fail("sh_tracker_get_hand_pose_in_mode", res);
+             std::memset(&h, 0, sizeof h);
+           }
          }
+         hand_dictionary(h, *d);
+       }},
+      {"enumerate_serial_ports",
+       RetType::ARRAY,
+       {},
+       true,
+       [](Tracker&, const Args&, Value&, Dictionary*, Array* out) {
+         for (const sh_serial_port_info& p : serial_port_list()) {
+           Dictionary d;
+           serial_port_dictionary(p, d);
+           out->append(d);
+         }
+       }},
+      {"set_compare_modes",
+       RetType::NONE,
+       {{"enabled", ArgType::BOOL}},
+       false,
+       [](Tracker& t, const Args& a, Value&, Dictionary*, Array*) {
+         if (t.tracker && a.b[0] != t.compare_modes) {
+           report_error("compare_modes",
+                        "takes effect when the tracker is created: set it before the first "
+                        "add_source(), start() or read; unchanged");
+           return;
+         }
+         t.compare_modes = a.b[0];
+       }},
+      {"get_compare_modes",
+       RetType::BOOL,
+       {},
+       true,
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
+         r = bool_value(t.compare_modes);
        }},
       {"get_hand_state",
        RetType::DICTIONARY,
        {{"hand", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          sh_hand_pose h;
          std::memset(&h, 0, sizeof h);
          if (ensure(t) && check_hand(a.i[0], "get_hand_state")) {
@@ -816,14 +910,14 @@ const std::vector<MethodDef>& methods() {
        RetType::INT,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = int_value(static_cast<int64_t>(t.sources.size()));
        }},
       {"get_source_id",
        RetType::INT,
        {{"index", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = int_value(-1);
          if (a.i[0] < 0 || static_cast<uint64_t>(a.i[0]) >= t.sources.size()) {
            report_error("get_source_id", ("index " + std::to_string(a.i[0]) + " out of range, " +
@@ -837,7 +931,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {{"source_id", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          if (!ensure(t)) return;
          sh_source_status s{};
          s.struct_size = sizeof s;
@@ -850,14 +944,14 @@ const std::vector<MethodDef>& methods() {
        RetType::INT,
        {},
        true,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) {
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
          r = int_value(ensure(t) ? static_cast<int64_t>(channel_list(t).size()) : 0);
        }},
       {"get_channel_statistics",
        RetType::DICTIONARY,
        {{"index", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          if (!ensure(t)) return;
          const std::vector<sh_channel_info> list = channel_list(t);
          if (a.i[0] < 0 || static_cast<uint64_t>(a.i[0]) >= list.size()) {
@@ -878,7 +972,7 @@ const std::vector<MethodDef>& methods() {
        RetType::INT,
        {{"uri", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = int_value(-1);
          if (!ensure(t)) return;
          sh_output_id id = SH_INVALID_ID;
@@ -891,7 +985,7 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {{"output_id", ArgType::INT}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!ensure(t)) return;
          sh_result res = sh_tracker_remove_output(t.tracker, static_cast<sh_output_id>(a.i[0]));
@@ -902,7 +996,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {{"output_id", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          if (!ensure(t)) return;
          sh_output_status s{};
          s.struct_size = sizeof s;
@@ -915,7 +1009,7 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {{"hand", ArgType::INT}, {"trials", ArgType::INT}, {"subject_id", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!check_hand(a.i[0], "start_cube_task")) return;
          sh_cube_task_desc d;
@@ -936,7 +1030,7 @@ const std::vector<MethodDef>& methods() {
        RetType::NONE,
        {},
        false,
-       [](Tracker& t, const Args&, Value&, Dictionary*) {
+       [](Tracker& t, const Args&, Value&, Dictionary*, Array*) {
          sh_cube_task_destroy(t.cube_task);
          t.cube_task = nullptr;
        }},
@@ -944,7 +1038,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {},
        true,
-       [](Tracker& t, const Args&, Value&, Dictionary* d) {
+       [](Tracker& t, const Args&, Value&, Dictionary* d, Array*) {
          if (!cube_task_of(t, "get_cube_task_state")) return;
          sh_cube_task_state s{};
          s.struct_size = sizeof s;
@@ -956,7 +1050,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {{"index", ArgType::INT}},
        true,
-       [](Tracker& t, const Args& a, Value&, Dictionary* d) {
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
          if (!cube_task_of(t, "get_cube_task_trial")) return;
          sh_cube_trial tr{};
          tr.struct_size = sizeof tr;
@@ -975,7 +1069,7 @@ const std::vector<MethodDef>& methods() {
        RetType::DICTIONARY,
        {},
        true,
-       [](Tracker& t, const Args&, Value&, Dictionary* d) {
+       [](Tracker& t, const Args&, Value&, Dictionary* d, Array*) {
          if (!cube_task_of(t, "get_cube_task_summary")) return;
          sh_cube_summary s{};
          s.struct_size = sizeof s;
@@ -987,7 +1081,7 @@ const std::vector<MethodDef>& methods() {
        RetType::BOOL,
        {{"results_path", ArgType::STRING}, {"table1_path", ArgType::STRING}},
        false,
-       [](Tracker& t, const Args& a, Value& r, Dictionary*) {
+       [](Tracker& t, const Args& a, Value& r, Dictionary*, Array*) {
          r = bool_value(false);
          if (!cube_task_of(t, "write_cube_task_csv")) return;
          sh_result res =
@@ -1000,12 +1094,14 @@ const std::vector<MethodDef>& methods() {
        RetType::INT,
        {},
        false,
-       [](Tracker& t, const Args&, Value& r, Dictionary*) { r = int_value(poll_events(t)); }},
+       [](Tracker& t, const Args&, Value& r, Dictionary*, Array*) {
+         r = int_value(poll_events(t));
+       }},
       {"get_version",
        RetType::STRING,
        {},
        true,
-       [](Tracker&, const Args&, Value& r, Dictionary*) {
+       [](Tracker&, const Args&, Value& r, Dictionary*, Array*) {
          r = string_value(sh_get_version_string());
        }},
   };
@@ -1030,6 +1126,7 @@ GDExtensionVariantType variant_type(RetType r) {
     case RetType::STRING: return GDEXTENSION_VARIANT_TYPE_STRING;
     case RetType::TRANSFORM3D: return GDEXTENSION_VARIANT_TYPE_TRANSFORM3D;
     case RetType::DICTIONARY: return GDEXTENSION_VARIANT_TYPE_DICTIONARY;
+    case RetType::ARRAY: return GDEXTENSION_VARIANT_TYPE_ARRAY;
   }
   return GDEXTENSION_VARIANT_TYPE_NIL;
 }
@@ -1050,15 +1147,22 @@ void method_ptrcall(void* userdata, GDExtensionClassInstancePtr instance,
   Value r;
   if (m.ret == RetType::DICTIONARY) {
     Dictionary d;
-    m.impl(t, a, r, &d);
+    m.impl(t, a, r, &d, nullptr);
     if (r_ret) d.assign_to(r_ret);
     return;
   }
-  m.impl(t, a, r, nullptr);
+  if (m.ret == RetType::ARRAY) {
+    Array arr;
+    m.impl(t, a, r, nullptr, &arr);
+    if (r_ret) arr.assign_to(r_ret);
+    return;
+  }
+  m.impl(t, a, r, nullptr, nullptr);
   if (!r_ret) return;
   switch (m.ret) {
     case RetType::NONE:
-    case RetType::DICTIONARY: break;
+    case RetType::DICTIONARY:
+    case RetType::ARRAY: break;
     case RetType::BOOL: *static_cast<GDExtensionBool*>(P(r_ret)) = r.b ? 1 : 0; break;
     case RetType::INT: *static_cast<int64_t*>(P(r_ret)) = r.i; break;
     case RetType::FLOAT: *static_cast<double*>(P(r_ret)) = r.f; break;
@@ -1116,12 +1220,19 @@ void method_call(void* userdata, GDExtensionClassInstancePtr instance,
   Value r;
   if (m.ret == RetType::DICTIONARY) {
     Dictionary d;
-    m.impl(t, a, r, &d);
+    m.impl(t, a, r, &d, nullptr);
     gd.variant_destroy(r_return);
     d.write_variant(P(r_return));
     return;
   }
-  m.impl(t, a, r, nullptr);
+  if (m.ret == RetType::ARRAY) {
+    Array arr;
+    m.impl(t, a, r, nullptr, &arr);
+    gd.variant_destroy(r_return);
+    arr.write_variant(P(r_return));
+    return;
+  }
+  m.impl(t, a, r, nullptr, nullptr);
   if (m.ret == RetType::NONE) return;
   gd.variant_destroy(r_return);  // NIL owns nothing; keeps the slot rule explicit
   write_variant(P(r_return), r);
@@ -1259,6 +1370,15 @@ void register_signal(const char* signal,
                                              info.data(), static_cast<GDExtensionInt>(info.size()));
 }
 
+/// Every correction mode (all of them, so no mode is chosen here) as a class constant.
+std::vector<std::pair<std::string, int64_t>> filter_mode_constants() {
+  const sh_filter_mode all[] = {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED};
+  const char* names[] = {"FILTER_MODE_OFF", "FILTER_MODE_PAPER", "FILTER_MODE_IMPROVED"};
+  std::vector<std::pair<std::string, int64_t>> out;
+  for (size_t m = 0; m < 3; ++m) out.emplace_back(names[m], all[m]);
+  return out;
+}
+
 void register_class() {
   g_names = new ClassNames;
   GDExtensionClassCreationInfo2 info{};
@@ -1277,6 +1397,8 @@ void register_class() {
                     "get_autostart");
   register_property("publish_xr_hand_trackers", GDEXTENSION_VARIANT_TYPE_BOOL, kHintNone,
                     "set_publish_xr_hand_trackers", "get_publish_xr_hand_trackers");
+  register_property("compare_modes", GDEXTENSION_VARIANT_TYPE_BOOL, kHintNone, "set_compare_modes",
+                    "get_compare_modes");
   register_property("xr_left_hand_tracker_name", GDEXTENSION_VARIANT_TYPE_STRING, kHintNone,
                     "set_xr_left_hand_tracker_name", "get_xr_left_hand_tracker_name");
   register_property("xr_right_hand_tracker_name", GDEXTENSION_VARIANT_TYPE_STRING, kHintNone,
@@ -1293,6 +1415,9 @@ void register_class() {
   register_constant("SourceState", "SOURCE_DISCONNECTED", SH_SOURCE_DISCONNECTED);
   register_constant("SourceState", "SOURCE_FAILED", SH_SOURCE_FAILED);
   register_constant("SourceState", "SOURCE_FINISHED", SH_SOURCE_FINISHED);
+  // The correction modes, by the library's names, for get_hand_pose_in_mode.
+  for (const auto& [name, value] : filter_mode_constants())
+    register_constant("FilterMode", name, value);
   register_constant("PoseFlags", "POSE_ORIENTATION_VALID", SH_POSE_ORIENTATION_VALID, true);
   register_constant("PoseFlags", "POSE_POSITION_VALID", SH_POSE_POSITION_VALID, true);
   register_constant("PoseFlags", "POSE_ORIENTATION_TRACKED", SH_POSE_ORIENTATION_TRACKED, true);

@@ -25,7 +25,8 @@ def test_every_field_offset_matches_the_layout_table():
              "sh_recorded_position_sample": n.RecordedPositionSample,
              "sh_recording_damage": n.RecordingDamage, "sh_cube_task_desc": n.CubeTaskDesc,
              "sh_cube_task_state": n.CubeTaskState, "sh_cube_trial": n.CubeTrial,
-             "sh_cube_stat": n.CubeStat, "sh_cube_summary": n.CubeSummary}
+             "sh_cube_stat": n.CubeStat, "sh_cube_summary": n.CubeSummary,
+             "sh_serial_port_info": n.SerialPortInfo}
     text = open(os.environ["STEADYHAND_ABI_LAYOUT"], encoding="utf-8").read()
     sizes = re.findall(r"^SH_ABI_SIZE\((\w+),\s*(\d+)\)", text, re.M)
     fields = re.findall(r"^SH_ABI_FIELD\((\w+),\s*(\w+),\s*(\d+)\)", text, re.M)

@@ -118,3 +118,44 @@ def test_a_stepped_replay_gives_every_pose_deterministically(tmp_path):
     assert len(a_t) > 500
     assert np.array_equal(a_t, b_t) and np.array_equal(a_f, b_f)
     assert np.all(np.diff(a_t) >= 0)
+
+
+def _run_to_end(t):
+    deadline = time.time() + 60
+    while not any(e.type == "source_finished" for e in t.events()) and time.time() < deadline:
+        time.sleep(0.02)
+
+
+def test_compare_modes_show_each_mode_as_a_tracker_of_that_mode_would():
+    # A minute of simulated time with a 2 deg/s gyro bias, one seed: the same samples in both.
+    sim = "sim:?realtime=0&duration_s=60&bias_dps=2&motion=demo&seed=4"
+    with steadyhand.Tracker([sim], mode="improved", compare_modes=True) as both, \
+            steadyhand.Tracker([sim], mode="paper") as paper_alone:
+        _run_to_end(both)
+        _run_to_end(paper_alone)
+        own = both.hand_pose("right")
+        hands = {m: both.hand_pose_in_mode("right", m) for m in ("off", "paper", "improved")}
+        for h in hands.values():
+            assert h.active and h.time_ns == own.time_ns  # the same last sample
+        assert np.array_equal(hands["improved"].orientations, own.orientations)
+        assert np.array_equal(hands["paper"].orientations, paper_alone.hand_pose("right").orientations)
+        assert not np.array_equal(hands["paper"].orientations, hands["improved"].orientations)
+        assert not np.array_equal(hands["off"].orientations, hands["improved"].orientations)
+        with pytest.raises(ValueError, match="mode 'vqf'"):
+            both.hand_pose_in_mode("right", "vqf")
+
+
+def test_without_compare_modes_only_the_own_mode_and_off_are_there():
+    t = steadyhand.Tracker()  # the library's default mode, whichever it is
+    assert t.hand_pose_in_mode("right", "off").hand_flags == 0  # no data yet: not an error
+    refused = []
+    for m in ("paper", "improved"):
+        try:
+            t.hand_pose_in_mode("right", m)
+        except steadyhand.SteadyhandError as e:
+            assert e.name == "SH_ERROR_INVALID_STATE" and "SH_TRACKER_COMPARE_MODES" in str(e)
+            refused.append(m)
+    assert len(refused) == 1, refused  # the tracker's own mode reads, the other does not
+    t.close()
+    with pytest.raises(ValueError, match="closed"):
+        t.hand_pose_in_mode("right", "off")

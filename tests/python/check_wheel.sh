@@ -23,7 +23,8 @@ esac
 import sys, zipfile
 names = set(zipfile.ZipFile(sys.argv[1]).namelist())
 want = {"steadyhand/__init__.py", "steadyhand/_native.py", "steadyhand/filter.py",
-        "steadyhand/tracker.py", "steadyhand/py.typed", "steadyhand/libsteadyhand.so",
+        "steadyhand/tracker.py", "steadyhand/ports.py", "steadyhand/py.typed",
+        "steadyhand/libsteadyhand.so",
         "steadyhand/libserialport.so", "steadyhand/licenses/LICENSE",
         "steadyhand/licenses/THIRDPARTY.md"}
 missing = sorted(want - names)

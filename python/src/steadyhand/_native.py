@@ -16,7 +16,7 @@ import ctypes.util
 import os
 import sys
 from ctypes import (POINTER, Structure, c_char, c_char_p, c_double, c_float, c_int32, c_int64,
-                    c_uint32, c_uint64, c_void_p)
+                    c_uint16, c_uint32, c_uint64, c_void_p)
 from pathlib import Path
 
 # --- enums (steadyhand.h) ------------------------------------------------------------------
@@ -213,12 +213,25 @@ class CubeSummary(Structure):
                 ("cube", CubeStat * CUBE_RED_COUNT), ("total", CubeStat)]
 
 
+#: sh_tracker_flags
+SH_TRACKER_COMPARE_MODES = 1 << 0
+#: sh_serial_port_flags
+SH_SERIAL_PORT_USB, SH_SERIAL_PORT_YOST, SH_SERIAL_PORT_YOST_V3 = 1 << 0, 1 << 1, 1 << 2
+
+
+class SerialPortInfo(Structure):
+    _fields_ = [("struct_size", c_uint32), ("flags", c_uint32), ("usb_vid", c_uint16),
+                ("usb_pid", c_uint16), ("reserved", c_uint32), ("path", c_char * 256),
+                ("description", c_char * 128), ("serial_number", c_char * 64)]
+
+
 #: sh_struct_type value -> ctypes struct, for the layout check.
 STRUCT_TYPES = {
     0: Pose, 1: HandPose, 2: TrackerDesc, 3: ChannelInfo, 4: ChannelState, 5: SourceStatus,
     6: Event, 7: FilterParams, 8: FilterState, 9: RecordingStatus, 10: ChannelStatistics,
     11: OutputStatus, 12: RecordingInfo, 13: RecordedImuSample, 14: RecordedPositionSample,
     15: RecordingDamage, 16: CubeTaskDesc, 17: CubeTaskState, 18: CubeTrial, 19: CubeSummary,
+    20: SerialPortInfo,
 }
 
 # --- the library ---------------------------------------------------------------------------
@@ -276,6 +289,7 @@ _proto("sh_segment_name", c_char_p, c_int32)
 _proto("sh_segment_from_name", R, c_char_p, _P(c_int32))
 _proto("sh_get_time_ns", c_int64)
 _proto("sh_source_state_name", c_char_p, c_int32)
+_proto("sh_enumerate_serial_ports", R, c_uint32, _P(c_uint32), c_void_p)
 
 _proto("sh_filter_params_init_sized", R, _P(FilterParams), c_uint32)
 _proto("sh_filter_create", R, _P(FilterParams), _P(c_void_p))
@@ -300,6 +314,7 @@ _proto("sh_tracker_is_running", c_int32, c_void_p)
 _proto("sh_tracker_step_source", R, c_void_p, c_uint32, c_uint32, _P(c_uint32))
 _proto("sh_tracker_get_segment_pose", R, c_void_p, c_int32, c_int32, _P(Pose))
 _proto("sh_tracker_get_hand_pose", R, c_void_p, c_int32, _P(HandPose))
+_proto("sh_tracker_get_hand_pose_in_mode", R, c_void_p, c_int32, c_int32, _P(HandPose))
 _proto("sh_tracker_enumerate_channels", R, c_void_p, c_uint32, _P(c_uint32), c_void_p)
 _proto("sh_tracker_get_channel_state", R, c_void_p, c_uint32, _P(ChannelState))
 _proto("sh_tracker_get_source_status", R, c_void_p, c_uint32, _P(SourceStatus))

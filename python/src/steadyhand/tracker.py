@@ -85,6 +85,10 @@ def hand_pose_from_struct(hp: n.HandPose) -> HandPose:
 class Tracker:
     """A tracker (sh_tracker): ``Tracker(["sim:"], convention="yup", mode="improved")``.
 
+    ``compare_modes=True`` (SH_TRACKER_COMPARE_MODES) runs every correction mode alongside the
+    tracker's own on the same samples, so ``hand_pose_in_mode`` can show the hand in any of them
+    (two more filter updates per IMU sample); without it only the tracker's own mode and "off".
+
     As a context manager it starts on entry and is destroyed on exit (every native thread
     joined). Reads (``hand_pose``, ``segment_pose``, ``channel_state``, ``source_status``,
     ``events``) may come from any thread; configuration calls (sources, start, stop,
@@ -93,7 +97,7 @@ class Tracker:
     """
 
     def __init__(self, sources: Iterable[str] = (), *, convention: str = "yup",
-                 mode: Optional[str] = None):
+                 mode: Optional[str] = None, compare_modes: bool = False):
         if convention not in n.CONVENTIONS:
             raise ValueError(f"convention {convention!r}: expected one of {sorted(n.CONVENTIONS)}")
         self._lock = threading.RLock()
@@ -106,6 +110,8 @@ class Tracker:
             if mode not in n.FILTER_MODES:
                 raise ValueError(f"mode {mode!r}: expected one of {sorted(n.FILTER_MODES)}")
             d.filter_mode = n.FILTER_MODES[mode]
+        if compare_modes:
+            d.flags |= n.SH_TRACKER_COMPARE_MODES
         n.check(n.lib.sh_tracker_create(ctypes.byref(d), ctypes.byref(self._handle)),
                 "sh_tracker_create")
         self.convention = convention
@@ -201,6 +207,19 @@ class Tracker:
         hp = n.HandPose()
         n.check(n.lib.sh_tracker_get_hand_pose(self._h(), _hand(hand), ctypes.byref(hp)),
                 "sh_tracker_get_hand_pose")
+        return hand_pose_from_struct(hp)
+
+    def hand_pose_in_mode(self, hand: Union[str, int], mode: str) -> HandPose:
+        """The whole hand as correction mode ``mode`` (a ``FILTER_MODES`` name) sees it, from
+        the same samples as the tracker's own mode: the own mode gives ``hand_pose``'s hand,
+        "off" always works, the other corrected mode needs ``compare_modes=True`` (else
+        SteadyhandError SH_ERROR_INVALID_STATE). Not wait-free: it solves the hand."""
+        if mode not in n.FILTER_MODES:
+            raise ValueError(f"mode {mode!r}: expected one of {sorted(n.FILTER_MODES)}")
+        hp = n.HandPose()
+        n.check(n.lib.sh_tracker_get_hand_pose_in_mode(self._h(), _hand(hand), n.FILTER_MODES[mode],
+                                                       ctypes.byref(hp)),
+                "sh_tracker_get_hand_pose_in_mode")
         return hand_pose_from_struct(hp)
 
     def segment_pose(self, hand: Union[str, int], segment: Union[str, int]):

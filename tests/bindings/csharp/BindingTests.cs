@@ -247,6 +247,7 @@ public static partial class BindingTests
             { "sh_cube_trial", typeof(CubeTrial) },
             { "sh_cube_stat", typeof(CubeStat) },
             { "sh_cube_summary", typeof(CubeSummary) },
+            { "sh_serial_port_info", typeof(SerialPortInfo) },
         };
         var runtime = new Dictionary<string, StructType>
         {
@@ -266,6 +267,7 @@ public static partial class BindingTests
             { "sh_cube_task_state", StructType.CubeTaskState },
             { "sh_cube_trial", StructType.CubeTrial },
             { "sh_cube_summary", StructType.CubeSummary },
+            { "sh_serial_port_info", StructType.SerialPortInfo },
         };
         int sizes = 0, fields = 0;
         var fieldsSeen = new Dictionary<string, int>();
@@ -936,6 +938,157 @@ public static partial class BindingTests
                 Directory.Delete(dir, true);
             }
             Console.WriteLine("  {0}; {1:F1} s wall", s.GetPrompt(), sw.Elapsed.TotalSeconds);
+        }
+    }
+
+    // Compare modes and serial ports ------------------------------------------------------------
+
+    private static bool SameOrientations(HandPose a, HandPose b)
+    {
+        for (int s = 0; s < HandPose.SegmentCount; ++s)
+        {
+            Quat p = a.GetSegment((Segment)s).Orientation, q = b.GetSegment((Segment)s).Orientation;
+            if (p.X != q.X || p.Y != q.Y || p.Z != q.Z || p.W != q.W)
+                return false;
+        }
+        return true;
+    }
+
+    private static double PalmErrorDeg(Tracker t, HandPose hp)
+    {
+        SegmentPose truth;
+        Check.True(t.TryGetSegmentTruth(Hand.Right, Segment.Palm, out truth), "the simulator's truth");
+        Quat a = hp.GetSegment(Segment.Palm).Orientation, b = truth.Orientation;
+        double d = Math.Abs((double)a.X * b.X + (double)a.Y * b.Y + (double)a.Z * b.Z + (double)a.W * b.W);
+        return 2.0 * Math.Acos(Math.Min(1.0, d)) * 180.0 / Math.PI;
+    }
+
+    private static void RunToEnd(Tracker t, string uri)
+    {
+        uint src = t.AddSource(uri);
+        t.Start();
+        WaitForState(t, src, SourceState.Finished);
+    }
+
+    public static void TestCompareModesShowEveryModeFromOneTracker()
+    {
+        // A minute of simulated time with every gyro biased by 2 deg/s, as fast as possible (one
+        // seed: the same samples in both trackers).
+        const string sim = "sim:?realtime=0&duration_s=60&bias_dps=2&motion=demo&seed=4";
+        Check.True(!new TrackerOptions().CompareModes, "compare modes is off by default");
+        using (var both = new Tracker(new TrackerOptions { CompareModes = true }))
+        {
+            RunToEnd(both, sim);
+            CorrectionMode own = both.GetFilterParams().Mode;
+            CorrectionMode other = own == CorrectionMode.Improved ? CorrectionMode.Paper : CorrectionMode.Improved;
+            HandPose ownHand = both.GetHandPose(Hand.Right);
+            HandPose inOwn = both.GetHandPoseInMode(Hand.Right, own);
+            HandPose inOther = both.GetHandPoseInMode(Hand.Right, other);
+            HandPose inOff = both.GetHandPoseInMode(Hand.Right, CorrectionMode.Off);
+            foreach (var h in new[] { inOwn, inOther, inOff })
+            {
+                Check.True((h.Flags & HandFlags.Active) != 0, "the hand is active in every mode");
+                Check.Equal(ownHand.TimestampNs, h.TimestampNs, "every mode from the same last sample");
+            }
+            Check.True(SameOrientations(inOwn, ownHand), "the tracker's own mode is the hand GetHandPose gives");
+            Check.True(!SameOrientations(inOther, inOwn), "the other corrected mode differs");
+            HandPose viaTry;
+            Check.True(both.TryGetHandPoseInMode(Hand.Right, other, out viaTry), "TryGetHandPoseInMode");
+            Check.True(SameOrientations(viaTry, inOther), "Try and Get read the same hand");
+            // The other mode alongside is, bit for bit, what a tracker of that mode alone gives.
+            using (var alone = new Tracker(new TrackerOptions { CorrectionMode = other }))
+            {
+                RunToEnd(alone, sim);
+                Check.True(SameOrientations(inOther, alone.GetHandPose(Hand.Right)),
+                           other + " alongside = a tracker in " + other);
+            }
+            // After a minute of bias the gyro alone has drifted far; both corrections hold.
+            double eOff = PalmErrorDeg(both, inOff), eOwn = PalmErrorDeg(both, inOwn),
+                   eOther = PalmErrorDeg(both, inOther);
+            Check.True(eOff > 30.0, "uncorrected palm drifts (" + eOff.ToString("F1") + " deg)");
+            Check.True(eOwn < 10.0 && eOther < 10.0,
+                       "corrected palms hold (" + eOwn.ToString("F1") + ", " + eOther.ToString("F1") + " deg)");
+            Check.Throws<SteadyhandException>(() => both.GetHandPoseInMode(Hand.Right, (CorrectionMode)7),
+                                              "a mode that does not exist");
+            Check.Throws<SteadyhandException>(() => both.GetHandPoseInMode((Hand)5, CorrectionMode.Off),
+                                              "a hand that does not exist");
+            Console.WriteLine("  palm error after 60 s: Off {0:F2}, {1} {2:F2}, {3} {4:F2} deg", eOff, own,
+                              eOwn, other, eOther);
+        }
+    }
+
+    public static void TestWithoutCompareModesOnlyTheOwnModeAndOffAreThere()
+    {
+        using (var t = new Tracker())
+        {
+            CorrectionMode own = t.GetFilterParams().Mode;
+            CorrectionMode other = own == CorrectionMode.Improved ? CorrectionMode.Paper : CorrectionMode.Improved;
+            // No source yet: no data, not an error.
+            Check.Equal(HandFlags.None, t.GetHandPoseInMode(Hand.Right, CorrectionMode.Off).Flags, "no data yet");
+            Check.Equal(HandFlags.None, t.GetHandPoseInMode(Hand.Right, own).Flags, "own mode, no data yet");
+            var e = Check.Throws<SteadyhandException>(() => t.GetHandPoseInMode(Hand.Right, other),
+                                                      "the other corrected mode without CompareModes");
+            Check.Equal(Result.ErrorInvalidState, e.Result, "its result");
+            Check.True(e.NativeMessage.Contains("SH_TRACKER_COMPARE_MODES"), "the message says why: " + e.Message);
+            HandPose hp;
+            Check.True(!t.TryGetHandPoseInMode(Hand.Right, other, out hp), "Try says no");
+            t.Dispose();
+            Check.Throws<ObjectDisposedException>(() => t.GetHandPoseInMode(Hand.Right, own), "disposed");
+            Check.True(!t.TryGetHandPoseInMode(Hand.Right, own, out hp), "disposed: Try says no");
+        }
+    }
+
+    [DllImport("libc.so.6", EntryPoint = "posix_openpt", SetLastError = true)]
+    private static extern int posix_openpt(int flags);
+    [DllImport("libc.so.6", EntryPoint = "grantpt")]
+    private static extern int grantpt(int fd);
+    [DllImport("libc.so.6", EntryPoint = "unlockpt")]
+    private static extern int unlockpt(int fd);
+    [DllImport("libc.so.6", EntryPoint = "ptsname")]
+    private static extern IntPtr ptsname(int fd);
+    [DllImport("libc.so.6", EntryPoint = "close")]
+    private static extern int close(int fd);
+
+    public static void TestSerialPortsAreListedAsTheCApiListsThem()
+    {
+        // What ports this machine has is not known here: the binding's list must be the C API's,
+        // entry for entry, and well formed; a pseudo-terminal (the emulator's kind) never shows.
+        int master = posix_openpt(2 /* O_RDWR */);
+        Check.True(master >= 0 && grantpt(master) == 0 && unlockpt(master) == 0, "a pseudo-terminal");
+        string pty = Marshal.PtrToStringAnsi(ptsname(master));
+        try
+        {
+            SerialPort[] ports = SerialPorts.Enumerate();
+            uint count;
+            Result r = NativeMethods.sh_enumerate_serial_ports(0, out count, null);
+            Check.Equal(count == 0 ? Result.Ok : Result.ErrorSizeInsufficient, r, "the counting call");
+            Check.Equal((int)count, ports.Length, "as many ports as the C API counts");
+            var raw = new SerialPortInfo[count + 2];
+            for (int i = 0; i < raw.Length; ++i)
+                raw[i].StructSize = (uint)Marshal.SizeOf(typeof(SerialPortInfo));
+            Check.Equal(Result.Ok, NativeMethods.sh_enumerate_serial_ports((uint)raw.Length, out count, raw),
+                        "the listing call");
+            for (int i = 0; i < ports.Length; ++i)
+            {
+                SerialPort p = ports[i];
+                Check.Equal(raw[i].GetPath(), p.Path, "port " + i + " path");
+                Check.Equal(raw[i].GetDescription(), p.Description, "port " + i + " description");
+                Check.Equal(raw[i].GetSerialNumber(), p.SerialNumber, "port " + i + " serial number");
+                Check.Equal(raw[i].UsbVid, p.UsbVid, "port " + i + " vendor id");
+                Check.Equal(raw[i].UsbPid, p.UsbPid, "port " + i + " product id");
+                Check.True(p.Path.Length > 0, "port " + i + " has a path");
+                Check.True(p.Path != pty, "the pseudo-terminal " + pty + " is not listed");
+                if (p.IsYost)
+                    Check.True(p.IsUsb && p.UsbVid == 0x2476, p.Path + ": a Yost port has Yost's vendor id");
+                if (!p.IsUsb)
+                    Check.True(p.UsbVid == 0 && p.UsbPid == 0, p.Path + ": no USB ids without USB");
+                Console.WriteLine("  port {0}  vid {1:x4} pid {2:x4}  yost {3}", p, p.UsbVid, p.UsbPid, p.IsYost);
+            }
+            Console.WriteLine("  {0} serial ports; {1} not among them", ports.Length, pty);
+        }
+        finally
+        {
+            close(master);
         }
     }
 }

@@ -41,6 +41,7 @@ using T = GDExtensionVariantType;
 std::string*& str_slot(void* slot) { return *static_cast<std::string**>(slot); }
 std::string* str_slot(const void* slot) { return *static_cast<std::string* const*>(slot); }
 Dict*& dict_slot(void* slot) { return *static_cast<Dict**>(slot); }
+Arr*& arr_slot(void* slot) { return *static_cast<Arr**>(slot); }
 
 void dict_unref(Dict* d) {
   if (!d || --d->refs > 0) return;
@@ -49,6 +50,12 @@ void dict_unref(Dict* d) {
     var_free(&e.second);
   }
   delete d;
+}
+
+void arr_unref(Arr* a) {
+  if (!a || --a->refs > 0) return;
+  for (auto& v : a->items) var_free(&v);
+  delete a;
 }
 
 std::string variant_text_key(const Var* v) {
@@ -69,6 +76,7 @@ void var_copy(Var* dst, const Var* src) {
       dst->p = new std::array<float, 12>(*static_cast<std::array<float, 12>*>(src->p));
       break;
     case GDEXTENSION_VARIANT_TYPE_DICTIONARY: static_cast<Dict*>(src->p)->refs++; break;
+    case GDEXTENSION_VARIANT_TYPE_ARRAY: static_cast<Arr*>(src->p)->refs++; break;
     default: break;
   }
 }
@@ -121,11 +129,26 @@ void dict_dtor(GDExtensionTypePtr p) {
   dict_slot(p) = nullptr;
 }
 
+void arr_ctor0(GDExtensionUninitializedTypePtr r, const GDExtensionConstTypePtr*) {
+  arr_slot(r) = new Arr;
+}
+void arr_ctor1(GDExtensionUninitializedTypePtr r, const GDExtensionConstTypePtr* args) {
+  Arr* a = *static_cast<Arr* const*>(static_cast<const void*>(args[0]));
+  a->refs++;
+  arr_slot(r) = a;
+}
+void arr_dtor(GDExtensionTypePtr p) {
+  arr_unref(arr_slot(p));
+  arr_slot(p) = nullptr;
+}
+
 GDExtensionPtrConstructor variant_get_ptr_constructor(GDExtensionVariantType t, int32_t i) {
   if ((t == GDEXTENSION_VARIANT_TYPE_STRING || t == GDEXTENSION_VARIANT_TYPE_STRING_NAME) && i == 0)
     return string_ctor0;
   if (t == GDEXTENSION_VARIANT_TYPE_DICTIONARY && i == 0) return dict_ctor0;
   if (t == GDEXTENSION_VARIANT_TYPE_DICTIONARY && i == 1) return dict_ctor1;
+  if (t == GDEXTENSION_VARIANT_TYPE_ARRAY && i == 0) return arr_ctor0;
+  if (t == GDEXTENSION_VARIANT_TYPE_ARRAY && i == 1) return arr_ctor1;
   engine.unknown_names.push_back("constructor " + std::to_string(t) + "/" + std::to_string(i));
   return nullptr;
 }
@@ -133,6 +156,7 @@ GDExtensionPtrDestructor variant_get_ptr_destructor(GDExtensionVariantType t) {
   if (t == GDEXTENSION_VARIANT_TYPE_STRING || t == GDEXTENSION_VARIANT_TYPE_STRING_NAME)
     return string_dtor;
   if (t == GDEXTENSION_VARIANT_TYPE_DICTIONARY) return dict_dtor;
+  if (t == GDEXTENSION_VARIANT_TYPE_ARRAY) return arr_dtor;
   return nullptr;
 }
 
@@ -145,6 +169,12 @@ Dict* share_dict(void* slot) {
   Dict* d = dict_slot(slot);
   d->refs++;
   return d;
+}
+
+Arr* share_arr(void* slot) {
+  Arr* a = arr_slot(slot);
+  a->refs++;
+  return a;
 }
 
 Var* V(void* p) { return static_cast<Var*>(p); }
@@ -166,6 +196,7 @@ FROM(from_string_name, GDEXTENSION_VARIANT_TYPE_STRING_NAME, v->p = new std::str
 FROM(from_transform, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D, v->p = box_transform(src))
 FROM(from_dictionary, GDEXTENSION_VARIANT_TYPE_DICTIONARY, v->p = share_dict(src))
 FROM(from_object, GDEXTENSION_VARIANT_TYPE_OBJECT, v->p = *static_cast<void**>(src))
+FROM(from_array, GDEXTENSION_VARIANT_TYPE_ARRAY, v->p = share_arr(src))
 #undef FROM
 
 GDExtensionVariantFromTypeConstructorFunc get_variant_from_type_constructor(T t) {
@@ -178,6 +209,7 @@ GDExtensionVariantFromTypeConstructorFunc get_variant_from_type_constructor(T t)
     case GDEXTENSION_VARIANT_TYPE_TRANSFORM3D: return from_transform;
     case GDEXTENSION_VARIANT_TYPE_DICTIONARY: return from_dictionary;
     case GDEXTENSION_VARIANT_TYPE_OBJECT: return from_object;
+    case GDEXTENSION_VARIANT_TYPE_ARRAY: return from_array;
     default: return nullptr;
   }
 }
@@ -221,6 +253,12 @@ void variant_call(GDExtensionVariantPtr self, GDExtensionConstStringNamePtr meth
   var_nil(V(r_ret));
   const Var* s = CV(self);
   std::string name = *str_slot(method);
+  if (s->type == GDEXTENSION_VARIANT_TYPE_ARRAY && name == "append" && argc == 1) {
+    Arr* a = static_cast<Arr*>(s->p);
+    a->items.emplace_back();
+    var_copy(&a->items.back(), CV(args[0]));
+    return;
+  }
   if (s->type != GDEXTENSION_VARIANT_TYPE_OBJECT || !s->p) {
     err->error = GDEXTENSION_CALL_ERROR_INSTANCE_IS_NULL;
     return;
@@ -653,11 +691,17 @@ void var_free(Var* v) {
       delete static_cast<std::array<float, 12>*>(v->p);
       break;
     case GDEXTENSION_VARIANT_TYPE_DICTIONARY: dict_unref(static_cast<Dict*>(v->p)); break;
+    case GDEXTENSION_VARIANT_TYPE_ARRAY: arr_unref(static_cast<Arr*>(v->p)); break;
     default: break;
   }
   var_nil(v);
 }
 Dict* dict_of(const void* slot) { return *static_cast<Dict* const*>(slot); }
+Arr* array_of(const void* slot) { return *static_cast<Arr* const*>(slot); }
+void array_new(void* slot) {
+  arr_ctor0(static_cast<GDExtensionUninitializedTypePtr>(slot), nullptr);
+}
+void array_free(void* slot) { arr_dtor(static_cast<GDExtensionTypePtr>(slot)); }
 void dict_free(void* slot) { dict_dtor(static_cast<GDExtensionTypePtr>(slot)); }
 const Var* dict_find(const Dict* d, int64_t key) {
   for (auto& e : d->entries)

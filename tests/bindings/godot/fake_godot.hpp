@@ -1,7 +1,8 @@
 // A fake Godot engine for testing the steadyhand GDExtension without Godot: it serves the
 // interface functions the extension asks for, with engine values of its own making (String and
-// StringName slots hold a heap std::string; a Variant is 24 bytes, type tag first; Transform3D
-// and Dictionary are heap-boxed; Dictionaries are reference-counted like the engine's), and
+// StringName slots hold a heap std::string; a Variant is 24 bytes, type tag first; Transform3D,
+// Dictionary and Array are heap-boxed; Dictionaries and Arrays are reference-counted like the
+// engine's; Array.append is served through variant_call), and
 // records what the extension registers, prints and emits.
 //
 // It also plays Godot 4.3's XR classes as far as the extension uses them: an XRServer
@@ -40,6 +41,11 @@ static_assert(sizeof(Var) == 24, "Variant slot");
 struct Dict {
   int refs = 1;
   std::deque<std::pair<Var, Var>> entries;
+};
+
+struct Arr {  // an Array: reference-counted like the engine's
+  int refs = 1;
+  std::vector<Var> items;
 };
 
 struct Object {
@@ -169,5 +175,8 @@ Dict* dict_of(const void* slot);  // the Dict behind a Dictionary slot
 void dict_free(void* slot);
 const Var* dict_find(const Dict* d, int64_t key);
 const Var* dict_find(const Dict* d, const std::string& key);
+Arr* array_of(const void* slot);  // the Arr behind an Array slot
+void array_new(void* slot);       // a live empty Array, as the engine hands a ptrcall return
+void array_free(void* slot);
 
 }  // namespace fakegd

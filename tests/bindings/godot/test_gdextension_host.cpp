@@ -220,6 +220,11 @@ Var vint(int64_t x) {
   fakegd::var_int(&v, x);
   return v;
 }
+Var vbool(bool b) {
+  Var v;
+  fakegd::var_bool(&v, b);
+  return v;
+}
 
 /// Rotates v by the unit quaternion q (v' = q v q*), written independently of the binding.
 std::array<double, 3> rotate(const sh_quat& q, std::array<double, 3> v) {
@@ -286,9 +291,14 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   };
   const auto I = GDEXTENSION_VARIANT_TYPE_INT, B = GDEXTENSION_VARIANT_TYPE_BOOL,
              S = GDEXTENSION_VARIANT_TYPE_STRING, D = GDEXTENSION_VARIANT_TYPE_DICTIONARY,
-             X = GDEXTENSION_VARIANT_TYPE_TRANSFORM3D, N = GDEXTENSION_VARIANT_TYPE_NIL;
+             X = GDEXTENSION_VARIANT_TYPE_TRANSFORM3D, N = GDEXTENSION_VARIANT_TYPE_NIL,
+             A = GDEXTENSION_VARIANT_TYPE_ARRAY;
   std::vector<Want> want = {{"get_segment_pose", X, {I, I}, true},
                             {"get_hand_pose", D, {I}, true},
+                            {"get_hand_pose_in_mode", D, {I, I}, true},
+                            {"enumerate_serial_ports", A, {}, true},
+                            {"set_compare_modes", N, {B}, false},
+                            {"get_compare_modes", B, {}, true},
                             {"get_segment_flags", I, {I, I}, true},
                             {"get_hand_state", D, {I}, true},
                             {"start", B, {}, false},
@@ -341,6 +351,9 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   EXPECT_EQ(engine.properties["sources"].getter, "get_sources");
   EXPECT_EQ(engine.properties["autostart"].getter, "get_autostart");
   EXPECT_EQ(engine.properties["publish_xr_hand_trackers"].type, GDEXTENSION_VARIANT_TYPE_BOOL);
+  EXPECT_EQ(engine.properties["compare_modes"].type, GDEXTENSION_VARIANT_TYPE_BOOL);
+  EXPECT_EQ(engine.properties["compare_modes"].setter, "set_compare_modes");
+  EXPECT_EQ(engine.properties["compare_modes"].getter, "get_compare_modes");
   EXPECT_EQ(engine.properties["xr_left_hand_tracker_name"].type, GDEXTENSION_VARIANT_TYPE_STRING);
   EXPECT_EQ(engine.properties["xr_right_hand_tracker_name"].setter,
             "set_xr_right_hand_tracker_name");
@@ -363,6 +376,12 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   EXPECT_EQ(engine.constants["HAND_LEFT"].enum_name, "Hand");
   EXPECT_EQ(engine.constants["SOURCE_FINISHED"].value, SH_SOURCE_FINISHED);
   EXPECT_TRUE(engine.constants["POSE_STALE"].bitfield);
+  // The correction modes, for get_hand_pose_in_mode, with the C API's values.
+  EXPECT_EQ(engine.constants["FILTER_MODE_OFF"].value, SH_FILTER_MODE_OFF);
+  EXPECT_EQ(engine.constants["FILTER_MODE_PAPER"].value, SH_FILTER_MODE_PAPER);
+  EXPECT_EQ(engine.constants["FILTER_MODE_IMPROVED"].value, SH_FILTER_MODE_IMPROVED);
+  EXPECT_EQ(engine.constants["FILTER_MODE_PAPER"].enum_name, "FilterMode");
+  EXPECT_FALSE(engine.constants["FILTER_MODE_PAPER"].bitfield);
 
   using Sig = std::vector<std::pair<std::string, GDExtensionVariantType>>;
   EXPECT_EQ(engine.signals["flex_began"],
@@ -611,6 +630,169 @@ TEST_F(GodotHost, CubeTaskRunsInTheLibraryUntilEveryTrialIsDone) {
   fakegd::var_free(&sum);
   EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
   EXPECT_TRUE(ptr_bool(i, "stop"));
+  destroy(i);
+}
+
+// One node shows every correction mode (compare_modes): each mode's hand is, transform for
+// transform, the hand a C API tracker of that mode alone gives on the same samples.
+TEST_F(GodotHost, CompareModesShowEachModeAsATrackerOfThatMode) {
+  const std::string uri = "sim:?realtime=0&duration_s=20&bias_dps=2&motion=demo&seed=4";
+  Instance i = create();
+  EXPECT_FALSE(ptr_bool(i, "get_compare_modes"));  // off by default
+  Var none = call(i, "set_compare_modes", {vbool(true)});
+  fakegd::var_free(&none);
+  EXPECT_TRUE(ptr_bool(i, "get_compare_modes"));
+  int64_t id = -1;
+  ptr_string_arg(i, "add_source", uri, &id);
+  ASSERT_GE(id, 0);
+  ASSERT_TRUE(ptr_bool(i, "start"));
+  int64_t state = -1;
+  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
+    Var r = call(i, "get_source_status", {vint(id)});
+    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
+    state = st ? st->i : -1;
+    fakegd::var_free(&r);
+    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+  // Too late to change once the tracker exists: an error, and the property says so.
+  Var late = call(i, "set_compare_modes", {vbool(false)});
+  fakegd::var_free(&late);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("compare_modes"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+  EXPECT_TRUE(ptr_bool(i, "get_compare_modes"));
+
+  Var own = call(i, "get_hand_pose", {vint(SH_HAND_RIGHT)});
+  ASSERT_EQ(own.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  sh_tracker_desc defaults;
+  sh_tracker_desc_init(&defaults);
+  for (const char* name : {"FILTER_MODE_OFF", "FILTER_MODE_PAPER", "FILTER_MODE_IMPROVED"}) {
+    SCOPED_TRACE(name);
+    const int64_t mode = engine.constants[name].value;
+    sh_tracker* alone = steadyhand::testing::make_tracker(SH_CONVENTION_RIGHT_HANDED_Y_UP,
+                                                          static_cast<sh_filter_mode>(mode));
+    sh_source_id cid = 0;
+    ASSERT_EQ(sh_tracker_add_source(alone, uri.c_str(), &cid), SH_OK);
+    ASSERT_EQ(sh_tracker_start(alone), SH_OK);
+    ASSERT_TRUE(steadyhand::testing::wait_for_state(alone, cid, SH_SOURCE_FINISHED));
+    sh_hand_pose h{};
+    ASSERT_EQ(sh_tracker_get_hand_pose(alone, SH_HAND_RIGHT, &h), SH_OK);
+    ASSERT_TRUE(h.flags & SH_HAND_ACTIVE);
+    Var r = call(i, "get_hand_pose_in_mode", {vint(SH_HAND_RIGHT), vint(mode)});
+    ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+    auto* d = static_cast<fakegd::Dict*>(r.p);
+    ASSERT_EQ(d->entries.size(), static_cast<size_t>(SH_SEGMENT_COUNT));
+    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+      const Var* v = fakegd::dict_find(d, static_cast<int64_t>(s));
+      ASSERT_NE(v, nullptr);
+      ASSERT_EQ(v->type, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
+      const float* got = static_cast<std::array<float, 12>*>(v->p)->data();
+      expect_matches(got, h.segments[s], sh_segment_name(static_cast<sh_segment>(s)));
+      if (mode == defaults.filter_mode) {  // the node's own mode: get_hand_pose's hand
+        const Var* o =
+            fakegd::dict_find(static_cast<fakegd::Dict*>(own.p), static_cast<int64_t>(s));
+        EXPECT_EQ(std::memcmp(got, static_cast<std::array<float, 12>*>(o->p)->data(), 48), 0);
+      }
+    }
+    fakegd::var_free(&r);
+    sh_tracker_destroy(alone);
+  }
+  fakegd::var_free(&own);
+  // A mode that does not exist: the library's message, identity transforms.
+  Var bad = call(i, "get_hand_pose_in_mode", {vint(SH_HAND_RIGHT), vint(7)});
+  const Var* palm = fakegd::dict_find(static_cast<fakegd::Dict*>(bad.p), int64_t{SH_SEGMENT_PALM});
+  ASSERT_NE(palm, nullptr);
+  EXPECT_FLOAT_EQ((*static_cast<std::array<float, 12>*>(palm->p))[0], 1.0f);
+  fakegd::var_free(&bad);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("SH_ERROR_INVALID_ARGUMENT"), std::string::npos)
+      << engine.errors[0];
+  engine.errors.clear();
+  destroy(i);
+}
+
+// Without compare_modes the other corrected mode is refused with the library's reason.
+TEST_F(GodotHost, WithoutCompareModesTheOtherCorrectedModeIsAnError) {
+  Instance i = create();
+  sh_tracker_desc defaults;
+  sh_tracker_desc_init(&defaults);
+  const int64_t paper = engine.constants["FILTER_MODE_PAPER"].value,
+                improved = engine.constants["FILTER_MODE_IMPROVED"].value;
+  const int64_t other = defaults.filter_mode == improved ? paper : improved;
+  Var r = call(i, "get_hand_pose_in_mode", {vint(SH_HAND_RIGHT), vint(other)});
+  ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  EXPECT_EQ(static_cast<fakegd::Dict*>(r.p)->entries.size(), static_cast<size_t>(SH_SEGMENT_COUNT));
+  fakegd::var_free(&r);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("SH_TRACKER_COMPARE_MODES"), std::string::npos)
+      << engine.errors[0];
+  engine.errors.clear();
+  Var off = call(i, "get_hand_pose_in_mode",
+                 {vint(SH_HAND_RIGHT), vint(engine.constants["FILTER_MODE_OFF"].value)});
+  fakegd::var_free(&off);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];  // OFF always runs
+  Var hand = call(i, "get_hand_pose_in_mode", {vint(3), vint(other)});
+  fakegd::var_free(&hand);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("HAND_LEFT"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+  destroy(i);
+}
+
+// The machine's serial ports through the node, entry for entry the C API's, by both paths.
+TEST_F(GodotHost, SerialPortsAreTheCApisList) {
+  Instance i = create();
+  uint32_t n = 0;
+  sh_result counted = sh_enumerate_serial_ports(0, &n, nullptr);
+  ASSERT_TRUE(counted == SH_OK || counted == SH_ERROR_SIZE_INSUFFICIENT) << counted;
+  std::vector<sh_serial_port_info> ports(n + 4);
+  for (auto& p : ports) p.struct_size = sizeof p;
+  ASSERT_EQ(sh_enumerate_serial_ports(static_cast<uint32_t>(ports.size()), &n, ports.data()),
+            SH_OK);
+  ports.resize(n);
+
+  auto check = [&](const fakegd::Arr* a, const char* path) {
+    SCOPED_TRACE(path);
+    ASSERT_EQ(a->items.size(), ports.size());
+    for (size_t k = 0; k < ports.size(); ++k) {
+      const Var& e = a->items[k];
+      ASSERT_EQ(e.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+      auto* d = static_cast<const fakegd::Dict*>(e.p);
+      auto text = [&](const char* key) {
+        const Var* v = fakegd::dict_find(d, std::string(key));
+        EXPECT_NE(v, nullptr) << key;
+        return v ? *static_cast<std::string*>(v->p) : std::string("?");
+      };
+      auto num = [&](const char* key) {
+        const Var* v = fakegd::dict_find(d, std::string(key));
+        EXPECT_NE(v, nullptr) << key;
+        return v ? (v->type == GDEXTENSION_VARIANT_TYPE_BOOL ? int64_t{v->b} : v->i) : -1;
+      };
+      EXPECT_EQ(text("path"), ports[k].path);
+      EXPECT_EQ(text("description"), ports[k].description);
+      EXPECT_EQ(text("serial_number"), ports[k].serial_number);
+      EXPECT_EQ(num("usb_vid"), ports[k].usb_vid);
+      EXPECT_EQ(num("usb_pid"), ports[k].usb_pid);
+      EXPECT_EQ(num("is_usb"), (ports[k].flags & SH_SERIAL_PORT_USB) ? 1 : 0);
+      EXPECT_EQ(num("is_yost"), (ports[k].flags & SH_SERIAL_PORT_YOST) ? 1 : 0);
+      EXPECT_EQ(num("is_yost_v3"), (ports[k].flags & SH_SERIAL_PORT_YOST_V3) ? 1 : 0);
+    }
+  };
+  Var r = call(i, "enumerate_serial_ports", {});
+  ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_ARRAY);
+  check(static_cast<fakegd::Arr*>(r.p), "call");
+  fakegd::var_free(&r);
+
+  alignas(8) unsigned char slot[8];
+  fakegd::array_new(slot);  // a live Array, as the engine hands a ptrcall return
+  const auto& m = method("enumerate_serial_ports");
+  m.info.ptrcall_func(m.info.method_userdata, i.inst, nullptr,
+                      static_cast<GDExtensionTypePtr>(static_cast<void*>(slot)));
+  check(fakegd::array_of(slot), "ptrcall");
+  fakegd::array_free(slot);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+  std::printf("%zu serial ports\n", ports.size());
   destroy(i);
 }
 

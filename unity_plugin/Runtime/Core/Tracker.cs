@@ -24,6 +24,13 @@ namespace Steadyhand
         /// <see cref="Tracker.GetFilterParams"/>.
         /// </summary>
         public CorrectionMode CorrectionMode = CorrectionMode.Default;
+        /// <summary>
+        /// Runs every correction mode alongside the tracker's own on the same samples
+        /// (SH_TRACKER_COMPARE_MODES), so <see cref="Tracker.GetHandPoseInMode"/> can show the
+        /// hand in any of them at once. Costs two more filter updates per IMU sample. Without it
+        /// only the tracker's own mode and the uncorrected one can be read.
+        /// </summary>
+        public bool CompareModes;
         /// <summary>Least severe native log level queued for <see cref="Tracker.TryDequeueLog"/>.</summary>
         public LogLevel LogLevel = LogLevel.Warning;
         /// <summary>Log messages kept until dequeued; beyond it the oldest are dropped and counted.</summary>
@@ -133,6 +140,8 @@ namespace Steadyhand
             desc.Convention = options.Convention;
             if (options.CorrectionMode != CorrectionMode.Default)
                 desc.FilterMode = options.CorrectionMode;
+            if (options.CompareModes)
+                desc.Flags |= TrackerFlags.CompareModes;
             desc.LogLevel = options.LogLevel;
             _log = new LogQueue(options.LogCapacity);
             GCHandle user = GCHandle.Alloc(_log);
@@ -328,6 +337,36 @@ namespace Steadyhand
             Library.Check(NativeMethods.sh_tracker_get_hand_pose(H, hand, out p),
                           "sh_tracker_get_hand_pose");
             return p;
+        }
+
+        /// <summary>
+        /// Reads the hand as correction mode <paramref name="mode"/> sees it, from the same
+        /// samples as the tracker's own mode (sh_tracker_get_hand_pose_in_mode): the tracker's own
+        /// mode gives <see cref="GetHandPose"/>'s hand, the uncorrected mode always works, the
+        /// other corrected mode needs <see cref="TrackerOptions.CompareModes"/> (else throws
+        /// with Result.ErrorInvalidState). A hand with no data is not an error: its flags are 0.
+        /// Not wait-free (it solves the hand: a few microseconds).
+        /// </summary>
+        public HandPose GetHandPoseInMode(Hand hand, CorrectionMode mode)
+        {
+            HandPose p;
+            Library.Check(NativeMethods.sh_tracker_get_hand_pose_in_mode(H, hand, mode, out p),
+                          "sh_tracker_get_hand_pose_in_mode");
+            return p;
+        }
+
+        /// <summary>GetHandPoseInMode without exceptions. False as for TryGetHandPose, or when
+        /// the mode cannot be read (see GetHandPoseInMode).</summary>
+        public bool TryGetHandPoseInMode(Hand hand, CorrectionMode mode, out HandPose handPose)
+        {
+            if (_handle.IsClosed)
+            {
+                handPose = default(HandPose);
+                return false;
+            }
+            return NativeMethods.sh_tracker_get_hand_pose_in_mode(_handle, hand, mode, out handPose) ==
+                       Result.Ok &&
+                   (handPose.Flags & HandFlags.Active) != 0;
         }
 
         /// <summary>Ground truth where the source knows it (the simulator); false otherwise.</summary>

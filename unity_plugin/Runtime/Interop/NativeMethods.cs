@@ -56,6 +56,12 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_get_struct_size")]
         internal static extern uint sh_get_struct_size(StructType type);
 
+        // Serial ports --------------------------------------------------------------------------
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_enumerate_serial_ports")]
+        internal static extern Result sh_enumerate_serial_ports(uint capacity, out uint count,
+                                                                [In, Out] SerialPortInfo[] ports);
+
         // Tracker lifecycle ----------------------------------------------------------------------
 
         // The sized init: fills the struct as this binding declares it (struct_size rules).
@@ -100,6 +106,11 @@ namespace Steadyhand.Interop
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_hand_pose")]
         internal static extern Result sh_tracker_get_hand_pose(TrackerHandle tracker, Hand hand,
                                                                out HandPose hand_pose);
+
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_hand_pose_in_mode")]
+        internal static extern Result sh_tracker_get_hand_pose_in_mode(TrackerHandle tracker, Hand hand,
+                                                                       CorrectionMode mode,
+                                                                       out HandPose hand_pose);
 
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_segment_truth")]
         internal static extern Result sh_tracker_get_segment_truth(TrackerHandle tracker, Hand hand,

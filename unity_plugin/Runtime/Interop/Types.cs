@@ -208,6 +208,7 @@ namespace Steadyhand
         CubeTaskState = 17,
         CubeTrial = 18,
         CubeSummary = 19,
+        SerialPortInfo = 20,
     }
 
     public enum RecordingState : int
@@ -315,6 +316,19 @@ namespace Steadyhand
         }
     }
 
+    /// <summary>sh_tracker_flags, of <see cref="TrackerDesc.Flags"/>.</summary>
+    [Flags]
+    public enum TrackerFlags : uint
+    {
+        None = 0,
+        /// <summary>
+        /// Every IMU channel also runs the other corrected mode alongside (the uncorrected one
+        /// always runs), so <see cref="Tracker.GetHandPoseInMode"/> shows the hand in any mode.
+        /// Costs two more filter updates per IMU sample.
+        /// </summary>
+        CompareModes = 1u << 0,
+    }
+
     /// <summary>sh_tracker_desc, 40 bytes on 64-bit platforms.</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct TrackerDesc
@@ -323,7 +337,7 @@ namespace Steadyhand
         public uint ApiVersion;
         public Convention Convention;
         public CorrectionMode FilterMode;
-        public uint Flags;
+        public TrackerFlags Flags;
         public LogLevel LogLevel;
         /// <summary>sh_log_fn; a pointer obtained from Marshal.GetFunctionPointerForDelegate.</summary>
         public IntPtr LogCallback;
@@ -786,6 +800,49 @@ namespace Steadyhand
         [MarshalAs(UnmanagedType.ByValArray, SizeConst = 5)]
         public CubeStat[] Cube;
         public CubeStat Total;
+    }
+
+    /// <summary>sh_serial_port_flags.</summary>
+    [Flags]
+    public enum SerialPortFlags : uint
+    {
+        None = 0,
+        /// <summary>A USB device: UsbVid and UsbPid are known.</summary>
+        Usb = 1u << 0,
+        /// <summary>Yost Labs' USB vendor id (0x2476): a 3-Space sensor.</summary>
+        Yost = 1u << 1,
+        /// <summary>A Yost 3-Space 3.0 device (docs/yost.md): this library cannot drive it.</summary>
+        YostV3 = 1u << 2,
+    }
+
+    /// <summary>sh_serial_port_info, 464 bytes: one serial port of this machine (growable).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct SerialPortInfo
+    {
+        public uint StructSize;
+        public SerialPortFlags Flags;
+        public ushort UsbVid;
+        public ushort UsbPid;
+        public uint Reserved;
+        public fixed byte Path[256];
+        public fixed byte Description[128];
+        public fixed byte SerialNumber[64];
+
+        /// <summary>"/dev/ttyACM0", "COM3": the PATH of "yost:PATH?segment=..".</summary>
+        public string GetPath()
+        {
+            fixed (byte* p = Path) return Utf8.FromFixed(p, 256);
+        }
+
+        public string GetDescription()
+        {
+            fixed (byte* p = Description) return Utf8.FromFixed(p, 128);
+        }
+
+        public string GetSerialNumber()
+        {
+            fixed (byte* p = SerialNumber) return Utf8.FromFixed(p, 64);
+        }
     }
 
     /// <summary>UTF-8 helpers for the C strings that cross the ABI.</summary>

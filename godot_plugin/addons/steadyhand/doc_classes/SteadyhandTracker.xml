@@ -30,6 +30,12 @@
 				Flat-hand tare of [param hand]: hold the hand flat, palm down, pointing forward, then call. Sets the mounting offsets and the heading alignment. The tracker must be running. Emits [signal calibration_done].
 			</description>
 		</method>
+		<method name="enumerate_serial_ports" qualifiers="const">
+			<return type="Array" />
+			<description>
+				The serial ports of this machine now, one [Dictionary] each: [code]path[/code] (the PATH of a [code]yost:PATH?segment=..[/code] source), [code]description[/code], [code]serial_number[/code], [code]usb_vid[/code], [code]usb_pid[/code] (0 unless [code]is_usb[/code]), [code]is_usb[/code], [code]is_yost[/code] (Yost Labs' vendor id: a 3-Space sensor) and [code]is_yost_v3[/code] (a 3-Space 3.0 device, which the library cannot drive). Pseudo-terminals are never listed. Empty after printing the library's error if the ports cannot be listed (Linux without libserialport).
+			</description>
+		</method>
 		<method name="get_cube_task_state" qualifiers="const">
 			<return type="Dictionary" />
 			<description>
@@ -61,6 +67,14 @@
 			<param index="0" name="hand" type="int" />
 			<description>
 				Keys [code]active[/code] (a channel is bound to the hand), [code]index_flexed[/code], [code]index_flexion_rad[/code] and [code]timestamp_ns[/code].
+			</description>
+		</method>
+		<method name="get_hand_pose_in_mode" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="hand" type="int" />
+			<param index="1" name="mode" type="int" enum="SteadyhandTracker.FilterMode" />
+			<description>
+				The hand as correction mode [param mode] sees it, from the same samples as the tracker's own mode, in the form [method get_hand_pose] gives (segment index -&gt; [Transform3D]). The tracker's own mode gives [method get_hand_pose]'s hand; [constant FILTER_MODE_OFF] always works; the other corrected mode needs [member compare_modes] (else an error is printed and identity transforms are returned). Not wait-free: it solves the hand (a few microseconds).
 			</description>
 		</method>
 		<method name="get_output_status" qualifiers="const">
@@ -198,6 +212,9 @@
 		<member name="autostart" type="bool" setter="set_autostart" getter="get_autostart" default="true">
 			Start when the node enters the tree in a running game (never in the editor), and stop when it leaves.
 		</member>
+		<member name="compare_modes" type="bool" setter="set_compare_modes" getter="get_compare_modes" default="false">
+			Runs every correction mode alongside the tracker's own on the same samples, so that [method get_hand_pose_in_mode] can show the hand in any of them at once (two more filter updates per IMU sample). Takes effect when the native tracker is created: set it before the first [method add_source], [method start] or read (in the inspector, or before adding the node); later changes are refused with an error.
+		</member>
 		<member name="publish_xr_hand_trackers" type="bool" setter="set_publish_xr_hand_trackers" getter="get_publish_xr_hand_trackers" default="false">
 			Godot 4.3+: in a running game (never in the editor), register one [XRHandTracker] per hand with [XRServer], named [member xr_left_hand_tracker_name] and [member xr_right_hand_tracker_name], and write both hands to them every frame (each hand from one snapshot): the 26 joint transforms and flags, [member XRHandTracker.has_tracking_data], and the palm as the tracker's [code]"default"[/code] pose. An [XRHandModifier3D] whose [member XRHandModifier3D.hand_tracker] is that name, under an [XRNode3D] whose [member XRNode3D.tracker] is that name, then shows the hand. Joint bases use the axes of Godot's hand trackers (+Y along the bone toward the fingertip, -Z out of the back of the hand), not those of [method get_segment_pose]. The trackers are removed when the node leaves the tree. If [XRServer] already has a tracker of that name (an OpenXR runtime's, another node's), it is not replaced: an error is printed once and that hand is not published until its name changes. On Godot 4.2 an error says once that XR hand trackers are unavailable, and nothing else changes.
 		</member>
@@ -252,6 +269,15 @@
 		</signal>
 	</signals>
 	<constants>
+		<constant name="FILTER_MODE_OFF" value="0" enum="FilterMode">
+			The gyroscope alone, uncorrected (for [method get_hand_pose_in_mode]).
+		</constant>
+		<constant name="FILTER_MODE_PAPER" value="1" enum="FilterMode">
+			The paper's correction.
+		</constant>
+		<constant name="FILTER_MODE_IMPROVED" value="2" enum="FilterMode">
+			The improved correction.
+		</constant>
 		<constant name="HAND_LEFT" value="0" enum="Hand">
 			The left hand.
 		</constant>
