@@ -25,6 +25,7 @@ add_executable(steadyhand_demo
   src/panels/status_panel.cpp
   src/panels/plots_panel.cpp
   src/panels/experiments_panel.cpp
+  src/hand_shapes.cpp
   src/table1_view.cpp
 )
 target_include_directories(steadyhand_demo SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS})

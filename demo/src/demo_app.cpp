@@ -85,7 +85,7 @@ int DemoApp::run() {
     draw_frame(fw, fh);
     bool last = opt_.headless && headless_step(fw, fh);
     if (!opt_.headless && opt_.frames_given && frame_ + 1 >= opt_.frames) last = true;
-    if (!opt_.headless && !opt_.layout_out.empty()) write_layout_out(fw, fh);
+    if (!opt_.layout_out.empty()) write_layout_out(fw, fh);
     ctx_.end_frame();
     if (last) break;
   }
@@ -170,7 +170,7 @@ void DemoApp::draw_frame(int fw, int fh) {
     const ModeView& v = tracking_.view(p.mode);
     draw_pane_scene(renderer_, p.r, fh, camera_.camera(), v, tracking_, experiments_, what);
     report_.pane(v, p.r);
-    draw_pane_label(v, p.mode, p.r, big_font_, report_);
+    if (opt_.panels) draw_pane_label(v, p.mode, p.r, big_font_, report_);
   }
   glViewport(0, 0, fw, fh);
   ImGui::Render();

@@ -1,6 +1,5 @@
-// What the app needs from the renderer, in the words of the renderer's coming interface
-// (HandLook, hand_bounds, OrbitCamera::frame): each function below is one call of it. Until
-// that renderer is in, they are built on the boxes of the current one.
+// What the app needs from the renderer (Renderer::hand with a HandLook, hand_bounds,
+// OrbitCamera::frame), one call each, so that the panes and the camera name only these.
 #pragma once
 
 #include "math3d.hpp"

@@ -76,13 +76,16 @@ void SourcePanel::refresh_ports() {
       p.struct_size = sizeof p;
     }
     sh_result r = sh_enumerate_serial_ports(static_cast<uint32_t>(info.size()), &n, info.data());
+    if (r == SH_ERROR_SIZE_INSUFFICIENT && attempt == 0) {
+      info.resize(n);
+      continue;
+    }
     if (SH_FAILED(r)) {
       ports_error_ =
           std::string("serial ports: ") + sh_result_string(r) + ": " + sh_get_last_error_message();
       return;
     }
-    if (n <= info.size()) break;
-    info.resize(n);
+    break;
   }
   ports_error_.clear();
   std::vector<Port> found;
@@ -92,6 +95,7 @@ void SourcePanel::refresh_ports() {
     p.description = info[i].description;
     p.serial = info[i].serial_number;
     p.yost = (info[i].flags & SH_SERIAL_PORT_YOST) != 0;
+    p.yost_v3 = (info[i].flags & SH_SERIAL_PORT_YOST_V3) != 0;
     p.usb = (info[i].flags & SH_SERIAL_PORT_USB) != 0;
     p.vid = info[i].usb_vid;
     p.pid = info[i].usb_pid;
@@ -113,7 +117,9 @@ void SourcePanel::draw_ports(Tracking& t, LayoutReport& report) {
   for (size_t i = 0; i < ports_.size(); ++i) {
     Port& p = ports_[i];
     ImGui::PushID(static_cast<int>(i));
-    if (p.yost)
+    if (p.yost_v3)
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1), "YOST 3.0 (not supported)");
+    else if (p.yost)
       ImGui::TextColored(ImVec4(0.4f, 0.9f, 0.5f, 1), "YOST");
     else
       ImGui::TextDisabled("port");
@@ -212,15 +218,17 @@ void SourcePanel::draw_sources(Tracking& t) {
     if (ImGui::SmallButton("x")) remove = s.id;
     ImGui::SameLine();
     // Long URIs shortened here (the whole one in the tooltip).
-    std::string uri = s.uri.size() > 34 ? s.uri.substr(0, 31) + "..." : s.uri;
-    ImGui::Text("%s  %s  %.0f Hz  %llu samples  %llu errors", uri.c_str(), s.state.c_str(),
-                s.rate_hz, static_cast<unsigned long long>(s.samples),
+    std::string uri = s.uri.size() > 28 ? s.uri.substr(0, 25) + "..." : s.uri;
+    ImGui::Text("%s  %s %.0f Hz %llu samples %llu errors", uri.c_str(), s.state.c_str(), s.rate_hz,
+                static_cast<unsigned long long>(s.samples),
                 static_cast<unsigned long long>(s.errors));
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", s.uri.c_str());
+    bool hovered = ImGui::IsItemHovered();
     if (!s.last_error.empty()) {
       ImGui::SameLine();
-      ImGui::TextColored(kErrorColour, " %s", s.last_error.c_str());
+      ImGui::TextColored(kErrorColour, "%s", s.last_error.c_str());
+      hovered = hovered || ImGui::IsItemHovered();
     }
+    if (hovered) ImGui::SetTooltip("%s\n%s", s.uri.c_str(), s.last_error.c_str());
     ImGui::PopID();
   }
   if (t.source_rows().empty()) ImGui::TextDisabled("no sources: connect one above");
