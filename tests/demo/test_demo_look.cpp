@@ -447,7 +447,16 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
 
   // Orbit: drag across the pane; the picture changes much more than it does by itself.
   auto shot = [&](const std::string& name) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(700));  // two rewrites of FILE.png
+    // After two rewrites of FILE.png (every ~0.3 s) the frame shows what was done before.
+    for (int k = 0; k < 2; ++k) {
+      std::error_code ec;
+      auto before = std::filesystem::last_write_time(file + ".png", ec);
+      wait_for(5, [&] {
+        std::error_code e2;
+        auto now = std::filesystem::last_write_time(file + ".png", e2);
+        return !e2 && now != before;
+      });
+    }
     std::string copy = dir / name;
     run_process("cp " + shell_quote(file + ".png") + " " + shell_quote(copy));
     return copy;
