@@ -10,19 +10,29 @@
 namespace demo {
 namespace {
 
-/// The part of the view's height the box's projection spans with `camera`.
-float height_fraction(const OrbitCamera& camera, V3 lo, V3 hi, float aspect) {
+/// The parts of the view's width and height the hands' joints span with `camera` (the drawn
+/// hand, not its box: a box's corners project well beyond a hand seen at an angle).
+void joint_extent(const OrbitCamera& camera, const sh_hand_pose* const* poses, int count,
+                  float aspect, float* width_fraction, float* height_fraction) {
   M4 vp = camera.projection(aspect) * camera.view();
-  float y0 = 1e9f, y1 = -1e9f;
-  for (int i = 0; i < 8; ++i) {
-    V3 c{(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z};
-    float y = vp.at(1, 0) * c.x + vp.at(1, 1) * c.y + vp.at(1, 2) * c.z + vp.at(1, 3);
-    float w = vp.at(3, 0) * c.x + vp.at(3, 1) * c.y + vp.at(3, 2) * c.z + vp.at(3, 3);
-    if (w <= 1e-6f) continue;
-    y0 = std::min(y0, y / w);
-    y1 = std::max(y1, y / w);
+  float x0 = 1e9f, x1 = -1e9f, y0 = 1e9f, y1 = -1e9f;
+  for (int i = 0; i < count; ++i) {
+    if (!poses[i]) continue;
+    for (const sh_pose& j : poses[i]->segments) {
+      if (!(j.flags & SH_POSE_POSITION_VALID)) continue;
+      const sh_vec3& c = j.position_m;
+      float x = vp.at(0, 0) * c.x + vp.at(0, 1) * c.y + vp.at(0, 2) * c.z + vp.at(0, 3);
+      float y = vp.at(1, 0) * c.x + vp.at(1, 1) * c.y + vp.at(1, 2) * c.z + vp.at(1, 3);
+      float w = vp.at(3, 0) * c.x + vp.at(3, 1) * c.y + vp.at(3, 2) * c.z + vp.at(3, 3);
+      if (w <= 1e-6f) continue;
+      x0 = std::min(x0, x / w);
+      x1 = std::max(x1, x / w);
+      y0 = std::min(y0, y / w);
+      y1 = std::max(y1, y / w);
+    }
   }
-  return y1 > y0 ? (y1 - y0) / 2 : 0.0f;
+  *width_fraction = x1 > x0 ? (x1 - x0) / 2 : 0.0f;
+  *height_fraction = y1 > y0 ? (y1 - y0) / 2 : 0.0f;
 }
 
 }  // namespace
@@ -61,19 +71,21 @@ void CameraControl::update(const sh_hand_pose* const* poses, int count, float as
   if (!any) return;
   OrbitCamera want = camera_;
   frame_box(&want, lo, hi, aspect, kFraction);
-  // A pane narrower than the hand: let the box fill more of the width (up to 90 %) so that
-  // it still spans kMinHeight of the height.
-  float hf = height_fraction(want, lo, hi, aspect);
-  if (hf > 0 && hf < kMinHeight)
-    frame_box(&want, lo, hi, aspect, std::min(0.9f, kFraction * kMinHeight / hf));
+  // A narrow pane, a hand seen edge-on: come closer until the joints span kMinHeight of the
+  // height, as long as they stay within kMaxWidth of the width (a projected size scales as
+  // 1 / distance).
+  float wf = 0, hf = 0;
+  joint_extent(want, poses, count, aspect, &wf, &hf);
+  if (hf > 0 && hf < kMinHeight && wf > 0)
+    want.distance_m /= std::min(kMinHeight / hf, std::max(1.0f, kMaxWidth / wf));
   want.distance_m *= zoom_;
   if (!framed_) {
     camera_ = want;  // the first view of the hand: at once
     framed_ = true;
     return;
   }
-  // Follow smoothly: close 1 - e^(-dt/0.35 s) of the gap each frame.
-  float k = 1.0f - std::exp(-std::max(0.0f, dt_s) / 0.35f);
+  // Follow smoothly: close 1 - e^(-dt/0.2 s) of the gap each frame.
+  float k = 1.0f - std::exp(-std::max(0.0f, dt_s) / 0.2f);
   camera_.target = camera_.target + (want.target - camera_.target) * k;
   camera_.distance_m += (want.distance_m - camera_.distance_m) * k;
 }

@@ -22,9 +22,11 @@ class CameraControl {
   void set_follow(bool on) { follow_ = on; }
 
   /// The part of the pane's height (or width, when tighter) the hand's box fills when framed,
-  /// and the least part of the height it spans (narrow panes: up to 90 % of the width).
+  /// and the least part of the height its joints span (narrow panes, a hand seen edge-on: the
+  /// camera comes closer, the joints spanning at most kMaxWidth of the width).
   static constexpr float kFraction = 0.6f;
-  static constexpr float kMinHeight = 0.3f;
+  static constexpr float kMinHeight = 0.36f;
+  static constexpr float kMaxWidth = 0.85f;
 
  private:
   OrbitCamera camera_;

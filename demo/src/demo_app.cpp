@@ -154,9 +154,12 @@ void DemoApp::draw_frame(int fw, int fh) {
     draw_experiments_panel(experiments_, {layout.experiments, resized});
   }
   shown_ = panes(layout);
-  // One camera for every pane, framing the hands shown.
+  // One camera for every pane. It frames the hand of the pane shown alone, or in split view
+  // the tracker's own mode's (the best estimate: a drifting OFF hand must not pull the view
+  // away from the others), with the truth when there is one.
   std::vector<const sh_hand_pose*> poses;
-  for (const Pane& p : shown_) poses.push_back(&tracking_.view(p.mode).pose);
+  poses.push_back(
+      &tracking_.view(shown_.size() == 1 ? shown_.front().mode : tracking_.own_mode()).pose);
   if (tracking_.has_truth()) poses.push_back(&tracking_.truth());
   const ScreenRect& first = shown_.front().r;
   camera_.update(poses.data(), static_cast<int>(poses.size()), first.w / std::max(1.0f, first.h),
@@ -231,6 +234,10 @@ bool DemoApp::headless_step(int fw, int fh) {
     last = experiments_.static_test() && experiments_.static_saved();
   else if (opt_.until == "finished")
     last = finished;
+  // What the end of the task or the static test opens (the Table 1 window) is drawn from its
+  // second frame on (ImGui sizes an auto-resized window in its first, unseen): two frames more.
+  const bool opens_window = opt_.until == "task-done" || opt_.until == "static-done";
+  if (last && opens_window && ++settle_frames_ <= 2) last = false;
   // Nothing more will come once every source has finished: stop waiting for the task
   // or a flex (the static test ends with its own sources).
   bool awaits_main = opt_.until == "task-done" || opt_.until == "flexed";

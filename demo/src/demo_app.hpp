@@ -74,6 +74,7 @@ class DemoApp {
   bool flexed_seen_ = false;
   int flex_begins_ = 0;
   int frames_after_finish_ = 0;
+  int settle_frames_ = 0;
   int exit_code_ = 0;
   std::string last_event_;
   std::chrono::steady_clock::time_point t_start_, last_layout_out_{};

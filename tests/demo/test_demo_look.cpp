@@ -237,14 +237,15 @@ TEST(DemoLook, WithAStrongGyroBiasOnlyTheUncorrectedHandLeavesTheTruth) {
     ASSERT_GT(hm.area, 0) << "the hand is drawn in its pane";
     ASSERT_GT(tm.area, 0) << "the truth hand is drawn in its pane";
     iou[mode] = static_cast<double>(both) / static_cast<double>(either);
-    int bbox = std::max(hm.x1 - hm.x0 + 1, hm.y1 - hm.y0 + 1);
+    const int bbox_h = hm.y1 - hm.y0 + 1;
     std::printf(
         "%-8s IoU(hand, truth) %.3f; hand %ld px, bounding box %dx%d in a %dx%d pane; "
         "error %s deg\n",
         mode.c_str(), iou[mode], hm.area, hm.x1 - hm.x0 + 1, hm.y1 - hm.y0 + 1, pane.w, pane.h,
         p.at("error_deg").dump().c_str());
-    EXPECT_GE(bbox, pane.h / 4) << "the hand's bounding box (its longer side) is >= 25 % of the "
-                                   "pane's height";
+    if (mode != "OFF") {  // OFF's hand has turned away from the camera's framing on purpose
+      EXPECT_GE(bbox_h, pane.h / 4) << "the hand's bounding box is >= 25 % of the pane's height";
+    }
   }
   ASSERT_EQ(iou.size(), 3u);
   EXPECT_LT(iou["OFF"], 0.5) << "120 deg of gyro drift: the uncorrected hand is elsewhere";

@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include "../plots.hpp"
+#include "../table1_view.hpp"
 
 namespace ex = steadyhand::experiments;
 
@@ -40,9 +41,22 @@ void draw_cube_task(Experiments& x) {
                 r.time_s[1], r.time_s[2], r.time_s[3], r.time_s[4], r.total_s);
   }
   if (task->phase() == ex::CubePhase::Done) {
-    ImGui::TextUnformatted(ex::format_table1(ex::table1(task->results())).c_str());
+    ImGui::TextUnformatted("Table 1: in its own window");
     ImGui::Text("saved %s", x.table_csv().c_str());
   }
+}
+
+// Table 1 in the paper's layout is wider than the panel: its own window, above the panel's
+// top right corner (over the lower part of the panes, under their labels), while the task is
+// done; it can be moved or closed.
+void draw_table1_window(Experiments& x, const PanelPlace& place) {
+  ex::CubeTask* task = x.task();
+  if (!task || task->phase() != ex::CubePhase::Done) return;
+  ImGui::SetNextWindowPos(ImVec2(place.r.x + place.r.w - 8, place.r.y - 8), ImGuiCond_Appearing,
+                          ImVec2(1.0f, 1.0f));
+  ImGui::Begin("Table 1", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+  draw_table1(ex::table1(task->results()));  // the paper's Table 1 layout
+  ImGui::End();
 }
 
 void draw_static_test(Experiments& x) {
@@ -89,6 +103,7 @@ void draw_experiments_panel(Experiments& x, const PanelPlace& place) {
     draw_static_test(x);
   }
   ImGui::End();
+  draw_table1_window(x, place);
 }
 
 }  // namespace demo
