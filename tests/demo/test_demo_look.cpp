@@ -243,9 +243,7 @@ TEST(DemoLook, WithAStrongGyroBiasOnlyTheUncorrectedHandLeavesTheTruth) {
         "error %s deg\n",
         mode.c_str(), iou[mode], hm.area, hm.x1 - hm.x0 + 1, hm.y1 - hm.y0 + 1, pane.w, pane.h,
         p.at("error_deg").dump().c_str());
-    if (mode != "OFF") {  // OFF's hand has turned away from the camera's framing on purpose
-      EXPECT_GE(bbox_h, pane.h / 4) << "the hand's bounding box is >= 25 % of the pane's height";
-    }
+    EXPECT_GE(bbox_h, pane.h / 4) << "the hand's bounding box is >= 25 % of the pane's height";
   }
   ASSERT_EQ(iou.size(), 3u);
   EXPECT_LT(iou["OFF"], 0.5) << "120 deg of gyro drift: the uncorrected hand is elsewhere";
