@@ -158,8 +158,10 @@ void DemoApp::draw_frame(int fw, int fh) {
   // the tracker's own mode's (the best estimate: a drifting OFF hand must not pull the view
   // away from the others), with the truth when there is one.
   std::vector<const sh_hand_pose*> poses;
-  poses.push_back(
-      &tracking_.view(shown_.size() == 1 ? shown_.front().mode : tracking_.own_mode()).pose);
+  const ModeView& framed =
+      tracking_.view(shown_.size() == 1 ? shown_.front().mode : tracking_.own_mode());
+  poses.push_back(&framed.pose);
+  if (framed.other.flags & SH_HAND_ACTIVE) poses.push_back(&framed.other);  // both hands
   if (tracking_.has_truth()) poses.push_back(&tracking_.truth());
   const ScreenRect& first = shown_.front().r;
   camera_.update(poses.data(), static_cast<int>(poses.size()), first.w / std::max(1.0f, first.h),
@@ -197,8 +199,14 @@ void DemoApp::save_masks(int fw, int fh) {
       glViewport(0, 0, fw, fh);
       glClearColor(0, 0, 0, 1);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+      const bool both = (v.other.flags & SH_HAND_ACTIVE) != 0;
+      const sh_hand_pose* other =
+          !both   ? nullptr
+          : truth ? (tracking_.has_truth_other() ? &tracking_.truth_other() : nullptr)
+                  : &v.other;
       if (!truth || tracking_.has_truth())
-        draw_pane_mask(renderer_, p.r, fh, camera_.camera(), truth ? tracking_.truth() : v.pose);
+        draw_pane_mask(renderer_, p.r, fh, camera_.camera(), truth ? tracking_.truth() : v.pose,
+                       other);
       std::string path = opt_.out + "/demo_mask_" + v.name + (truth ? "_truth.png" : "_hand.png");
       if (!write_png(path, ctx_)) {
         std::fprintf(stderr, "steadyhand_demo: cannot write %s\n", path.c_str());

@@ -98,20 +98,24 @@ bool Tracking::remove_source(sh_source_id id, std::string* error) {
 void Tracking::read_mode(ModeView* v) {
   v->pose = sh_hand_pose{};
   sh_tracker_get_hand_pose_in_mode(tracker_, hand_, v->mode, &v->pose);
+  v->other = sh_hand_pose{};
+  sh_tracker_get_hand_pose_in_mode(tracker_, other_hand(), v->mode, &v->other);
   const sh_pose& palm = v->pose.segments[SH_SEGMENT_PALM];
   v->has_data = (palm.flags & SH_POSE_ORIENTATION_VALID) != 0;
   // Error to the truth: the mean over the segments this pose measures.
   double sum = 0;
   int n = 0;
-  if (has_truth_) {
+  auto add_errors = [&](const sh_hand_pose& pose, const sh_hand_pose& truth) {
     for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-      const sh_pose& p = v->pose.segments[s];
-      const sh_pose& t = truth_.segments[s];
+      const sh_pose& p = pose.segments[s];
+      const sh_pose& t = truth.segments[s];
       if (!measured(p) || !(t.flags & SH_POSE_ORIENTATION_VALID)) continue;
       sum += angle_deg(p.orientation, t.orientation);
       ++n;
     }
-  }
+  };
+  if (has_truth_) add_errors(v->pose, truth_);
+  if (has_truth_other_ && (v->other.flags & SH_HAND_ACTIVE)) add_errors(v->other, truth_other_);
   v->has_truth = n > 0;
   v->error_deg = n > 0 ? static_cast<float>(sum / n) : 0.0f;
   // Drift since start: how far the palm turned since the first valid frame.
@@ -132,6 +136,13 @@ void Tracking::read() {
     if (sh_tracker_get_segment_truth(tracker_, hand_, static_cast<sh_segment>(s),
                                      &truth_.segments[s]) == SH_OK)
       has_truth_ = true;
+  }
+  has_truth_other_ = false;
+  truth_other_ = sh_hand_pose{};
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    if (sh_tracker_get_segment_truth(tracker_, other_hand(), static_cast<sh_segment>(s),
+                                     &truth_other_.segments[s]) == SH_OK)
+      has_truth_other_ = true;
   }
   for (auto& v : views_) read_mode(&v);
 

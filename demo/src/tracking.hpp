@@ -16,12 +16,13 @@ namespace demo {
 struct ModeView {
   sh_filter_mode mode = SH_FILTER_MODE_OFF;
   const char* name = "OFF";  ///< "OFF", "PAPER", "IMPROVED"
-  sh_hand_pose pose{};
-  bool has_data = false;   ///< the palm has a valid orientation
-  bool has_truth = false;  ///< error_deg is the error to the truth
-  float error_deg = 0;     ///< mean angle of the measured segments to the truth
-  bool has_drift = false;  ///< drift_deg is known (a first valid frame was seen)
-  float drift_deg = 0;     ///< palm orientation change since the first valid frame
+  sh_hand_pose pose{};       ///< the demo's hand (--hand)
+  sh_hand_pose other{};      ///< the other hand; drawn when SH_HAND_ACTIVE (both hands tracked)
+  bool has_data = false;     ///< the palm has a valid orientation
+  bool has_truth = false;    ///< error_deg is the error to the truth
+  float error_deg = 0;       ///< mean angle of the measured segments (both hands) to the truth
+  bool has_drift = false;    ///< drift_deg is known (a first valid frame was seen)
+  float drift_deg = 0;       ///< palm orientation change since the first valid frame
   bool has_start = false;
   sh_quat palm_start{0, 0, 0, 1};
 };
@@ -72,6 +73,10 @@ class Tracking {
   static int index_of(sh_filter_mode mode);
   bool has_truth() const { return has_truth_; }
   const sh_hand_pose& truth() const { return truth_; }
+  /// The other hand's truth, when it is tracked and its truth known.
+  bool has_truth_other() const { return has_truth_other_; }
+  const sh_hand_pose& truth_other() const { return truth_other_; }
+  sh_hand other_hand() const { return hand_ == SH_HAND_LEFT ? SH_HAND_RIGHT : SH_HAND_LEFT; }
   const std::vector<SourceRow>& source_rows() const { return rows_; }
   const RecordingRow& recording() const { return recording_; }
   /// Every source has finished or failed (headless stop conditions).
@@ -83,8 +88,8 @@ class Tracking {
   sh_hand hand_ = SH_HAND_RIGHT;
   sh_filter_mode mode_ = SH_FILTER_MODE_IMPROVED;
   std::vector<sh_source_id> sources_;
-  sh_hand_pose own_{}, truth_{};
-  bool has_truth_ = false;
+  sh_hand_pose own_{}, truth_{}, truth_other_{};
+  bool has_truth_ = false, has_truth_other_ = false;
   ModeView views_[kModes];
   std::vector<SourceRow> rows_;
   RecordingRow recording_;

@@ -495,3 +495,37 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   emu.stop();
   xvfb.stop();
 }
+
+TEST(DemoLook, BothHandsAreDrawnWhenBothAreTracked) {
+  // The same still glove, one hand and then both, through the same fixed camera: the second
+  // run draws a second hand (and its truth) beside the first.
+  auto silhouettes = [](const std::string& hands, Mask* hand, Mask* truth) {
+    TempDir dir("look-hands-" + hands);
+    KeepForLooking keep(dir.path(), "look-hands-" + hands);
+    ProcessResult r = run_demo(
+        "--masks --view improved --camera 0,40,0.9,0,1,-0.45 --size 640x480 --until finished "
+        "--frames 2000 --out " +
+        shell_quote(dir.path()) + " 'sim:?hands=" + hands +
+        "&motion=static&realtime=0&duration_s=2&seed=3'");
+    ASSERT_EQ(r.exit_code, 0);
+    json layout = read_json(dir / "demo.json");
+    ASSERT_TRUE(layout.is_object()) << "no demo.json";
+    ASSERT_EQ(layout.at("panes").size(), 1u);
+    Rect pane = rect_of(layout.at("panes")[0]);
+    Image h(dir / "demo_mask_IMPROVED_hand.png"), t(dir / "demo_mask_IMPROVED_truth.png");
+    ASSERT_TRUE(h.ok() && t.ok());
+    *hand = mask_in(h, pane);
+    *truth = mask_in(t, pane);
+    std::printf("hands=%s: hand %ld px over x %d..%d, truth %ld px\n", hands.c_str(), hand->area,
+                hand->x0, hand->x1, truth->area);
+  };
+  Mask one, one_truth, both, both_truth;
+  silhouettes("one", &one, &one_truth);
+  silhouettes("both", &both, &both_truth);
+  ASSERT_GT(one.area, 0);
+  EXPECT_GT(static_cast<double>(both.area), 1.6 * static_cast<double>(one.area))
+      << "a second hand is drawn";
+  EXPECT_GT(static_cast<double>(both_truth.area), 1.6 * static_cast<double>(one_truth.area))
+      << "and its truth";
+  EXPECT_GT(both.x1 - both.x0, (one.x1 - one.x0) * 3 / 2) << "side by side";
+}

@@ -30,8 +30,9 @@ void draw_pane_scene(Renderer& renderer, const ScreenRect& r, int frame_h,
 void draw_pane_label(const ModeView& v, int mode_index, const ScreenRect& r, ImFont* big,
                      LayoutReport& report);
 
-/// A silhouette of `pose` (white on the black the caller cleared), for --masks.
+/// A silhouette of `pose` and `other` (may be null: one hand), white on the black the caller
+/// cleared, for --masks.
 void draw_pane_mask(Renderer& renderer, const ScreenRect& r, int frame_h, const OrbitCamera& camera,
-                    const sh_hand_pose& pose);
+                    const sh_hand_pose& pose, const sh_hand_pose* other);
 
 }  // namespace demo
