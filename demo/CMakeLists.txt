@@ -18,7 +18,6 @@ add_executable(steadyhand_demo
   src/plots.cpp
   src/context.cpp
   src/renderer.cpp
-  src/render_adapter.cpp
   src/panels/panel_layout.cpp
   src/panels/pane_view.cpp
   src/panels/source_panel.cpp

@@ -5,7 +5,7 @@
 
 #include <imgui.h>
 
-#include "render_adapter.hpp"
+#include "hand_shapes.hpp"
 
 namespace demo {
 namespace {
@@ -62,7 +62,7 @@ void CameraControl::update(const sh_hand_pose* const* poses, int count, float as
   bool any = false;
   for (int i = 0; i < count; ++i) {
     V3 a, b;
-    if (!poses[i] || !pose_bounds(*poses[i], &a, &b)) continue;
+    if (!poses[i] || !hand_bounds(*poses[i], &a, &b)) continue;
     if (!any) lo = a, hi = b;
     any = true;
     lo = {std::min(lo.x, a.x), std::min(lo.y, a.y), std::min(lo.z, a.z)};
@@ -70,7 +70,7 @@ void CameraControl::update(const sh_hand_pose* const* poses, int count, float as
   }
   if (!any) return;
   OrbitCamera want = camera_;
-  frame_box(&want, lo, hi, aspect, kFraction);
+  want.frame(lo, hi, aspect, kFraction);
   // A narrow pane, a hand seen edge-on: come closer until the joints span kMinHeight of the
   // height, as long as they stay within kMaxWidth of the width (a projected size scales as
   // 1 / distance).

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <string>
 
-#include "../render_adapter.hpp"
+#include "../renderer.hpp"
 
 namespace demo {
 namespace {
@@ -31,13 +31,13 @@ void draw_pane_scene(Renderer& renderer, const ScreenRect& r, int frame_h,
   begin_pane(renderer, r, frame_h, camera, true);
   if (what.grid) renderer.grid_and_axes();
   if (what.hand) {
-    draw_hand(renderer, v.pose, PaneLook::Solid, (v.pose.flags & SH_HAND_INDEX_FLEXED) != 0);
+    renderer.hand(v.pose, HandLook::Solid, (v.pose.flags & SH_HAND_INDEX_FLEXED) != 0);
     if (v.other.flags & SH_HAND_ACTIVE)  // both hands tracked
-      draw_hand(renderer, v.other, PaneLook::Solid, (v.other.flags & SH_HAND_INDEX_FLEXED) != 0);
+      renderer.hand(v.other, HandLook::Solid, (v.other.flags & SH_HAND_INDEX_FLEXED) != 0);
   }
-  if (what.ghost && t.has_truth()) draw_hand(renderer, t.truth(), PaneLook::Ghost, false);
+  if (what.ghost && t.has_truth()) renderer.hand(t.truth(), HandLook::Ghost, false);
   if (what.ghost && t.has_truth_other() && (v.other.flags & SH_HAND_ACTIVE))
-    draw_hand(renderer, t.truth_other(), PaneLook::Ghost, false);
+    renderer.hand(t.truth_other(), HandLook::Ghost, false);
   // The cube the task shows, where and as big as it says (sh_cube_task_get_state).
   if (x.task() && x.task()->state().cube_role != SH_CUBE_ROLE_NONE) {
     const sh_cube_task_state& s = x.task()->state();
@@ -51,8 +51,8 @@ void draw_pane_scene(Renderer& renderer, const ScreenRect& r, int frame_h,
 void draw_pane_mask(Renderer& renderer, const ScreenRect& r, int frame_h, const OrbitCamera& camera,
                     const sh_hand_pose& pose, const sh_hand_pose* other) {
   begin_pane(renderer, r, frame_h, camera, false);
-  draw_hand(renderer, pose, PaneLook::Mask, false, {1, 1, 1, 1});
-  if (other) draw_hand(renderer, *other, PaneLook::Mask, false, {1, 1, 1, 1});
+  renderer.hand(pose, HandLook::Mask, false, {1, 1, 1, 1});
+  if (other) renderer.hand(*other, HandLook::Mask, false, {1, 1, 1, 1});
   renderer.flush();
 }
 
