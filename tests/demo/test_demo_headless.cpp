@@ -14,6 +14,7 @@
 #include <stb_image.h>
 
 #include "common/run_process.hpp"
+#include "demo_view.hpp"
 #include "steadyhand/steadyhand.h"
 
 using namespace steadyhand::testing;
@@ -25,54 +26,13 @@ constexpr int kW = 320, kH = 240;
 constexpr double kYaw = 0, kPitch = 10, kDist = 0.6, kTarget[3] = {0.0, 1.0, -0.40};
 const char* kCamera = "--camera 0,10,0.6,0,1,-0.40";
 
-/// The demo run headless with EGL (DISPLAY unset); leak checks off for the GL driver's noise.
-ProcessResult run_demo(const std::string& args) {
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  std::string env = "ASAN_OPTIONS=" + shell_quote(std::string(asan ? asan : "") +
-                                                  (asan && *asan ? ":" : "") + "detect_leaks=0");
-  std::string cmd =
-      "env -u DISPLAY " + env + " " + shell_quote(SH_DEMO_EXE) + " --headless " + args + " 2>&1";
-  ProcessResult r = run_process(cmd);
-  std::printf("$ steadyhand_demo --headless %s\n%s", args.c_str(), r.out.c_str());
-  return r;
-}
-
-/// Pixel position of a world point for the documented camera (OpenGL conventions, rows top-down).
+/// Pixel position of a world point for the documented camera (rows top-down).
 bool project(const double p[3], double* px, double* py) {
-  const double d2r = M_PI / 180.0;
-  double eye[3] = {kTarget[0] + kDist * std::cos(kPitch * d2r) * std::sin(kYaw * d2r),
-                   kTarget[1] + kDist * std::sin(kPitch * d2r),
-                   kTarget[2] + kDist * std::cos(kPitch * d2r) * std::cos(kYaw * d2r)};
-  double f[3] = {kTarget[0] - eye[0], kTarget[1] - eye[1], kTarget[2] - eye[2]};
-  double fl = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  for (double& v : f) v /= fl;
-  // side = f x up(0,1,0) normalised; up' = side x f
-  double s[3] = {-f[2], 0.0, f[0]};
-  double sl = std::sqrt(s[0] * s[0] + s[2] * s[2]);
-  s[0] /= sl, s[2] /= sl;
-  double u[3] = {s[1] * f[2] - s[2] * f[1], s[2] * f[0] - s[0] * f[2], s[0] * f[1] - s[1] * f[0]};
-  double r[3] = {p[0] - eye[0], p[1] - eye[1], p[2] - eye[2]};
-  double xc = s[0] * r[0] + s[1] * r[1] + s[2] * r[2];
-  double yc = u[0] * r[0] + u[1] * r[1] + u[2] * r[2];
-  double zc = f[0] * r[0] + f[1] * r[1] + f[2] * r[2];
-  if (zc <= 0.01) return false;
-  double t = std::tan(45.0 * d2r / 2);
-  double ndc_x = xc / zc / t / (static_cast<double>(kW) / kH), ndc_y = yc / zc / t;
-  *px = (ndc_x + 1) / 2 * kW;
-  *py = (1 - ndc_y) / 2 * kH;
-  return true;
+  const DemoCamera cam{kYaw, kPitch, kDist, {kTarget[0], kTarget[1], kTarget[2]}, kW, kH};
+  return cam.pixel(p, px, py);
 }
 
-struct Image {
-  int w = 0, h = 0;
-  unsigned char* px = nullptr;
-  explicit Image(const std::string& path) {
-    int n = 0;
-    px = stbi_load(path.c_str(), &w, &h, &n, 3);
-  }
-  ~Image() { stbi_image_free(px); }
-  const unsigned char* at(int x, int y) const { return px + 3 * (y * w + x); }
-};
+using Image = RgbImage;
 
 bool is_skin(const unsigned char* p) {
   return p[0] > 100 && p[0] > p[1] + 25 && p[1] > p[2] && p[0] > p[2] + 50;
@@ -159,13 +119,14 @@ TEST(DemoHeadless, HandPixelsAtTheProjectedPalmAndNoneWithoutTheHand) {
       std::string(
           "--no-panels --view improved --no-ghost --size 320x240 --until finished --frames 2000 ") +
       kCamera + " " + kStaticUri;
-  ProcessResult a = run_demo("--out " + shell_quote(with.path()) + " " + common);
+  ProcessResult a = run_demo_headless("--out " + shell_quote(with.path()) + " " + common);
   ASSERT_EQ(a.exit_code, 0);
   double shown[3];
   ASSERT_TRUE(printed_palm(a.out, shown));
   for (int i = 0; i < 3; ++i)
     EXPECT_NEAR(shown[i], p[i], 0.002) << "the demo shows the pose the C API returns";
-  ProcessResult b = run_demo("--no-hand --out " + shell_quote(without.path()) + " " + common);
+  ProcessResult b =
+      run_demo_headless("--no-hand --out " + shell_quote(without.path()) + " " + common);
   ASSERT_EQ(b.exit_code, 0);
   Image ia(with / "demo.png"), ib(without / "demo.png");
   ASSERT_TRUE(ia.px && ib.px);
@@ -182,7 +143,7 @@ TEST(DemoHeadless, HandPixelsAtTheProjectedPalmAndNoneWithoutTheHand) {
 
 TEST(DemoHeadless, TheHandTurnsGreenWhileTheIndexIsFlexed) {
   TempDir dir("demo-flex");
-  ProcessResult r = run_demo(
+  ProcessResult r = run_demo_headless(
       "--no-panels --view improved --no-ghost --size 320x240 --until flexed --frames 3000 " +
       std::string(kCamera) + " --out " + shell_quote(dir.path()) +
       " 'sim:?motion=flex&realtime=0&duration_s=20&speed=4'");
@@ -201,7 +162,7 @@ TEST(DemoHeadless, TheHandTurnsGreenWhileTheIndexIsFlexed) {
 
 TEST(DemoHeadless, SimulatedParticipantCompletesTheCubeTask) {
   TempDir dir("demo-cube");
-  ProcessResult r = run_demo(
+  ProcessResult r = run_demo_headless(
       "--cube-task --trials 2 --subject simP --until task-done --frames 20000 --size 320x240 "
       "--no-panels "
       "--out " +
@@ -237,7 +198,7 @@ TEST(DemoHeadless, SimulatedParticipantCompletesTheCubeTask) {
 
 TEST(DemoHeadless, AParticipantWhoNeverFlexesAcquiresNothing) {
   TempDir dir("demo-noflex");
-  ProcessResult r = run_demo(
+  ProcessResult r = run_demo_headless(
       "--cube-task --trials 1 --until finished --frames 20000 --size 320x240 --out " +
       shell_quote(dir.path()) + " 'sim:?motion=cube_task&flex=0&realtime=0&duration_s=24&speed=6'");
   ASSERT_EQ(r.exit_code, 0);
@@ -248,7 +209,7 @@ TEST(DemoHeadless, AParticipantWhoNeverFlexesAcquiresNothing) {
 
 TEST(DemoHeadless, LiveStaticTestDriftsWithCorrectionOffAndNotWithItOn) {
   TempDir dir("demo-static");
-  ProcessResult r = run_demo(
+  ProcessResult r = run_demo_headless(
       "--static-test --static-minutes 0.5 --static-speed 10 --until static-done --frames 20000 "
       "--size 320x240 --out " +
       shell_quote(dir.path()) + " " + kStaticUri);

@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "common/run_process.hpp"
+#include "demo_view.hpp"
 #include "look_helpers.hpp"
 
 using namespace steadyhand::testing;
@@ -24,13 +25,6 @@ using namespace steadyhand::testing::look;
 using nlohmann::json;
 
 namespace {
-
-ProcessResult run_demo(const std::string& args) {
-  std::string cmd = "env -u DISPLAY " + shell_quote(SH_DEMO_EXE) + " --headless " + args + " 2>&1";
-  ProcessResult r = run_process(cmd);
-  std::printf("$ steadyhand_demo --headless %s\n%s", args.c_str(), r.out.c_str());
-  return r;
-}
 
 using Rgb = std::array<int, 3>;
 
@@ -48,8 +42,9 @@ bool is(const unsigned char* p, const Rgb& c) {
 TEST(DemoLook, PaneLabelsAreUncoveredAndTheirColourIsOnlyInsideThem) {
   TempDir dir("look-labels");
   KeepForLooking keep(dir.path(), "look-labels");
-  ProcessResult r = run_demo("--size 1280x720 --frames 90 --out " + shell_quote(dir.path()) +
-                             " 'sim:?motion=demo&realtime=0&duration_s=30&speed=2'");
+  ProcessResult r =
+      run_demo_headless("--size 1280x720 --frames 90 --out " + shell_quote(dir.path()) +
+                        " 'sim:?motion=demo&realtime=0&duration_s=30&speed=2'");
   ASSERT_EQ(r.exit_code, 0);
   json layout = read_json(dir / "demo.json");
   ASSERT_TRUE(layout.is_object()) << "no demo.json beside demo.png:\n"
@@ -208,7 +203,7 @@ TEST(DemoLook, WithAStrongGyroBiasOnlyTheUncorrectedHandLeavesTheTruth) {
   // 60 s of a moving hand with a 2 deg/s bias on every gyro, 30x real time.
   TempDir dir("look-iou");
   KeepForLooking keep(dir.path(), "look-iou");
-  ProcessResult r = run_demo(
+  ProcessResult r = run_demo_headless(
       "--masks --size 1280x720 --until finished --frames 100000 --out " + shell_quote(dir.path()) +
       " 'sim:?motion=slow_rotation&bias_dps=2&realtime=0&duration_s=60&speed=30'");
   ASSERT_EQ(r.exit_code, 0);
@@ -502,7 +497,7 @@ TEST(DemoLook, BothHandsAreDrawnWhenBothAreTracked) {
   auto silhouettes = [](const std::string& hands, Mask* hand, Mask* truth) {
     TempDir dir("look-hands-" + hands);
     KeepForLooking keep(dir.path(), "look-hands-" + hands);
-    ProcessResult r = run_demo(
+    ProcessResult r = run_demo_headless(
         "--masks --view improved --camera 0,40,0.9,0,1,-0.45 --size 640x480 --until finished "
         "--frames 2000 --out " +
         shell_quote(dir.path()) + " 'sim:?hands=" + hands +
