@@ -21,6 +21,8 @@ TEST(Misuse, HandOutOfRange) {
     SH_EXPECT_MISUSE(sh_tracker_get_segment_pose(t, h, SH_SEGMENT_PALM, &p),
                      SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_get_hand_pose(t, h, &hp), SH_ERROR_INVALID_ARGUMENT, msg);
+    SH_EXPECT_MISUSE(sh_tracker_get_hand_pose_in_mode(t, h, SH_FILTER_MODE_OFF, &hp),
+                     SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_get_segment_truth(t, h, SH_SEGMENT_PALM, &p),
                      SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_bind_channel(t, palm, h, SH_SEGMENT_PALM),
@@ -102,6 +104,43 @@ TEST(Misuse, DescriptorEnumsOutOfRange) {
     SH_EXPECT_MISUSE(sh_tracker_create(&d, &t), SH_ERROR_INVALID_ARGUMENT,
                      "desc->log_level is " + num(v) + ", not a valid sh_log_level");
   }
+}
+
+TEST(Misuse, CompareModesMisused) {
+  // A descriptor flag this library does not know is refused, not ignored.
+  for (uint32_t bits : {0x2u, 0x80000000u}) {
+    sh_tracker_desc d;
+    sh_tracker_desc_init(&d);
+    d.flags = bits | SH_TRACKER_COMPARE_MODES;
+    sh_tracker* t = reinterpret_cast<sh_tracker*>(&d);
+    SH_EXPECT_MISUSE(sh_tracker_create(&d, &t), SH_ERROR_INVALID_ARGUMENT,
+                     "desc->flags has unknown bits (" + std::to_string(bits) + ";");
+    EXPECT_EQ(t, nullptr);
+  }
+  sh_source_id src = SH_INVALID_ID;
+  sh_tracker* t = running_glove(&src);  // the library's default mode, no compare
+  sh_hand_pose hp;
+  for (int64_t v : {int64_t{-1}, int64_t{3}, int64_t{SH_FILTER_MODE_MAX_ENUM}}) {
+    SH_EXPECT_MISUSE(
+        sh_tracker_get_hand_pose_in_mode(t, SH_HAND_RIGHT, bad<sh_filter_mode>(v), &hp),
+        SH_ERROR_INVALID_ARGUMENT, "mode is " + num(v) + ", not a valid sh_filter_mode");
+  }
+  // The corrected mode the tracker does not run, without SH_TRACKER_COMPARE_MODES.
+  sh_tracker_desc d;
+  sh_tracker_desc_init(&d);
+  const sh_filter_mode other =
+      d.filter_mode == SH_FILTER_MODE_PAPER ? SH_FILTER_MODE_IMPROVED : SH_FILTER_MODE_PAPER;
+  SH_EXPECT_MISUSE(sh_tracker_get_hand_pose_in_mode(t, SH_HAND_RIGHT, other, &hp),
+                   SH_ERROR_INVALID_STATE, "create it with SH_TRACKER_COMPARE_MODES");
+  SH_EXPECT_MISUSE(sh_tracker_get_hand_pose_in_mode(t, SH_HAND_RIGHT, SH_FILTER_MODE_OFF, nullptr),
+                   SH_ERROR_INVALID_ARGUMENT, "out_hand is NULL");
+  sh_tracker_destroy(t);
+  // The serial port list's pointers.
+  uint32_t n = 0;
+  SH_EXPECT_MISUSE(sh_enumerate_serial_ports(0, nullptr, nullptr), SH_ERROR_INVALID_ARGUMENT,
+                   "out_count is NULL");
+  SH_EXPECT_MISUSE(sh_enumerate_serial_ports(4, &n, nullptr), SH_ERROR_INVALID_ARGUMENT,
+                   "out_ports is NULL");
 }
 
 TEST(Misuse, FilterParameterEnumsOutOfRange) {
