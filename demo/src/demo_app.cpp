@@ -1,5 +1,6 @@
 #include "demo_app.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -43,7 +44,14 @@ DemoApp::DemoApp(Options& opt, Context& ctx, Tracking& tracking, bool reproducib
       camera_(framing_start(opt), opt.camera_given, opt.follow),
       sources_(opt.out),
       t_start_(std::chrono::steady_clock::now()) {
-  if (opt.view != "split") view_.show(opt.view);
+  // Single view starts on the tracker's own mode's pane (the library's default unless --mode).
+  std::string own = tracking.view(Tracking::index_of(tracking.own_mode())).name;
+  for (char& c : own) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  view_.single = own;
+  if (opt.view == "on")
+    view_.show(own);
+  else if (opt.view != "split")
+    view_.show(opt.view);
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();

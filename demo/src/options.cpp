@@ -156,9 +156,10 @@ int parse(int argc, char** argv, Options* o) {
     } else if (a == "--view") {
       if (!value(&v)) return 2;
       o->view = v;
-      if (o->view == "on") o->view = "improved";  // the names before three panes
-      if (o->view != "split" && o->view != "off" && o->view != "paper" && o->view != "improved") {
-        return std::fprintf(stderr, "steadyhand_demo: --view split|off|paper|improved\n"), 2;
+      // "on": the tracker's own mode's pane (the name before three panes)
+      if (o->view != "split" && o->view != "on" && o->view != "off" && o->view != "paper" &&
+          o->view != "improved") {
+        return std::fprintf(stderr, "steadyhand_demo: --view split|on|off|paper|improved\n"), 2;
       }
     } else if (a == "--no-panels") {
       o->panels = false;

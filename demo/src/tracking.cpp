@@ -14,8 +14,10 @@ float angle_deg(const sh_quat& a, const sh_quat& b) {
 
 namespace {
 
-const sh_filter_mode kPaneModes[Tracking::kModes] = {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER,
-                                                     SH_FILTER_MODE_IMPROVED};
+// clang-format off
+constexpr sh_filter_mode kPaneModes[] = {SH_FILTER_MODE_OFF, SH_FILTER_MODE_PAPER, SH_FILTER_MODE_IMPROVED};
+// clang-format on
+static_assert(sizeof kPaneModes / sizeof kPaneModes[0] == Tracking::kModes, "a pane per mode");
 const char* const kPaneNames[Tracking::kModes] = {"OFF", "PAPER", "IMPROVED"};
 
 std::string api_error(const char* what, sh_result r) {

@@ -14,7 +14,7 @@ namespace demo {
 
 /// The hand as one correction mode sees it this frame.
 struct ModeView {
-  sh_filter_mode mode = SH_FILTER_MODE_OFF;
+  sh_filter_mode mode{};     ///< set by Tracking::open
   const char* name = "OFF";  ///< "OFF", "PAPER", "IMPROVED"
   sh_hand_pose pose{};       ///< the demo's hand (--hand)
   sh_hand_pose other{};      ///< the other hand; drawn when SH_HAND_ACTIVE (both hands tracked)
@@ -86,7 +86,7 @@ class Tracking {
   void read_mode(ModeView* v);
   sh_tracker* tracker_ = nullptr;
   sh_hand hand_ = SH_HAND_RIGHT;
-  sh_filter_mode mode_ = SH_FILTER_MODE_IMPROVED;
+  sh_filter_mode mode_{};  ///< the tracker's own mode (--mode, else the library's default)
   std::vector<sh_source_id> sources_;
   sh_hand_pose own_{}, truth_{}, truth_other_{};
   bool has_truth_ = false, has_truth_other_ = false;

@@ -52,9 +52,7 @@ TYPES_CS = "unity_plugin/Runtime/Interop/Types.cs"
 
 # (path, regex on the line or None for the whole file, why that choice is deliberate)
 ALLOWED = [
-    ("demo/src/main.cpp", r"open_tracker\(off_uris, SH_FILTER_MODE_OFF,",
-     "the demo's uncorrected comparison view: a second tracker in OFF beside the corrected one"),
-    ("demo/src/demo_app.cpp", r"StaticTest>\(tracker_, opt_\.mode, nullptr, SH_FILTER_MODE_OFF,",
+    ("demo/src/experiments.cpp", r"StaticTest>\(tracker_, opt_\.mode, nullptr, SH_FILTER_MODE_OFF,",
      "the live static test's companion series, in OFF beside the corrected one: showing OFF is "
      "the demo's point"),
     ("native/experiments/src/static_test.cpp", None,
@@ -190,10 +188,10 @@ PLANTS = [
      "sh_filter_mode mode = SH_FILTER_MODE_IMPROVED;", "hard-coded SH_FILTER_MODE_IMPROVED"),
     ("demo/src/options.hpp", "sh_filter_mode mode = library_default_mode();",
      "sh_filter_mode mode = SH_FILTER_MODE_OFF;", "hard-coded SH_FILTER_MODE_OFF"),
-    ("demo/src/options.cpp", "correction mode of the corrected view (default: the ",
-     "correction mode of the corrected view (default paper) ", "states a default mode"),
-    ("demo/src/main.cpp", "tracker = open_tracker(opt.uris, opt.mode,",
-     "tracker = open_tracker(opt.uris, SH_FILTER_MODE_PAPER,", "hard-coded SH_FILTER_MODE_PAPER"),
+    ("demo/src/options.cpp", "the tracker's own mode (events, cube task; default: the ",
+     "the tracker's own mode (events, cube task; default paper) ", "states a default mode"),
+    ("demo/src/main.cpp", "tracking.open(opt.uris, opt.mode,",
+     "tracking.open(opt.uris, SH_FILTER_MODE_PAPER,", "hard-coded SH_FILTER_MODE_PAPER"),
     ("native/tools/cmd_stream.cpp", 'a.get("mode", "")', 'a.get("mode", "paper")',
      'the mode name "paper" used as a value'),
     ("native/tools/record/cmd_record.cpp", "filter mode recorded with the session: improved",

@@ -9,10 +9,9 @@ void ViewChoice::keys() {
   // would miss a press and release within one frame, as synthetic input sends them).
   const ImGuiIO& io = ImGui::GetIO();
   if (io.WantTextInput) return;
+  static const char* const kKeyViews[] = {"off", "paper", "improved"};  // keys 1, 2, 3
   for (ImWchar c : io.InputQueueCharacters) {
-    if (c == '1') show("off");
-    if (c == '2') show("paper");
-    if (c == '3') show("improved");
+    if (c >= '1' && c <= '3') show(kKeyViews[c - '1']);
     if (c == 'v' || c == 'V') toggle();
   }
 }

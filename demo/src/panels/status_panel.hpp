@@ -15,7 +15,7 @@ namespace demo {
 /// What the panes show: "split", or one of "off", "paper", "improved".
 struct ViewChoice {
   std::string view = "split";
-  std::string single = "improved";  ///< the pane single view shows
+  std::string single;  ///< the pane single view shows (first: the tracker's own mode's)
   bool split() const { return view == "split"; }
   /// Split <-> the single pane.
   void toggle() { view = split() ? single : "split"; }
