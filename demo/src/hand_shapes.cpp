@@ -131,10 +131,15 @@ bool palm_outline(const sh_hand_pose& pose, PalmOutline* out) {
   }
   if (n < 3) return false;
   // Andrew's monotone chain, counter-clockwise in (x, z).
+  // An insertion sort of a dozen points (std::sort's inlined form of so small a fixed array
+  // trips GCC 12's -Warray-bounds at -O2).
   int idx[PalmOutline::kMaxPoints];
-  for (int i = 0; i < n; ++i) idx[i] = i;
-  std::sort(idx, idx + n,
-            [&](int a, int b) { return px[a] < px[b] || (px[a] == px[b] && pz[a] < pz[b]); });
+  auto before = [&](int a, int b) { return px[a] < px[b] || (px[a] == px[b] && pz[a] < pz[b]); };
+  for (int i = 0; i < n; ++i) {
+    int k = i;
+    for (; k > 0 && before(i, idx[k - 1]); --k) idx[k] = idx[k - 1];
+    idx[k] = i;
+  }
   int hull[2 * PalmOutline::kMaxPoints];
   int h = 0;
   for (int pass = 0; pass < 2; ++pass) {
