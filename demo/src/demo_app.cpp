@@ -250,10 +250,14 @@ bool DemoApp::headless_step(int fw, int fh) {
     last = experiments_.static_test() && experiments_.static_saved();
   else if (opt_.until == "finished")
     last = finished;
-  // What the end of the task or the static test opens (the Table 1 window) is drawn from its
-  // second frame on (ImGui sizes an auto-resized window in its first, unseen): two frames more.
-  const bool opens_window = opt_.until == "task-done" || opt_.until == "static-done";
-  if (last && opens_window && ++settle_frames_ <= 2) last = false;
+  // Two frames more once the condition holds: what the end of the task or the static test
+  // opens (the Table 1 window) is drawn from its second frame on (ImGui sizes an auto-resized
+  // window in its first, unseen); and this frame's poses were read before every source was
+  // seen finished, while the last samples still arrived (a fast simulation moves the hand
+  // between the reads of the modes and of the truth): the next frames read the final state.
+  const bool settles =
+      opt_.until == "task-done" || opt_.until == "static-done" || opt_.until == "finished";
+  if (last && settles && ++settle_frames_ <= 2) last = false;
   // Nothing more will come once every source has finished: stop waiting for the task
   // or a flex (the static test ends with its own sources).
   bool awaits_main = opt_.until == "task-done" || opt_.until == "flexed";
