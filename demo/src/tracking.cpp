@@ -36,6 +36,20 @@ bool measured(const sh_pose& p) {
   return (p.flags & need) == need && !(p.flags & SH_POSE_INFERRED);
 }
 
+/// The simulator's truth of a hand, segment by segment; false (and nothing more asked) when the
+/// palm has none: live sources never do, so they cost one call a frame, not 26.
+bool read_truth(const sh_tracker* t, sh_hand hand, sh_hand_pose* out) {
+  *out = sh_hand_pose{};
+  if (sh_tracker_get_segment_truth(t, hand, SH_SEGMENT_PALM, &out->segments[SH_SEGMENT_PALM]) !=
+      SH_OK)
+    return false;
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    if (s != SH_SEGMENT_PALM)
+      sh_tracker_get_segment_truth(t, hand, static_cast<sh_segment>(s), &out->segments[s]);
+  }
+  return true;
+}
+
 }  // namespace
 
 Tracking::~Tracking() { sh_tracker_destroy(tracker_); }
@@ -132,20 +146,8 @@ void Tracking::read_mode(ModeView* v) {
 void Tracking::read() {
   own_ = sh_hand_pose{};
   sh_tracker_get_hand_pose(tracker_, hand_, &own_);
-  has_truth_ = false;
-  truth_ = sh_hand_pose{};
-  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-    if (sh_tracker_get_segment_truth(tracker_, hand_, static_cast<sh_segment>(s),
-                                     &truth_.segments[s]) == SH_OK)
-      has_truth_ = true;
-  }
-  has_truth_other_ = false;
-  truth_other_ = sh_hand_pose{};
-  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-    if (sh_tracker_get_segment_truth(tracker_, other_hand(), static_cast<sh_segment>(s),
-                                     &truth_other_.segments[s]) == SH_OK)
-      has_truth_other_ = true;
-  }
+  has_truth_ = read_truth(tracker_, hand_, &truth_);
+  has_truth_other_ = read_truth(tracker_, other_hand(), &truth_other_);
   for (auto& v : views_) read_mode(&v);
 
   rows_.clear();

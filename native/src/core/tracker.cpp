@@ -22,11 +22,14 @@ Tracker::Tracker(const sh_tracker_desc& desc)
       calibration_(registry_, config_, poses_, events_, taps_),
       filter_params_(default_abi_filter_params()) {
   filter_params_.mode = desc.filter_mode;
+  own_mode_.store(desc.filter_mode, std::memory_order_relaxed);
   registry_.set_compare_modes((desc.flags & SH_TRACKER_COMPARE_MODES) != 0);
 }
 
 void Tracker::hand_pose_in_mode(sh_hand hand, sh_filter_mode mode, sh_hand_pose& out) const {
-  if (mode == filter_params().mode) {
+  // The tracker's own mode without the registry lock (a frame loop calls this every frame).
+  const int own = own_mode_.load(std::memory_order_relaxed);
+  if (mode == own) {
     poses_.hand_pose(hand, out);
     return;
   }
@@ -36,7 +39,7 @@ void Tracker::hand_pose_in_mode(sh_hand hand, sh_filter_mode mode, sh_hand_pose&
   }
   if (!registry_.compare_modes()) {
     throw Error(SH_ERROR_INVALID_STATE,
-                std::string("the tracker runs ") + filter_mode_name(filter_params().mode) +
+                std::string("the tracker runs ") + filter_mode_name(own) +
                     " and OFF only; create it with SH_TRACKER_COMPARE_MODES to read " +
                     filter_mode_name(mode));
   }
@@ -373,6 +376,7 @@ void Tracker::set_filter_params(const sh_filter_params& params) {
   }
   auto lock = registry_.lock();
   filter_params_ = params;
+  own_mode_.store(params.mode, std::memory_order_relaxed);
   registry_.set_filter_defaults_locked(params);
 }
 

@@ -132,6 +132,8 @@ class Tracker final : private SourceOwner {
   SamplePipeline pipeline_;
   Calibration calibration_;
   sh_filter_params filter_params_;  ///< the defaults of new IMU channels; registry lock
+  /// filter_params_.mode, for the reads (hand_pose_in_mode) without the registry lock.
+  std::atomic<int> own_mode_{SH_FILTER_MODE_OFF};
   // Under the registry lock.
   std::vector<std::unique_ptr<SourceHost>> sources_;
   sh_source_id next_source_id_ = 1;
