@@ -116,11 +116,16 @@ void accuracy_and_rate(Via via, uint32_t clock_start_us) {
                 i, static_cast<long long>(st.transport_wait.p50_ns / 1000),
                 static_cast<long long>(st.total.p50_ns / 1000),
                 static_cast<long long>(st.total.p99_ns / 1000));
-    // (Read while streaming: a sample being recorded may be in the first stages only.)
+    // (Read while streaming: a sample being recorded may be in the first stages only, and the
+    // stages are read one after another, so one finishing between those reads counts in the
+    // later ones: each stage within one sample of the total, either way.)
     EXPECT_GT(st.total.count, 0u);
-    EXPECT_LE(st.transport_wait.count - st.total.count, 1u);
-    EXPECT_LE(st.decode.count - st.total.count, 1u);
-    EXPECT_LE(st.filter.count - st.total.count, 1u);
+    auto apart = [&](uint64_t stage) {
+      return stage > st.total.count ? stage - st.total.count : st.total.count - stage;
+    };
+    EXPECT_LE(apart(st.transport_wait.count), 1u);
+    EXPECT_LE(apart(st.decode.count), 1u);
+    EXPECT_LE(apart(st.filter.count), 1u);
   }
   std::printf(
       "orientation error vs emulator truth over %d reads: channel max %.3f deg, mean "
