@@ -20,7 +20,8 @@ steadyhand_gtest(demo_tests
   TIMEOUT 180)
 target_include_directories(demo_tests SYSTEM PRIVATE ${STB_DEMO_TESTS_INCLUDE_DIRS})
 target_include_directories(demo_tests PRIVATE ${PROJECT_SOURCE_DIR}/demo/src)
-target_compile_definitions(demo_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>")
+target_compile_definitions(demo_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>"
+                                              SH_DEMO_TSAN_SUPP="${CMAKE_CURRENT_SOURCE_DIR}/mesa.tsan.supp")
 add_dependencies(demo_tests steadyhand_demo)
 
 # The demo checked as a person would look (issue 18): labels uncovered, the hand on the truth
@@ -35,6 +36,7 @@ if(NOT STEADYHAND_SANITIZE AND TARGET steadyhand_cli)
     TIMEOUT 120)
   target_include_directories(demo_look_tests SYSTEM PRIVATE ${STB_DEMO_TESTS_INCLUDE_DIRS})
   target_compile_definitions(demo_look_tests PRIVATE SH_DEMO_EXE="$<TARGET_FILE:steadyhand_demo>"
-                                                     SH_CLI_EXE="$<TARGET_FILE:steadyhand_cli>")
+                                                     SH_CLI_EXE="$<TARGET_FILE:steadyhand_cli>"
+                                                     SH_DEMO_TSAN_SUPP="${CMAKE_CURRENT_SOURCE_DIR}/mesa.tsan.supp")
   add_dependencies(demo_look_tests steadyhand_demo steadyhand_cli)
 endif()

@@ -55,13 +55,24 @@ struct DemoCamera {
   }
 };
 
-/// The demo run headless with EGL (DISPLAY unset); leak checks off for the GL driver's noise.
-inline ProcessResult run_demo_headless(const std::string& args) {
+/// The sanitizer settings a demo process runs with: leak checks off for the GL driver's noise
+/// (ASan), and Mesa's uninstrumented driver threads suppressed (TSan, mesa.tsan.supp). Both
+/// append to what the test run already set. A shell prefix of `NAME=value` words.
+inline std::string demo_sanitizer_env() {
   const char* asan = std::getenv("ASAN_OPTIONS");
-  std::string env = "ASAN_OPTIONS=" + shell_quote(std::string(asan ? asan : "") +
-                                                  (asan && *asan ? ":" : "") + "detect_leaks=0");
-  std::string cmd =
-      "env -u DISPLAY " + env + " " + shell_quote(SH_DEMO_EXE) + " --headless " + args + " 2>&1";
+  const char* tsan = std::getenv("TSAN_OPTIONS");
+  return "ASAN_OPTIONS=" +
+         shell_quote(std::string(asan ? asan : "") + (asan && *asan ? ":" : "") +
+                     "detect_leaks=0") +
+         " TSAN_OPTIONS=" +
+         shell_quote(std::string(tsan ? tsan : "") + (tsan && *tsan ? ":" : "") +
+                     "suppressions=" + SH_DEMO_TSAN_SUPP);
+}
+
+/// The demo run headless with EGL (DISPLAY unset).
+inline ProcessResult run_demo_headless(const std::string& args) {
+  std::string cmd = "env -u DISPLAY " + demo_sanitizer_env() + " " + shell_quote(SH_DEMO_EXE) +
+                    " --headless " + args + " 2>&1";
   ProcessResult r = run_process(cmd);
   std::printf("$ steadyhand_demo --headless %s\n%s", args.c_str(), r.out.c_str());
   return r;

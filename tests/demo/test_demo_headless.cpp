@@ -239,25 +239,9 @@ TEST(DemoHeadless, HiddenGlfwWindowUnderXvfb) {
   if (run_process("command -v xvfb-run >/dev/null 2>&1").exit_code != 0)
     GTEST_SKIP() << "xvfb-run not installed";
   TempDir dir("demo-xvfb");
-  const char* asan = std::getenv("ASAN_OPTIONS");
-  const char* tsan = std::getenv("TSAN_OPTIONS");
-  // Mesa's GLX software driver (uninstrumented) can trip ThreadSanitizer on its own mutexes;
-  // our code is still checked (the EGL tests above run clean without any suppression).
-  {
-    std::FILE* f = std::fopen((dir / "tsan.supp").c_str(), "w");
-    ASSERT_NE(f, nullptr);
-    std::fputs("race:swrast_dri.so\n", f);
-    std::fclose(f);
-  }
-  std::string cmd =
-      "TSAN_OPTIONS=" +
-      shell_quote(std::string(tsan ? tsan : "") + (tsan && *tsan ? ":" : "") +
-                  "suppressions=" + (dir / "tsan.supp")) +
-      " ASAN_OPTIONS=" +
-      shell_quote(std::string(asan ? asan : "") + (asan && *asan ? ":" : "") + "detect_leaks=0") +
-      " xvfb-run -a -s '-screen 0 640x480x24' " + shell_quote(SH_DEMO_EXE) +
-      " --headless --frames 5 --size 320x240 --out " + shell_quote(dir.path()) + " " + kStaticUri +
-      " 2>&1";
+  std::string cmd = demo_sanitizer_env() + " xvfb-run -a -s '-screen 0 640x480x24' " +
+                    shell_quote(SH_DEMO_EXE) + " --headless --frames 5 --size 320x240 --out " +
+                    shell_quote(dir.path()) + " " + kStaticUri + " 2>&1";
   ProcessResult r = run_process(cmd);
   std::printf("%s", r.out.c_str());
   ASSERT_EQ(r.exit_code, 0);
