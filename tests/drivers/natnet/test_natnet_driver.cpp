@@ -281,10 +281,16 @@ TEST(NatNetEndToEnd, RigidBodyOrientationAndZUp) {
   Emulator emu(emu_config(Ver{4, 1, 0, 0}));
   emu.start();
   DriverRun run(uri_for(emu, "&up=z"));
-  ASSERT_TRUE(run.wait_samples(30, 10));
+  ASSERT_TRUE(run.wait_samples(90, 10));
   run.stop();
-  for (const auto& s : run.ctx.samples()) {
+  // Compared at the sample's own time, after the clock offset's warm-up (see measure()):
+  // before it, a delayed first datagram shifts the time, so a moving body seems displaced.
+  const auto samples = run.ctx.samples();
+  int compared = 0;
+  for (const auto& s : samples) {
     ASSERT_TRUE(s.s.has_orientation);
+    if (s.s.time_ns - samples.front().s.time_ns < kWarmupNs) continue;
+    ++compared;
     double t = static_cast<double>(s.s.time_ns - emu.start_ns()) * 1e-9;
     ScenePose p = emu.truth_at(t);
     // Z-up stream (x, y, z) -> Y-up (x, z, -y).
@@ -294,6 +300,7 @@ TEST(NatNetEndToEnd, RigidBodyOrientationAndZUp) {
     EXPECT_NEAR(s.s.orientation.y(), p.orientation[2], 1e-3);
     EXPECT_NEAR(s.s.orientation.z(), -p.orientation[1], 1e-3);
   }
+  EXPECT_GE(compared, 30);
 }
 
 // ---- robustness -----------------------------------------------------------------------
