@@ -36,18 +36,10 @@ bool measured(const sh_pose& p) {
   return (p.flags & need) == need && !(p.flags & SH_POSE_INFERRED);
 }
 
-/// The simulator's truth of a hand, segment by segment; false (and nothing more asked) when the
-/// palm has none: live sources never do, so they cost one call a frame, not 26.
+/// The simulator's truth of a hand, all segments from one solve; false when the sources know
+/// none (live ones never do).
 bool read_truth(const sh_tracker* t, sh_hand hand, sh_hand_pose* out) {
-  *out = sh_hand_pose{};
-  if (sh_tracker_get_segment_truth(t, hand, SH_SEGMENT_PALM, &out->segments[SH_SEGMENT_PALM]) !=
-      SH_OK)
-    return false;
-  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
-    if (s != SH_SEGMENT_PALM)
-      sh_tracker_get_segment_truth(t, hand, static_cast<sh_segment>(s), &out->segments[s]);
-  }
-  return true;
+  return sh_tracker_get_hand_truth(t, hand, out) == SH_OK;
 }
 
 }  // namespace

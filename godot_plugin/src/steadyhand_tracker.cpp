@@ -856,6 +856,20 @@ const std::vector<MethodDef>& methods() {
          }
          hand_dictionary(h, *d);
        }},
+      {"get_hand_truth",
+       RetType::DICTIONARY,
+       {{"hand", ArgType::INT}},
+       true,
+       [](Tracker& t, const Args& a, Value&, Dictionary* d, Array*) {
+         // Empty when there is no truth: no truth known (a live source) is the ordinary
+         // answer, not an error; a bad hand prints one.
+         if (!ensure(t) || !check_hand(a.i[0], "get_hand_truth")) return;
+         sh_hand_pose h;
+         sh_result res = sh_tracker_get_hand_truth(t.tracker, static_cast<sh_hand>(a.i[0]), &h);
+         if (res == SH_ERROR_NOT_READY) return;
+         if (SH_FAILED(res)) return fail("sh_tracker_get_hand_truth", res);
+         hand_dictionary(h, *d);
+       }},
       {"enumerate_serial_ports",
        RetType::ARRAY,
        {},

@@ -145,6 +145,28 @@ def test_compare_modes_show_each_mode_as_a_tracker_of_that_mode_would():
             both.hand_pose_in_mode("right", "vqf")
 
 
+def test_hand_truth_is_the_simulators_and_none_without_one():
+    with steadyhand.Tracker() as t:
+        assert t.hand_truth("right") is None  # no source: no truth, not an error
+    sim = "sim:?realtime=0&duration_s=4&motion=flex&seed=2"
+    with steadyhand.Tracker([sim]) as a, steadyhand.Tracker([sim]) as b:
+        _run_to_end(a)
+        _run_to_end(b)
+        truth = a.hand_truth("right")
+        assert truth is not None and truth.time_ns > 0
+        assert (truth.flags != 0).all()  # every segment has a truth
+        # The truth is the simulator's, not the filter's: another tracker reads the same hand,
+        # and the estimate is near it.
+        assert np.array_equal(truth.orientations, b.hand_truth("right").orientations)
+        est = a.hand_pose("right")
+        dot = np.abs(np.sum(est.orientations * truth.orientations, axis=1))
+        assert np.degrees(2 * np.arccos(np.minimum(dot, 1.0))).max() < 5.0
+        assert a.hand_truth("left") is None
+        with pytest.raises(steadyhand.SteadyhandError) as bad:
+            a.hand_truth(5)
+        assert bad.value.name == "SH_ERROR_INVALID_ARGUMENT"
+
+
 def test_without_compare_modes_only_the_own_mode_and_off_are_there():
     t = steadyhand.Tracker()  # the library's default mode, whichever it is
     assert t.hand_pose_in_mode("right", "off").hand_flags == 0  # no data yet: not an error

@@ -205,3 +205,31 @@ TEST(Truth, SegmentTruthMatchesTheEstimateOnTheSimulator) {
             SH_ERROR_NOT_READY);
   sh_tracker_destroy(t);
 }
+
+TEST(Truth, HandTruthIsEverySegmentsTruthFromOneSolve) {
+  sh_tracker* t = make_tracker();
+  sh_source_id src;
+  ASSERT_EQ(sh_tracker_add_source(t, "sim:?motion=flex&realtime=0&duration_s=4", &src), SH_OK);
+  ASSERT_EQ(sh_tracker_start(t), SH_OK);
+  ASSERT_TRUE(wait_for_state(t, src, SH_SOURCE_FINISHED));  // the truth holds still from here
+  sh_hand_pose hand;
+  ASSERT_EQ(sh_tracker_get_hand_truth(t, SH_HAND_RIGHT, &hand), SH_OK);
+  int with_truth = 0;
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    sh_pose one;
+    ASSERT_EQ(sh_tracker_get_segment_truth(t, SH_HAND_RIGHT, static_cast<sh_segment>(s), &one),
+              SH_OK)
+        << sh_segment_name(static_cast<sh_segment>(s));
+    EXPECT_EQ(std::memcmp(&one, &hand.segments[s], sizeof one), 0)
+        << sh_segment_name(static_cast<sh_segment>(s));
+    if (hand.segments[s].flags & SH_POSE_ORIENTATION_VALID) ++with_truth;
+  }
+  EXPECT_EQ(with_truth, SH_SEGMENT_COUNT);
+  EXPECT_GT(hand.timestamp_ns, 0);
+  // No truth on the other hand: an error, and nothing in the pose.
+  sh_hand_pose none;
+  std::memset(&none, 0xAB, sizeof none);
+  EXPECT_EQ(sh_tracker_get_hand_truth(t, SH_HAND_LEFT, &none), SH_ERROR_NOT_READY);
+  for (const sh_pose& p : none.segments) EXPECT_EQ(p.flags, 0u);
+  sh_tracker_destroy(t);
+}

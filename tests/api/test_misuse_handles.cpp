@@ -26,6 +26,7 @@ TEST(Misuse, DestroyedTrackerIsRejectedWithoutBeingRead) {
                    SH_ERROR_INVALID_HANDLE, gone);
   sh_hand_pose hp;
   SH_EXPECT_MISUSE(sh_tracker_get_hand_pose(t, SH_HAND_RIGHT, &hp), SH_ERROR_INVALID_HANDLE, gone);
+  SH_EXPECT_MISUSE(sh_tracker_get_hand_truth(t, SH_HAND_RIGHT, &hp), SH_ERROR_INVALID_HANDLE, gone);
   sh_source_id id = 77;
   SH_EXPECT_MISUSE(sh_tracker_add_source(t, "sim:", &id), SH_ERROR_INVALID_HANDLE, gone);
   EXPECT_EQ(id, SH_INVALID_ID);

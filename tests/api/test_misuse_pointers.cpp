@@ -37,6 +37,8 @@ TEST(Misuse, NullPointers) {
                    SH_ERROR_INVALID_ARGUMENT, "out_pose");
   SH_EXPECT_MISUSE(sh_tracker_get_hand_pose(t, SH_HAND_LEFT, nullptr), SH_ERROR_INVALID_ARGUMENT,
                    "out_hand");
+  SH_EXPECT_MISUSE(sh_tracker_get_hand_truth(t, SH_HAND_LEFT, nullptr), SH_ERROR_INVALID_ARGUMENT,
+                   "out_hand");
   SH_EXPECT_MISUSE(sh_tracker_poll_event(t, nullptr), SH_ERROR_INVALID_ARGUMENT, "out_event");
   SH_EXPECT_MISUSE(sh_tracker_save_calibration(t, nullptr), SH_ERROR_INVALID_ARGUMENT, "path");
   SH_EXPECT_MISUSE(sh_tracker_load_calibration(t, nullptr), SH_ERROR_INVALID_ARGUMENT, "path");

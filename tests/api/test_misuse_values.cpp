@@ -25,6 +25,7 @@ TEST(Misuse, HandOutOfRange) {
                      SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_get_segment_truth(t, h, SH_SEGMENT_PALM, &p),
                      SH_ERROR_INVALID_ARGUMENT, msg);
+    SH_EXPECT_MISUSE(sh_tracker_get_hand_truth(t, h, &hp), SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_bind_channel(t, palm, h, SH_SEGMENT_PALM),
                      SH_ERROR_INVALID_ARGUMENT, msg);
     SH_EXPECT_MISUSE(sh_tracker_calibrate_flat_hand(t, h, 1), SH_ERROR_INVALID_ARGUMENT, msg);

@@ -528,12 +528,29 @@ SH_API sh_result SH_CALL sh_tracker_get_hand_pose_in_mode(const sh_tracker* trac
 
 /**
  * Reads a segment's ground-truth pose where the sources know it (the simulator): the same
- * skeleton solve on the true sensor orientations and the true wrist position.
- * @errors as sh_tracker_get_segment_pose; SH_ERROR_NOT_READY if no truth is known.
- * @thread_safety any thread, wait-free. @since 0.1
+ * skeleton solve on the true sensor orientations and the true wrist position. A read of
+ * every segment should use sh_tracker_get_hand_truth: each call here solves the whole hand.
+ * @errors as sh_tracker_get_segment_pose; SH_ERROR_NOT_READY if no truth is known for the
+ *         segment (out_pose->flags is then 0).
+ * @thread_safety any thread; not wait-free (it solves the hand from the channels' truths: a
+ *         few microseconds), never blocks a driver thread. @since 0.1
  */
 SH_API sh_result SH_CALL sh_tracker_get_segment_truth(const sh_tracker* tracker, sh_hand hand,
                                                       sh_segment segment, sh_pose* out_pose);
+
+/**
+ * Reads all 26 segments' ground-truth poses of a hand from one solve, where the sources know
+ * the truth (the simulator): what sh_tracker_get_segment_truth gives for each segment, for the
+ * cost of one. timestamp_ns is the newest true input's time; SH_HAND_INDEX_FLEXED is the
+ * tracker's (from its own mode's hand). Live sources know no truth.
+ * @errors SH_ERROR_INVALID_HANDLE, SH_ERROR_INVALID_ARGUMENT (bad hand, NULL out),
+ *         SH_ERROR_NOT_READY if no segment of the hand has a truth (every segment's flags in
+ *         out_hand is then 0).
+ * @thread_safety any thread; not wait-free (a solve, as sh_tracker_get_segment_truth), never
+ *         blocks a driver thread. @since 0.2
+ */
+SH_API sh_result SH_CALL sh_tracker_get_hand_truth(const sh_tracker* tracker, sh_hand hand,
+                                                   sh_hand_pose* out_hand);
 
 /* ---------------------------------------------------------------------------------------------
  * Channels

@@ -203,6 +203,20 @@ SH_API sh_result SH_CALL sh_tracker_get_segment_truth(const sh_tracker* tracker,
   });
 }
 
+SH_API sh_result SH_CALL sh_tracker_get_hand_truth(const sh_tracker* tracker, sh_hand hand,
+                                                   sh_hand_pose* out_hand) {
+  return guard([&] {
+    const auto& t = tracker_of(tracker);
+    check_hand(hand);
+    require(out_hand, "out_hand");
+    t.hand_pose(hand, *out_hand, true);
+    for (const sh_pose& p : out_hand->segments) {
+      if (p.flags != 0) return SH_OK;
+    }
+    throw Error(SH_ERROR_NOT_READY, "no ground truth is known for this hand");
+  });
+}
+
 SH_API sh_result SH_CALL sh_tracker_enumerate_channels(const sh_tracker* tracker, uint32_t capacity,
                                                        uint32_t* out_count, sh_channel_info* out) {
   return guard([&] {

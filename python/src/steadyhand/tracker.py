@@ -222,6 +222,16 @@ class Tracker:
                 "sh_tracker_get_hand_pose_in_mode")
         return hand_pose_from_struct(hp)
 
+    def hand_truth(self, hand: Union[str, int]) -> Optional[HandPose]:
+        """The hand's ground truth, all segments from one solve, where the sources know it (the
+        simulator); None where they do not (live sources). Not wait-free: it solves the hand."""
+        hp = n.HandPose()
+        r = n.lib.sh_tracker_get_hand_truth(self._h(), _hand(hand), ctypes.byref(hp))
+        if r == n.SH_ERROR_NOT_READY:
+            return None
+        n.check(r, "sh_tracker_get_hand_truth")
+        return hand_pose_from_struct(hp)
+
     def segment_pose(self, hand: Union[str, int], segment: Union[str, int]):
         """(position (3,), orientation (4,) x y z w, flags, timestamp_ns) of one segment."""
         s = SEGMENTS.index(segment) if isinstance(segment, str) else int(segment)

@@ -1017,6 +1017,31 @@ public static partial class BindingTests
         }
     }
 
+    public static void TestHandTruthIsEverySegmentsTruthFromOneCall()
+    {
+        using (var t = new Tracker())
+        {
+            HandPose hp;
+            Check.True(!t.TryGetHandTruth(Hand.Right, out hp), "no source: no truth");
+            RunToEnd(t, "sim:?realtime=0&duration_s=4&motion=flex");
+            Check.True(t.TryGetHandTruth(Hand.Right, out hp), "the simulator's truth of the hand");
+            for (int s = 0; s < HandPose.SegmentCount; ++s)
+            {
+                SegmentPose one;
+                Check.True(t.TryGetSegmentTruth(Hand.Right, (Segment)s, out one), "segment truth " + s);
+                SegmentPose inHand = hp.GetSegment((Segment)s);
+                Check.True(one.Orientation.X == inHand.Orientation.X && one.Orientation.Y == inHand.Orientation.Y &&
+                               one.Orientation.Z == inHand.Orientation.Z && one.Orientation.W == inHand.Orientation.W &&
+                               one.PositionM.X == inHand.PositionM.X && one.PositionM.Y == inHand.PositionM.Y &&
+                               one.PositionM.Z == inHand.PositionM.Z,
+                           "segment " + (Segment)s + ": the hand's truth is the segment's");
+            }
+            Check.True(!t.TryGetHandTruth(Hand.Left, out hp), "the other hand has no truth");
+            t.Dispose();
+            Check.True(!t.TryGetHandTruth(Hand.Right, out hp), "disposed: Try says no");
+        }
+    }
+
     public static void TestWithoutCompareModesOnlyTheOwnModeAndOffAreThere()
     {
         using (var t = new Tracker())

@@ -296,6 +296,7 @@ TEST_F(GodotHost, RegistersTheTrackerNodeClass) {
   std::vector<Want> want = {{"get_segment_pose", X, {I, I}, true},
                             {"get_hand_pose", D, {I}, true},
                             {"get_hand_pose_in_mode", D, {I, I}, true},
+                            {"get_hand_truth", D, {I}, true},
                             {"enumerate_serial_ports", A, {}, true},
                             {"set_compare_modes", N, {B}, false},
                             {"get_compare_modes", B, {}, true},
@@ -734,6 +735,61 @@ TEST_F(GodotHost, WithoutCompareModesTheOtherCorrectedModeIsAnError) {
   EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];  // OFF always runs
   Var hand = call(i, "get_hand_pose_in_mode", {vint(3), vint(other)});
   fakegd::var_free(&hand);
+  ASSERT_EQ(engine.errors.size(), 1u);
+  EXPECT_NE(engine.errors[0].find("HAND_LEFT"), std::string::npos) << engine.errors[0];
+  engine.errors.clear();
+  destroy(i);
+}
+
+// The simulator's truth of a hand through the node: the C API's hand truth, segment for
+// segment; empty, without an error, where no truth is known; a bad hand is an error.
+TEST_F(GodotHost, HandTruthIsTheCApisAndEmptyWithoutOne) {
+  const std::string uri = "sim:?realtime=0&duration_s=4&motion=flex&seed=2";
+  Instance i = create();
+  Var before = call(i, "get_hand_truth", {vint(SH_HAND_RIGHT)});
+  ASSERT_EQ(before.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  EXPECT_TRUE(static_cast<fakegd::Dict*>(before.p)->entries.empty());  // no source yet
+  fakegd::var_free(&before);
+  int64_t id = -1;
+  ptr_string_arg(i, "add_source", uri, &id);
+  ASSERT_GE(id, 0);
+  ASSERT_TRUE(ptr_bool(i, "start"));
+  int64_t state = -1;
+  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
+    Var r = call(i, "get_source_status", {vint(id)});
+    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
+    state = st ? st->i : -1;
+    fakegd::var_free(&r);
+    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+  sh_tracker* alone = steadyhand::testing::make_tracker(SH_CONVENTION_RIGHT_HANDED_Y_UP);
+  sh_source_id cid = 0;
+  ASSERT_EQ(sh_tracker_add_source(alone, uri.c_str(), &cid), SH_OK);
+  ASSERT_EQ(sh_tracker_start(alone), SH_OK);
+  ASSERT_TRUE(steadyhand::testing::wait_for_state(alone, cid, SH_SOURCE_FINISHED));
+  sh_hand_pose h{};
+  ASSERT_EQ(sh_tracker_get_hand_truth(alone, SH_HAND_RIGHT, &h), SH_OK);
+  sh_tracker_destroy(alone);
+  Var r = call(i, "get_hand_truth", {vint(SH_HAND_RIGHT)});
+  ASSERT_EQ(r.type, GDEXTENSION_VARIANT_TYPE_DICTIONARY);
+  auto* d = static_cast<fakegd::Dict*>(r.p);
+  ASSERT_EQ(d->entries.size(), static_cast<size_t>(SH_SEGMENT_COUNT));
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    const Var* v = fakegd::dict_find(d, static_cast<int64_t>(s));
+    ASSERT_NE(v, nullptr);
+    ASSERT_EQ(v->type, GDEXTENSION_VARIANT_TYPE_TRANSFORM3D);
+    expect_matches(static_cast<std::array<float, 12>*>(v->p)->data(), h.segments[s],
+                   sh_segment_name(static_cast<sh_segment>(s)));
+  }
+  fakegd::var_free(&r);
+  Var left = call(i, "get_hand_truth", {vint(SH_HAND_LEFT)});
+  EXPECT_TRUE(static_cast<fakegd::Dict*>(left.p)->entries.empty());
+  fakegd::var_free(&left);
+  EXPECT_TRUE(engine.errors.empty()) << engine.errors[0];
+  Var bad = call(i, "get_hand_truth", {vint(3)});
+  EXPECT_TRUE(static_cast<fakegd::Dict*>(bad.p)->entries.empty());
+  fakegd::var_free(&bad);
   ASSERT_EQ(engine.errors.size(), 1u);
   EXPECT_NE(engine.errors[0].find("HAND_LEFT"), std::string::npos) << engine.errors[0];
   engine.errors.clear();

@@ -381,6 +381,19 @@ namespace Steadyhand
                    Result.Ok;
         }
 
+        /// <summary>All 26 segments' ground truth from one solve, where the source knows it (the
+        /// simulator); false otherwise. Prefer it to 26 TryGetSegmentTruth calls, each of which
+        /// solves the whole hand.</summary>
+        public bool TryGetHandTruth(Hand hand, out HandPose handPose)
+        {
+            if (_handle.IsClosed)
+            {
+                handPose = default(HandPose);
+                return false;
+            }
+            return NativeMethods.sh_tracker_get_hand_truth(_handle, hand, out handPose) == Result.Ok;
+        }
+
         // Channels, status, events ---------------------------------------------------------------
 
         public ChannelInfo[] GetChannels()

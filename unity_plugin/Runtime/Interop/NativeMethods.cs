@@ -116,6 +116,10 @@ namespace Steadyhand.Interop
         internal static extern Result sh_tracker_get_segment_truth(TrackerHandle tracker, Hand hand,
                                                                    Segment segment, out SegmentPose pose);
 
+        [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_get_hand_truth")]
+        internal static extern Result sh_tracker_get_hand_truth(TrackerHandle tracker, Hand hand,
+                                                                out HandPose hand_pose);
+
         // Channels, status, events ---------------------------------------------------------------
 
         [DllImport(Lib, CallingConvention = Cc, EntryPoint = "sh_tracker_enumerate_channels")]

@@ -77,6 +77,13 @@
 				The hand as correction mode [param mode] sees it, from the same samples as the tracker's own mode, in the form [method get_hand_pose] gives (segment index -&gt; [Transform3D]). The tracker's own mode gives [method get_hand_pose]'s hand; [constant FILTER_MODE_OFF] always works; the other corrected mode needs [member compare_modes] (else an error is printed and identity transforms are returned). Not wait-free: it solves the hand (a few microseconds).
 			</description>
 		</method>
+		<method name="get_hand_truth" qualifiers="const">
+			<return type="Dictionary" />
+			<param index="0" name="hand" type="int" />
+			<description>
+				The hand's ground truth where the sources know it (the simulator), in the form [method get_hand_pose] gives (segment index -&gt; [Transform3D]), all segments from one solve. Empty when no truth is known (live sources): that is not an error. Not wait-free: it solves the hand (a few microseconds).
+			</description>
+		</method>
 		<method name="get_output_status" qualifiers="const">
 			<return type="Dictionary" />
 			<param index="0" name="output_id" type="int" />
