@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "gl.hpp"
 #define GLFW_INCLUDE_NONE
@@ -242,6 +243,8 @@ bool DemoApp::headless_step(int fw, int fh) {
   bool last = false;
   const bool finished = tracking_.all_finished();
   const bool flexed = (tracking_.own_pose().flags & SH_HAND_INDEX_FLEXED) != 0;
+  bool stale = false;
+  for (const sh_pose& s : tracking_.own_pose().segments) stale = stale || (s.flags & SH_POSE_STALE);
   if (opt_.until == "task-done")
     last = experiments_.task() && experiments_.task_saved();
   else if (opt_.until == "flexed")
@@ -250,6 +253,8 @@ bool DemoApp::headless_step(int fw, int fh) {
     last = experiments_.static_test() && experiments_.static_saved();
   else if (opt_.until == "finished")
     last = finished;
+  else if (opt_.until == "stale")
+    last = stale;  // this frame drew the pose that was judged stale
   // Two frames more once the condition holds: what the end of the task or the static test
   // opens (the Table 1 window) is drawn from its second frame on (ImGui sizes an auto-resized
   // window in its first, unseen); and this frame's poses were read before every source was
@@ -287,6 +292,14 @@ void DemoApp::print_summary() {
               palm.flags);
   std::printf("flexed %d (seen %d, flex events %d)\n", (hp.flags & SH_HAND_INDEX_FLEXED) ? 1 : 0,
               flexed_seen_ ? 1 : 0, flex_begins_);
+  std::string stale;
+  int n_stale = 0;
+  for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+    if (!(hp.segments[s].flags & SH_POSE_STALE)) continue;
+    ++n_stale;
+    stale += std::string(" ") + sh_segment_name(static_cast<sh_segment>(s));
+  }
+  std::printf("stale segments %d:%s\n", n_stale, stale.c_str());
   for (int m = 0; m < Tracking::kModes; ++m) {
     const ModeView& v = tracking_.view(m);
     if (!v.has_data)

@@ -20,7 +20,8 @@ const char* kUsageHead =
     "  simulated participant doing the cube task).\n"
     "  --headless            render offscreen (hidden GLFW window under X, else EGL surfaceless)\n"
     "  --frames N            stop after N frames (headless default 300; windowed: until closed)\n"
-    "  --until WHAT          headless: stop at task-done | flexed | static-done | finished\n"
+    "  --until WHAT          headless: stop at task-done | flexed | static-done | finished |\n"
+    "                        stale (a segment of the hand is stale: a sensor went silent)\n"
     "  --out DIR             where screenshots and CSVs go (default demo_out; created)\n"
     "  --shot-every K        headless: a screenshot every K frames as well (default 0: last only)\n"
     "  --size WxH            frame size (default 1280x720)\n"
@@ -113,9 +114,10 @@ int parse(int argc, char** argv, Options* o) {
       if (!value(&v)) return 2;
       o->until = v;
       if (o->until != "task-done" && o->until != "flexed" && o->until != "static-done" &&
-          o->until != "finished") {
+          o->until != "finished" && o->until != "stale") {
         std::fprintf(stderr,
-                     "steadyhand_demo: --until takes task-done, flexed, static-done or finished\n");
+                     "steadyhand_demo: --until takes task-done, flexed, static-done, finished or "
+                     "stale\n");
         return 2;
       }
     } else if (a == "--out") {

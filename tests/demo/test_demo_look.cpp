@@ -1,8 +1,9 @@
 // The demo checked as a person would look at it (issue 18): the pane labels are uncovered and
 // their text stays inside them; with a strong gyro bias the uncorrected hand leaves the truth
 // while the corrected ones stay on it, large in their panes, measured and inferred segments in
-// different colours; and a window under Xvfb driven with synthetic input (xdotool) connects a
-// Yost sensor, switches to a single view and orbits. Dev build only (GL under ASan leaks in
+// different colours; a sensor unplugged mid-run turns its segments grey and no others; and a
+// window under Xvfb driven with synthetic input (xdotool) connects a Yost sensor, switches to a
+// single view and orbits. Dev build only (GL under ASan leaks in
 // Mesa): tests/demo/CMakeLists.txt registers it without sanitizers.
 #include <algorithm>
 #include <array>
@@ -307,6 +308,23 @@ const json* source_with(const json& layout, const std::string& path) {
   return nullptr;
 }
 
+/// The pseudo-terminal of sensor `index` of a Yost emulator writing to `log` (waits up to 10 s
+/// for the line naming it); empty if none.
+std::string emulated_port(const std::string& log, int index) {
+  std::string pty;
+  wait_for(10, [&] {
+    const std::string text = read_text(log);
+    const std::string tag = "sensor " + std::to_string(index) + ": ";
+    const size_t at = text.find(tag);
+    if (at == std::string::npos) return false;
+    const size_t from = at + tag.size(), to = text.find_first_of(" \n", from);
+    if (to == std::string::npos) return false;
+    pty = text.substr(from, to - from);
+    return true;
+  });
+  return pty;
+}
+
 /// Fraction of pixels of `region` (minus the `skip` rectangles) that differ by > 40 in a channel.
 double changed(const Image& a, const Image& b, const Rect& region, const std::vector<Rect>& skip) {
   long n = 0, d = 0;
@@ -358,14 +376,8 @@ TEST(DemoLook, AWindowUnderXvfbConnectsAYostSensorTypedInAndOrbitsOnADrag) {
   Child emu(
       {SH_CLI_EXE, "emulate", "yost", "--sensors", "1", "--motion", "static", "--duration", "60"},
       dir / "emulator.log");
-  std::string pty;
-  ASSERT_TRUE(wait_for(10, [&] {
-    std::string log = read_text(dir / "emulator.log");
-    char path[256];
-    if (std::sscanf(log.c_str(), "sensor 0: %255s", path) != 1) return false;
-    pty = path;
-    return true;
-  })) << read_text(dir / "emulator.log");
+  const std::string pty = emulated_port(dir / "emulator.log", 0);
+  ASSERT_FALSE(pty.empty()) << read_text(dir / "emulator.log");
 
   // The demo in a window; a still simulated left hand so that the picture changes only when we
   // act (the demo always opens a source; the Yost sensor will be the right hand's palm).
@@ -523,4 +535,100 @@ TEST(DemoLook, BothHandsAreDrawnWhenBothAreTracked) {
   EXPECT_GT(static_cast<double>(both_truth.area), 1.6 * static_cast<double>(one_truth.area))
       << "and its truth";
   EXPECT_GT(both.x1 - both.x0, (one.x1 - one.x0) * 3 / 2) << "side by side";
+}
+
+TEST(DemoLook, AnUnpluggedSensorsSegmentsTurnGreyAndTheOthersKeepTheirColours) {
+  // Two Yost emulators, still: the palm on one, the index proximal on the other. Once both
+  // stream, the index's emulator is stopped (its pseudo-terminal goes away, as a sensor
+  // unplugged); the demo runs until a segment of the hand is stale and draws that frame.
+  TempDir dir("look-stale");
+  KeepForLooking keep(dir.path(), "look-stale");
+  Child palm_emu(
+      {SH_CLI_EXE, "emulate", "yost", "--sensors", "1", "--motion", "static", "--duration", "120"},
+      dir / "palm_emulator.log");
+  Child index_emu(
+      {SH_CLI_EXE, "emulate", "yost", "--sensors", "2", "--motion", "static", "--duration", "120"},
+      dir / "index_emulator.log");
+  const std::string palm_pty = emulated_port(dir / "palm_emulator.log", 0);
+  const std::string index_pty = emulated_port(dir / "index_emulator.log", 1);
+  ASSERT_FALSE(palm_pty.empty()) << read_text(dir / "palm_emulator.log");
+  ASSERT_FALSE(index_pty.empty()) << read_text(dir / "index_emulator.log");
+
+  const std::string file = dir / "layout.json", out = dir / "out";
+  Child demo({"env",
+              "-u",
+              "DISPLAY",
+              SH_DEMO_EXE,
+              "--headless",
+              "--no-panels",
+              "--no-ghost",
+              "--no-grid",
+              "--view",
+              "on",
+              "--masks",
+              "--size",
+              "640x480",
+              "--until",
+              "stale",
+              "--frames",
+              "1000000",
+              "--layout-out",
+              file,
+              "--out",
+              out,
+              "yost:" + palm_pty + "?segment=palm",
+              "yost:" + index_pty + "?segment=index_proximal"},
+             dir / "demo.log");
+  auto streaming = [&](const json& l, const std::string& pty) {
+    const json* s = source_with(l, pty);
+    return s && s->value("state", "") == "CONNECTED" && s->value("samples", -1L) > 20;
+  };
+  ASSERT_TRUE(wait_for(30,
+                       [&] {
+                         const json l = read_json(file);
+                         return (streaming(l, palm_pty) && streaming(l, index_pty)) ||
+                                !demo.running();
+                       }) &&
+              demo.running())
+      << "both sensors streaming, nothing stale yet; layout: " << read_text(file) << "\n"
+      << read_text(dir / "demo.log");
+  index_emu.stop();
+  ASSERT_TRUE(wait_for(30, [&] { return !demo.running(); }))
+      << "the demo saw no stale segment after the index sensor went away:\n"
+      << read_text(dir / "demo.log");
+  palm_emu.stop();
+
+  // What the tracker said: the index's segments stale, not the palm.
+  const std::string log = read_text(dir / "demo.log");
+  const size_t at = log.find("stale segments ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const std::string stale = log.substr(at, log.find('\n', at) - at) + " ";
+  std::printf("%s\n", stale.c_str());
+  EXPECT_NE(stale.find(" index_proximal "), std::string::npos) << stale;
+  EXPECT_EQ(stale.find(" palm "), std::string::npos) << stale;
+
+  // What the frame shows: inside the hand's silhouette, the stale segments grey (blue its
+  // brightest channel, red and green alike: the renderer's 0.50, 0.50, 0.52) and the rest warm
+  // (skin or pale skin: red the brightest, blue well under it). Colour over the brightest
+  // channel, so that shading cancels out.
+  Image shot(out + "/demo.png"), mask(out + "/demo_mask_IMPROVED_hand.png");
+  ASSERT_TRUE(shot.ok() && mask.ok()) << read_text(dir / "demo.log");
+  long grey = 0, warm = 0, total = 0;
+  for (int y = 0; y < shot.h; ++y) {
+    for (int x = 0; x < shot.w; ++x) {
+      if (!deep_inside(mask, x, y)) continue;
+      const unsigned char* c = shot.at(x, y);
+      const double m = std::max({c[0], c[1], c[2]});
+      if (m < 40) continue;  // too dark to tell a colour
+      ++total;
+      const double r = c[0] / m, g = c[1] / m, b = c[2] / m;
+      if (b >= r && std::abs(r - g) < 0.03) ++grey;
+      if (r >= g && r >= b && r - b > 0.08) ++warm;
+    }
+  }
+  std::printf("hand pixels %ld: %ld grey, %ld warm\n", total, grey, warm);
+  ASSERT_GT(total, 2000) << "the hand is drawn large";
+  EXPECT_GT(grey, total / 40) << "the stale index finger is drawn grey";
+  EXPECT_GT(warm, total / 2) << "the palm and the other fingers keep their colours";
+  EXPECT_GT(grey + warm, total * 9 / 10) << "no third colour";
 }
