@@ -91,4 +91,19 @@ struct RgbImage {
   const unsigned char* at(int x, int y) const { return px + 3 * (y * w + x); }
 };
 
+/// Fraction of the pixels in the (2r+1)^2 window around (cx, cy), inside the image, that pass
+/// `test`; 0 when none lies inside.
+inline double fraction(const RgbImage& img, double cx, double cy, int r,
+                       bool (*test)(const unsigned char*)) {
+  int n = 0, hit = 0;
+  for (int y = static_cast<int>(cy) - r; y <= static_cast<int>(cy) + r; ++y) {
+    for (int x = static_cast<int>(cx) - r; x <= static_cast<int>(cx) + r; ++x) {
+      if (x < 0 || y < 0 || x >= img.w || y >= img.h) continue;
+      ++n;
+      hit += test(img.at(x, y)) ? 1 : 0;
+    }
+  }
+  return n ? static_cast<double>(hit) / n : 0.0;
+}
+
 }  // namespace steadyhand::testing

@@ -74,17 +74,13 @@ bool is_drawn(const unsigned char* p) {
   return std::abs(p[0] - 28) + std::abs(p[1] - 31) + std::abs(p[2] - 38) > 12;
 }
 
-double fraction(const RgbImage& img, double cx, double cy, int r,
-                bool (*test)(const unsigned char*)) {
-  int n = 0, hit = 0;
-  for (int y = static_cast<int>(cy) - r; y <= static_cast<int>(cy) + r; ++y) {
-    for (int x = static_cast<int>(cx) - r; x <= static_cast<int>(cx) + r; ++x) {
-      if (x < 0 || y < 0 || x >= img.w || y >= img.h) continue;
-      ++n;
-      hit += test(img.at(x, y)) ? 1 : 0;
-    }
-  }
-  return n ? static_cast<double>(hit) / n : 0.0;
+/// The demo's frame of the static session's end, the hand alone (no panels, ghost or grid) in
+/// the tracker's own mode through `cam`, written into `dir`; whether it ran.
+bool render_static_hand(const DemoCamera& cam, const TempDir& dir) {
+  ProcessResult r = run_demo_headless(
+      "--no-panels --no-ghost --no-grid --view on --until finished --frames 2000 " + cam.arg() +
+      " --out " + shell_quote(dir.path()) + " '" + kStaticUri + "'");
+  return r.exit_code == 0;
 }
 
 }  // namespace
@@ -102,11 +98,7 @@ TEST(DemoHandLook, MeasuredSegmentsInSkinInferredOnesPaler) {
 
   DemoCamera cam = top_camera();
   TempDir dir("demo-look");
-  ProcessResult r = run_demo_headless(
-      "--no-panels --no-ghost --no-grid --view on --until finished "
-      "--frames 2000 " +
-      cam.arg() + " --out " + shell_quote(dir.path()) + " '" + kStaticUri + "'");
-  ASSERT_EQ(r.exit_code, 0);
+  ASSERT_TRUE(render_static_hand(cam, dir));
   RgbImage img(dir / "demo.png");
   ASSERT_TRUE(img.px);
 
@@ -163,11 +155,7 @@ TEST(DemoHandLook, TheDrawingLiesInsideHandBoundsAndFillsIt) {
     x0 = std::min(x0, px), x1 = std::max(x1, px), y0 = std::min(y0, py), y1 = std::max(y1, py);
   }
   TempDir dir("demo-bounds");
-  ProcessResult r = run_demo_headless(
-      "--no-panels --no-ghost --no-grid --view on --until finished "
-      "--frames 2000 " +
-      cam.arg() + " --out " + shell_quote(dir.path()) + " '" + kStaticUri + "'");
-  ASSERT_EQ(r.exit_code, 0);
+  ASSERT_TRUE(render_static_hand(cam, dir));
   RgbImage img(dir / "demo.png");
   ASSERT_TRUE(img.px);
   int drawn = 0, outside = 0, dx0 = img.w, dy0 = img.h, dx1 = -1, dy1 = -1;

@@ -39,19 +39,6 @@ bool is_skin(const unsigned char* p) {
 }
 bool is_green(const unsigned char* p) { return p[1] > 80 && p[1] > p[0] + 40 && p[1] > p[2] + 40; }
 
-/// Fraction of pixels in a (2r+1)^2 window that pass `test`.
-double fraction(const Image& img, double cx, double cy, int r, bool (*test)(const unsigned char*)) {
-  int n = 0, hit = 0;
-  for (int y = static_cast<int>(cy) - r; y <= static_cast<int>(cy) + r; ++y) {
-    for (int x = static_cast<int>(cx) - r; x <= static_cast<int>(cx) + r; ++x) {
-      if (x < 0 || y < 0 || x >= img.w || y >= img.h) continue;
-      ++n;
-      hit += test(img.at(x, y)) ? 1 : 0;
-    }
-  }
-  return n ? static_cast<double>(hit) / n : 0.0;
-}
-
 std::vector<std::string> lines_of(const std::string& out) {
   std::vector<std::string> v;
   std::istringstream ss(out);
