@@ -114,9 +114,10 @@ void BM_filter_update_batch(benchmark::State& state, sh_filter_mode mode) {
 BENCHMARK_CAPTURE(BM_filter_update_batch, steadyhand_paper, SH_FILTER_MODE_PAPER);
 BENCHMARK_CAPTURE(BM_filter_update_batch, steadyhand_improved, SH_FILTER_MODE_IMPROVED);
 
-sh_tracker* make_tracker(int writers) {
+sh_tracker* make_tracker(int writers, uint32_t flags = 0) {
   sh_tracker_desc d;
   sh_tracker_desc_init(&d);
+  d.flags = flags;
   sh_tracker* t = nullptr;
   if (sh_tracker_create(&d, &t) != SH_OK) return nullptr;
   const char* uris[] = {"sim:?hand=right&rate_hz=1000&motion=demo",
@@ -149,6 +150,42 @@ void BM_hand_pose(benchmark::State& state) {
   sh_tracker_destroy(t);
 }
 BENCHMARK(BM_hand_pose)->ArgName("writers")->Arg(0)->Arg(3)->UseRealTime();
+
+// A hand as one correction mode sees it, on a tracker running every mode
+// (SH_TRACKER_COMPARE_MODES): the demo's panes read the hand this way, a mode each.
+void BM_hand_pose_in_mode(benchmark::State& state) {
+  sh_tracker* t = make_tracker(static_cast<int>(state.range(0)), SH_TRACKER_COMPARE_MODES);
+  sh_hand_pose h;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        sh_tracker_get_hand_pose_in_mode(t, SH_HAND_RIGHT, SH_FILTER_MODE_PAPER, &h));
+  }
+  sh_tracker_destroy(t);
+}
+BENCHMARK(BM_hand_pose_in_mode)->ArgName("writers")->Arg(0)->Arg(3)->UseRealTime();
+
+// A hand's ground truth (the simulator's): one call for its 26 segments, and the 26 segment
+// calls it replaces (each of those solves the whole hand's truth too).
+void BM_hand_truth(benchmark::State& state) {
+  sh_tracker* t = make_tracker(0);
+  sh_hand_pose h;
+  for (auto _ : state) benchmark::DoNotOptimize(sh_tracker_get_hand_truth(t, SH_HAND_RIGHT, &h));
+  sh_tracker_destroy(t);
+}
+BENCHMARK(BM_hand_truth)->UseRealTime();
+
+void BM_segment_truth_whole_hand(benchmark::State& state) {
+  sh_tracker* t = make_tracker(0);
+  sh_pose p;
+  for (auto _ : state) {
+    for (int s = 0; s < SH_SEGMENT_COUNT; ++s) {
+      benchmark::DoNotOptimize(
+          sh_tracker_get_segment_truth(t, SH_HAND_RIGHT, static_cast<sh_segment>(s), &p));
+    }
+  }
+  sh_tracker_destroy(t);
+}
+BENCHMARK(BM_segment_truth_whole_hand)->UseRealTime();
 
 // The anchors of the reads, in the same run: a plain copy of a hand pose, and a bare seqlock
 // read of one (the floor under a wait-free copy of a published value).

@@ -359,6 +359,12 @@ def main():
         ("sh_tracker_get_hand_pose (whole hand), uncontended", "BM_hand_pose/writers:0/real_time", "≤ 300"),
         ("sh_tracker_get_hand_pose (whole hand), 3 writer threads at 1 kHz", "BM_hand_pose/writers:3/real_time",
          "≤ 300"),
+        ("sh_tracker_get_hand_pose_in_mode (PAPER, every mode running), uncontended",
+         "BM_hand_pose_in_mode/writers:0/real_time", ""),
+        ("sh_tracker_get_hand_pose_in_mode (PAPER, every mode running), 3 writer threads at 1 kHz",
+         "BM_hand_pose_in_mode/writers:3/real_time", ""),
+        ("sh_tracker_get_hand_truth (26 segments, one solve)", "BM_hand_truth/real_time", ""),
+        ("26 sh_tracker_get_segment_truth calls (a solve each)", "BM_segment_truth_whole_hand/real_time", ""),
         ("anchor: memcpy of an sh_hand_pose", "BM_anchor_memcpy_hand_pose", ""),
         ("anchor: bare seqlock read of an sh_hand_pose", "BM_anchor_seqlock_hand_pose", ""))]
     # Per sample, one call each against N samples per call (ns from items per second).
