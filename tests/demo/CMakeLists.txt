@@ -26,8 +26,8 @@ add_dependencies(demo_tests steadyhand_demo)
 
 # The demo checked as a person would look (issue 18): labels uncovered, the hand on the truth
 # with correction and off it without, an unplugged Yost emulator's segments grey, a window
-# driven by xdotool under Xvfb with a Yost emulator on a pty. Not in sanitizer builds: Mesa's GL leaks under ASan and is uninstrumented for TSan;
-# the dev preset runs them.
+# driven by xdotool under Xvfb with a Yost emulator on a pty. Not in sanitizer builds: Mesa's
+# GL leaks under ASan and is uninstrumented for TSan; the dev preset runs them.
 if(NOT STEADYHAND_SANITIZE AND TARGET steadyhand_cli)
   steadyhand_gtest(demo_look_tests
     SOURCES test_demo_look.cpp

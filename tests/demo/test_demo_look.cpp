@@ -3,8 +3,8 @@
 // while the corrected ones stay on it, large in their panes, measured and inferred segments in
 // different colours; a sensor unplugged mid-run turns its segments grey and no others; and a
 // window under Xvfb driven with synthetic input (xdotool) connects a Yost sensor, switches to a
-// single view and orbits. Dev build only (GL under ASan leaks in
-// Mesa): tests/demo/CMakeLists.txt registers it without sanitizers.
+// single view and orbits. Dev build only (GL under ASan leaks in Mesa): tests/demo/CMakeLists.txt
+// registers it without sanitizers.
 #include <algorithm>
 #include <array>
 #include <cmath>
