@@ -36,12 +36,6 @@ bool measured(const sh_pose& p) {
   return (p.flags & need) == need && !(p.flags & SH_POSE_INFERRED);
 }
 
-/// The simulator's truth of a hand, all segments from one solve; false when the sources know
-/// none (live ones never do).
-bool read_truth(const sh_tracker* t, sh_hand hand, sh_hand_pose* out) {
-  return sh_tracker_get_hand_truth(t, hand, out) == SH_OK;
-}
-
 }  // namespace
 
 Tracking::~Tracking() { sh_tracker_destroy(tracker_); }
@@ -138,8 +132,9 @@ void Tracking::read_mode(ModeView* v) {
 void Tracking::read() {
   own_ = sh_hand_pose{};
   sh_tracker_get_hand_pose(tracker_, hand_, &own_);
-  has_truth_ = read_truth(tracker_, hand_, &truth_);
-  has_truth_other_ = read_truth(tracker_, other_hand(), &truth_other_);
+  // The simulator's truth, all segments from one solve (live sources know none).
+  has_truth_ = sh_tracker_get_hand_truth(tracker_, hand_, &truth_) == SH_OK;
+  has_truth_other_ = sh_tracker_get_hand_truth(tracker_, other_hand(), &truth_other_) == SH_OK;
   for (auto& v : views_) read_mode(&v);
 
   rows_.clear();

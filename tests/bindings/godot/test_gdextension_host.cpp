@@ -256,6 +256,20 @@ bool contains(const std::vector<std::string>& v, const std::string& needle) {
   return false;
 }
 
+/// Polls the node's source `id` through its status Dictionary (call path, no frames) until it
+/// has finished, for at most 60 s; its last state (-1 when the Dictionary has none).
+int64_t wait_until_finished(Instance& i, int64_t id) {
+  int64_t state = -1;
+  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
+    Var r = call(i, "get_source_status", {vint(id)});
+    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
+    state = st ? st->i : -1;
+    fakegd::var_free(&r);
+    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return state;
+}
+
 class GodotHost : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -647,15 +661,7 @@ TEST_F(GodotHost, CompareModesShowEachModeAsATrackerOfThatMode) {
   ptr_string_arg(i, "add_source", uri, &id);
   ASSERT_GE(id, 0);
   ASSERT_TRUE(ptr_bool(i, "start"));
-  int64_t state = -1;
-  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
-    Var r = call(i, "get_source_status", {vint(id)});
-    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
-    state = st ? st->i : -1;
-    fakegd::var_free(&r);
-    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+  ASSERT_EQ(wait_until_finished(i, id), SH_SOURCE_FINISHED);
   // Too late to change once the tracker exists: an error, and the property says so.
   Var late = call(i, "set_compare_modes", {vbool(false)});
   fakegd::var_free(&late);
@@ -754,15 +760,7 @@ TEST_F(GodotHost, HandTruthIsTheCApisAndEmptyWithoutOne) {
   ptr_string_arg(i, "add_source", uri, &id);
   ASSERT_GE(id, 0);
   ASSERT_TRUE(ptr_bool(i, "start"));
-  int64_t state = -1;
-  for (int n = 0; n < 6000 && state != SH_SOURCE_FINISHED; ++n) {
-    Var r = call(i, "get_source_status", {vint(id)});
-    const Var* st = fakegd::dict_find(static_cast<fakegd::Dict*>(r.p), std::string("state"));
-    state = st ? st->i : -1;
-    fakegd::var_free(&r);
-    if (state != SH_SOURCE_FINISHED) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ASSERT_EQ(state, SH_SOURCE_FINISHED);
+  ASSERT_EQ(wait_until_finished(i, id), SH_SOURCE_FINISHED);
   sh_tracker* alone = steadyhand::testing::make_tracker(SH_CONVENTION_RIGHT_HANDED_Y_UP);
   sh_source_id cid = 0;
   ASSERT_EQ(sh_tracker_add_source(alone, uri.c_str(), &cid), SH_OK);
